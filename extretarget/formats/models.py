@@ -1,0 +1,424 @@
+"""pydantic models of the user-facing files (the contract in shared/design/FORMATS.md).
+
+SI units; angles in rad unless the key ends in ``_deg``; quaternions xyzw. World frame W is the
+robot base frame (x forward, z up, ground at z = 0).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+from pathlib import Path
+from typing import Annotated, Literal, Union
+
+import numpy as np
+import pinocchio as pin
+from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator,
+                      model_validator)
+from scipy.spatial.transform import Rotation
+
+from .. import geometry
+
+QUAT_NORM_TOL = 1e-3
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
+Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=False, populate_by_name=True,
+                              ignored_types=(cached_property,))
+
+
+def _finite(values, what: str):
+    arr = np.asarray(values, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what} must be finite numbers")
+    return arr
+
+
+def normalise_quat(q) -> list[float]:
+    q = _finite(q, "quat_xyzw")
+    n = float(np.linalg.norm(q))
+    if abs(n - 1.0) > QUAT_NORM_TOL:
+        raise ValueError(f"quaternion norm is {n:.4f}, not 1 (tolerance {QUAT_NORM_TOL})")
+    return (q / n).tolist()
+
+
+class Pose(Strict):
+    """`{xyz, quat_xyzw}` or `{xyz, rpy_deg}` (extrinsic x-y-z); stored as xyz + quat_xyzw."""
+
+    xyz: Vec3
+    quat_xyzw: Annotated[list[float], Field(min_length=4, max_length=4)] | None = None
+    rpy_deg: Vec3 | None = Field(default=None, exclude=True)
+
+    @model_validator(mode="after")
+    def _orientation(self):
+        _finite(self.xyz, "xyz")
+        if (self.quat_xyzw is None) == (self.rpy_deg is None):
+            raise ValueError("give exactly one of quat_xyzw or rpy_deg")
+        if self.rpy_deg is not None:
+            rpy = _finite(self.rpy_deg, "rpy_deg")
+            self.quat_xyzw = Rotation.from_euler("xyz", rpy, degrees=True).as_quat().tolist()
+            self.rpy_deg = None
+        else:
+            self.quat_xyzw = normalise_quat(self.quat_xyzw)
+        return self
+
+    @property
+    def X(self) -> pin.SE3:
+        return geometry.se3(self.xyz, self.quat_xyzw)
+
+    @classmethod
+    def from_se3(cls, X: pin.SE3) -> "Pose":
+        p, q = geometry.xyz_quat(X)
+        return cls(xyz=p.tolist(), quat_xyzw=q.tolist())
+
+
+# ----------------------------------------------------------------------------------- objects
+class ObjectSpec(Strict):
+    """A box, or a mesh whose bounding box is used for the contact requirements."""
+
+    name: str
+    box: Annotated[list[Positive], Field(min_length=3, max_length=3)] | None = None
+    mesh: str | None = None
+    scale: Positive = 1.0
+    mass: Positive
+    friction: NonNegative = 0.5
+    object_class: Literal["standard", "short", "impossible"] | None = Field(default=None, alias="class")
+
+    @field_validator("mesh")
+    @classmethod
+    def _mesh_path(cls, v, info: ValidationInfo):
+        if v is None:
+            return v
+        base = (info.context or {}).get("base_dir")
+        path = Path(v) if Path(v).is_absolute() or base is None else Path(base) / v
+        if not path.is_file():
+            raise ValueError(f"mesh file not found: {path}")
+        return str(path.resolve())
+
+    @model_validator(mode="after")
+    def _shape(self):
+        if (self.box is None) == (self.mesh is None):
+            raise ValueError("give exactly one of box or mesh")
+        if self.mesh is not None:
+            self._bounds  # fail at load time on an unreadable mesh
+        return self
+
+    @cached_property
+    def _bounds(self) -> np.ndarray:
+        if self.box is not None:
+            half = 0.5 * np.asarray(self.box)
+            return np.stack([-half, half])
+        import trimesh
+        try:
+            mesh = trimesh.load(self.mesh, force="mesh")
+        except Exception as e:  # trimesh raises many kinds
+            raise ValueError(f"cannot read mesh {self.mesh}: {e}") from None
+        if mesh.is_empty:
+            raise ValueError(f"mesh {self.mesh} has no geometry")
+        return np.asarray(mesh.bounds) * self.scale
+
+    @property
+    def extents(self) -> np.ndarray:
+        """Bounding-box extents (x, y, z) in the object frame, m."""
+        return self._bounds[1] - self._bounds[0]
+
+    @property
+    def center_O(self) -> np.ndarray:
+        """Bounding-box centre in the object frame (zero for a box)."""
+        return self._bounds.mean(axis=0)
+
+    @property
+    def corners_O(self) -> np.ndarray:
+        """The 8 bounding-box corners in the object frame."""
+        return geometry.box_corners(self.extents) + self.center_O
+
+
+# ----------------------------------------------------------------------------------- scene
+HOME_Q = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
+
+
+class Robot(Strict):
+    model: Literal["panda"] = "panda"
+    home_q: Annotated[list[float], Field(min_length=7, max_length=7)] = Field(
+        default_factory=lambda: list(HOME_Q))
+
+
+class Ground(Strict):
+    friction: NonNegative = 0.5
+
+
+class Wall(Strict):
+    x: float
+    y: float = 0.0
+    yaw_deg: Annotated[float, Field(ge=-90, le=90)] = 0.0
+    length: Positive = 1.015
+    height: Positive = 0.10
+    thickness: Positive = 0.03
+    friction: NonNegative = 0.5
+
+    @property
+    def yaw(self) -> float:
+        return math.radians(self.yaw_deg)
+
+    @property
+    def normal_W(self) -> np.ndarray:
+        """Horizontal unit normal of the robot-facing face, pointing from the wall toward the robot."""
+        return geometry.yaw_rotation(self.yaw) @ np.array([-1.0, 0.0, 0.0])
+
+    @property
+    def tangent_W(self) -> np.ndarray:
+        """Unit direction along the wall's bottom edge (world +y at yaw 0)."""
+        return geometry.yaw_rotation(self.yaw) @ np.array([0.0, 1.0, 0.0])
+
+    @property
+    def p_WF(self) -> np.ndarray:
+        """Centre of the bottom edge of the robot-facing face (on the ground)."""
+        return np.array([self.x, self.y, 0.0])
+
+    @property
+    def X_WB(self) -> pin.SE3:
+        """Pose of the wall box centre."""
+        R = geometry.yaw_rotation(self.yaw)
+        return pin.SE3(R, self.p_WF + R @ np.array([0.5 * self.thickness, 0.0, 0.5 * self.height]))
+
+    @property
+    def size(self) -> np.ndarray:
+        return np.array([self.thickness, self.length, self.height])
+
+
+class Obstacle(Strict):
+    name: str = "obstacle"
+    size: Annotated[list[Positive], Field(min_length=3, max_length=3)]
+    xy: Vec2
+    yaw_deg: float = 0.0
+    friction: NonNegative = 0.5
+
+    @property
+    def X_WB(self) -> pin.SE3:
+        return pin.SE3(geometry.yaw_rotation(math.radians(self.yaw_deg)),
+                       np.array([self.xy[0], self.xy[1], 0.5 * self.size[2]]))
+
+
+class LiftedGoal(Strict):
+    kind: Literal["lifted"]
+    height: Positive = 0.05
+    hold_s: NonNegative = 1.0
+
+
+class PoseGoal(Strict):
+    kind: Literal["pose"]
+    xyz: Vec3
+    yaw_deg: float | None = None
+    pos_tol: Positive = 0.03
+    rot_tol_deg: Positive = 15.0
+
+
+class RegionGoal(Strict):
+    kind: Literal["region"]
+    min: Vec3
+    max: Vec3
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if any(a >= b for a, b in zip(self.min, self.max)):
+            raise ValueError("region min must be below max on every axis")
+        return self
+
+
+TaskGoal = Annotated[Union[LiftedGoal, PoseGoal, RegionGoal], Field(discriminator="kind")]
+
+
+class Scene(Strict):
+    name: str
+    description: str | None = None
+    robot: Robot = Field(default_factory=Robot)
+    ground: Ground = Field(default_factory=Ground)
+    wall: Wall | None = None
+    obstacles: list[Obstacle] = Field(default_factory=list)
+    object: ObjectSpec
+    initial_pose: Pose
+    goal: TaskGoal | None = None
+
+    @field_validator("object", mode="before")
+    @classmethod
+    def _catalogue(cls, v):
+        if isinstance(v, str):
+            from .catalogue import catalogue_entry
+            return catalogue_entry(v)
+        return v
+
+    def with_object(self, obj: ObjectSpec | str) -> "Scene":
+        """The same scene with another object resting at the same pose (z snapped to the ground)."""
+        from .catalogue import catalogue_entry
+        obj = catalogue_entry(obj) if isinstance(obj, str) else obj
+        X = self.initial_pose.X
+        X.translation[2] = geometry.rest_height(X.rotation, obj.corners_O)
+        return self.model_copy(update={"object": obj, "initial_pose": Pose.from_se3(X)})
+
+
+# ----------------------------------------------------------------------------------- demo
+class Trajectory(Strict):
+    t: Annotated[list[float], Field(min_length=1)]
+    xyz: list[Vec3]
+    quat_xyzw: list[Annotated[list[float], Field(min_length=4, max_length=4)]]
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        t = _finite(self.t, "t")
+        if len(self.xyz) != len(t) or len(self.quat_xyzw) != len(t):
+            raise ValueError(f"t, xyz and quat_xyzw must have the same length "
+                             f"({len(t)}, {len(self.xyz)}, {len(self.quat_xyzw)})")
+        if abs(t[0]) > 1e-9:
+            raise ValueError("t must start at 0")
+        if np.any(np.diff(t) <= 0):
+            i = int(np.argmax(np.diff(t) <= 0))
+            raise ValueError(f"t must be strictly increasing (t[{i + 1}] = {t[i + 1]} after {t[i]})")
+        _finite(self.xyz, "xyz")
+        self.quat_xyzw = [normalise_quat(q) for q in self.quat_xyzw]
+        return self
+
+    @property
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return np.asarray(self.t), np.asarray(self.xyz), np.asarray(self.quat_xyzw)
+
+    def pose_at(self, t: float) -> Pose:
+        p, q = geometry.interpolate_poses(*self.arrays, t)
+        return Pose(xyz=p[0].tolist(), quat_xyzw=q[0].tolist())
+
+
+class Source(Strict):
+    kind: Literal["sim", "tracker", "handwritten"]
+    notes: str | None = None
+
+
+class Demo(Strict):
+    name: str
+    scene: str
+    primitives: Annotated[list[str], Field(min_length=1)]
+    switch_times: list[float] = Field(default_factory=list)
+    trajectory: Trajectory
+    source: Source | None = None
+    _scene_model: Scene | None = PrivateAttr(default=None)
+    _scene_path: Path | None = PrivateAttr(default=None)
+
+    @field_validator("primitives")
+    @classmethod
+    def _known(cls, v):
+        from ..primitives import REGISTRY
+        for name in v:
+            if name not in REGISTRY:
+                raise ValueError(f"unknown primitive {name!r} (known: {', '.join(REGISTRY)})")
+        return v
+
+    @model_validator(mode="after")
+    def _switches(self):
+        n = len(self.primitives) - 1
+        if len(self.switch_times) != n:
+            raise ValueError(f"switch_times needs {n} entries (one per contact switch between "
+                             f"{len(self.primitives)} primitives), got {len(self.switch_times)}")
+        s = _finite(self.switch_times, "switch_times") if n else np.zeros(0)
+        if n and np.any(np.diff(s) <= 0):
+            raise ValueError("switch_times must be strictly increasing")
+        t_end = self.trajectory.t[-1]
+        if n and (s[0] <= 0 or s[-1] >= t_end):
+            raise ValueError(f"switch_times must lie strictly inside the trajectory (0, {t_end})")
+        return self
+
+    @property
+    def scene_model(self) -> Scene:
+        if self._scene_model is None:
+            raise RuntimeError("demo was not loaded from a file; call formats.load_demo")
+        return self._scene_model
+
+    def switch_poses(self) -> list[Pose]:
+        """x̄ at t = 0, at every switch time and at the end (N + 1 poses for N primitives)."""
+        times = [0.0, *self.switch_times, self.trajectory.t[-1]]
+        p, q = geometry.interpolate_poses(*self.trajectory.arrays, times)
+        return [Pose(xyz=a.tolist(), quat_xyzw=b.tolist()) for a, b in zip(p, q)]
+
+
+# ----------------------------------------------------------------------------------- plan
+class GoalBall(Pose):
+    """G_i: an ε-ball about a pose."""
+
+    pos_tol: Positive = 0.02
+    rot_tol_deg: Positive = 15.0
+
+    def contains(self, X: pin.SE3) -> bool:
+        return (np.linalg.norm(X.translation - np.asarray(self.xyz)) <= self.pos_tol and
+                math.degrees(geometry.rotation_angle(X.rotation, self.X.rotation)) <= self.rot_tol_deg)
+
+
+class Contacts(Strict):
+    object_env: list[str] = Field(default_factory=list)
+    robot_object: str = "none"
+
+    @field_validator("robot_object", mode="before")
+    @classmethod
+    def _none(cls, v):
+        return "none" if v is None else v
+
+
+class PlanStep(Strict):
+    primitive: str
+    start: Pose
+    goal: GoalBall
+    contacts: Contacts = Field(default_factory=Contacts)
+    robot_q: Annotated[list[float], Field(min_length=8, max_length=8)] | None = None
+    residuals: dict[str, float] = Field(default_factory=dict)
+    solve_ms: NonNegative = 0.0
+
+    @field_validator("primitive")
+    @classmethod
+    def _known(cls, v):
+        from ..primitives import REGISTRY
+        if v not in REGISTRY:
+            raise ValueError(f"unknown primitive {v!r} (known: {', '.join(REGISTRY)})")
+        return v
+
+
+class Diagnostics(Strict):
+    total_solve_ms: NonNegative = 0.0
+    restarts: Annotated[int, Field(ge=0)] = 0
+
+
+class Plan(Strict):
+    demo: str
+    scene: str
+    retarget_x: bool = True
+    steps: Annotated[list[PlanStep], Field(min_length=1)]
+    diagnostics: Diagnostics = Field(default_factory=Diagnostics)
+
+
+# ----------------------------------------------------------------------------------- trials
+class StepResult(Strict):
+    primitive: str
+    success: bool
+    failure_reason: str | None = None
+    steps: int = 0                       # control steps the primitive ran
+    sim_time: float = 0.0                # s of simulated time
+    final_pos_err: float | None = None   # m, object position to G_i
+    final_rot_err_deg: float | None = None
+
+
+class TrialResult(Strict):
+    scene: str
+    demo: str
+    object: str
+    task: str | None = None
+    backend: str = "sim"
+    retarget_x: bool = True
+    seed: int = 0
+    pose_noise: Vec2 = Field(default_factory=lambda: [0.0, 0.0])  # [m, deg]
+    push: str | None = None              # push controller: learned | designed
+    success: bool
+    failure_reason: str | None = None
+    failed_primitive: str | None = None
+    steps: list[StepResult] = Field(default_factory=list)
+    wall_time: float = 0.0
+    sim_time: float = 0.0
+    key: str | None = None               # hash of the full trial configuration (report runner)

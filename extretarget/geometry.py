@@ -1,0 +1,62 @@
+"""Rigid transforms, pose interpolation and bounding boxes.
+
+Transforms are `pinocchio.SE3` (monogram notation: ``X_WO`` is the pose of frame O in W);
+rotations and quaternion conversions come from scipy. Quaternions are xyzw everywhere.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from scipy.spatial.transform import Rotation, Slerp
+
+# Sign pattern of the 8 corners of a box centred at its frame origin.
+_CORNER_SIGNS = np.array(
+    [[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float
+)
+
+
+def se3(xyz, quat_xyzw) -> pin.SE3:
+    """Pose from a position and an xyzw quaternion."""
+    return pin.SE3(Rotation.from_quat(quat_xyzw).as_matrix(), np.asarray(xyz, dtype=float))
+
+
+def xyz_quat(X: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
+    """(position, xyzw quaternion) of a pose."""
+    return X.translation.copy(), Rotation.from_matrix(X.rotation).as_quat()
+
+
+def yaw_rotation(yaw: float) -> np.ndarray:
+    return Rotation.from_euler("z", yaw).as_matrix()
+
+
+def box_corners(extents) -> np.ndarray:
+    """The 8 corners (8, 3) of a box of the given x, y, z extents, in the box frame."""
+    return _CORNER_SIGNS * (0.5 * np.asarray(extents, dtype=float))
+
+
+def transform_points(X_AB: pin.SE3, p_B: np.ndarray) -> np.ndarray:
+    """Points (n, 3) given in B, expressed in A."""
+    return p_B @ X_AB.rotation.T + X_AB.translation
+
+
+def rest_height(R_WO: np.ndarray, corners_O: np.ndarray) -> float:
+    """Height of the object origin above the ground when its lowest bounding-box corner touches it."""
+    return float(np.max(-(corners_O @ R_WO.T)[:, 2]))
+
+
+def rotation_angle(R_a: np.ndarray, R_b: np.ndarray) -> float:
+    """Angle (rad) of the rotation between two orientations."""
+    return float(np.linalg.norm(pin.log3(R_a.T @ R_b)))
+
+
+def interpolate_poses(t: np.ndarray, xyz: np.ndarray, quat_xyzw: np.ndarray, t_query) -> tuple:
+    """Poses of a track at query times: linear in position, slerp in rotation."""
+    t_query = np.atleast_1d(np.asarray(t_query, dtype=float))
+    tq = np.clip(t_query, t[0], t[-1])
+    p = np.stack([np.interp(tq, t, xyz[:, k]) for k in range(3)], axis=1)
+    if len(t) == 1:
+        q = np.repeat(np.asarray(quat_xyzw)[:1], len(tq), axis=0)
+    else:
+        q = Slerp(t, Rotation.from_quat(quat_xyzw))(tq).as_quat()
+    return p, q
