@@ -20,6 +20,7 @@ from scipy.spatial.transform import Rotation
 from .. import geometry
 
 QUAT_NORM_TOL = 1e-3
+REST_TOL = 2e-3  # m: how far an initial pose may float above or sink into the ground
 Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
 Positive = Annotated[float, Field(gt=0)]
@@ -251,12 +252,37 @@ class Scene(Strict):
             return catalogue_entry(v)
         return v
 
+    @model_validator(mode="after")
+    def _object_rests(self):
+        X = self.initial_pose.X
+        lowest = float(np.min(geometry.transform_points(X, self.object.corners_O)[:, 2]))
+        if abs(lowest) > REST_TOL:
+            raise ValueError(f"initial_pose: the object's lowest corner is at z = {lowest:.4f} m; it must "
+                             f"rest on the ground (z = {geometry.rest_height(X.rotation, self.object.corners_O):.4f} "
+                             f"for this orientation)")
+        clearance = self.wall_clearance(X)
+        if clearance is not None and clearance < -REST_TOL:
+            raise ValueError(f"initial_pose: the object penetrates the wall by {-clearance * 1e3:.1f} mm")
+        return self
+
+    def wall_clearance(self, X_WO: pin.SE3, obj: ObjectSpec | None = None) -> float | None:
+        """Signed distance from the wall face plane to the object's nearest bounding-box corner."""
+        if self.wall is None:
+            return None
+        corners = geometry.transform_points(X_WO, (obj or self.object).corners_O)
+        return float(np.min((corners - self.wall.p_WF) @ self.wall.normal_W))
+
     def with_object(self, obj: ObjectSpec | str) -> "Scene":
-        """The same scene with another object resting at the same pose (z snapped to the ground)."""
+        """The same scene with another object at the same place: resting on the ground, and flush
+        against the wall if the scene's object was (within 1 cm), so a task starting at the wall
+        still starts there with a bigger or smaller object."""
         from .catalogue import catalogue_entry
         obj = catalogue_entry(obj) if isinstance(obj, str) else obj
         X = self.initial_pose.X
         X.translation[2] = geometry.rest_height(X.rotation, obj.corners_O)
+        before = self.wall_clearance(self.initial_pose.X)
+        if before is not None and before < 0.01:
+            X.translation += (self.wall_clearance(X, obj) - before) * self.wall.normal_W
         return self.model_copy(update={"object": obj, "initial_pose": Pose.from_se3(X)})
 
 

@@ -1,0 +1,105 @@
+"""The `extretarget` command line: parses, calls library functions, prints.
+
+Bad input exits 2 with one line (file:line: field: message); an infeasible retargeting problem exits 3
+naming the primitive and the contact requirement that could not be met.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+
+from .formats import FormatError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="One-shot transfer of long-horizon extrinsic manipulation through contact retargeting.")
+console = Console()
+err_console = Console(stderr=True)
+
+EXIT_BAD_INPUT = 2
+EXIT_INFEASIBLE = 3
+
+
+def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+@app.command()
+def validate(files: list[Path] = typer.Argument(..., help="Scene, demo or plan YAML files.")):
+    """Check scenes, demos and plans against the file formats."""
+    from .formats import load_any
+
+    bad = 0
+    for f in files:
+        try:
+            model = load_any(f)
+        except FormatError as e:
+            err_console.print(f"[bold red]error:[/] {e}", highlight=False, soft_wrap=True)
+            bad += 1
+            continue
+        console.print(f"[green]ok[/] {f} ({type(model).__name__.lower()})", highlight=False)
+    if bad:
+        raise typer.Exit(EXIT_BAD_INPUT)
+
+
+@app.command()
+def retarget(
+    demo: Path = typer.Argument(..., help="Demo YAML (its scene is the demo scene)."),
+    scene: Path = typer.Argument(..., help="Test scene YAML."),
+    output: Path = typer.Option(Path("plan.yaml"), "-o", "--output", help="Plan YAML to write."),
+    no_retarget_x: bool = typer.Option(False, "--no-retarget-x",
+                                       help="Paper ablation: goals straight from remap_x."),
+    png: Optional[Path] = typer.Option(None, "--png", help="Render the plan to a PNG."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the solvers' restarts."),
+):
+    """Retarget a demonstration onto a test scene (remap_x, retarget_x, retarget_q) and write the plan."""
+    from .formats import dump_yaml, load_demo, load_scene, to_yaml_dict
+    from .retarget.plan import Infeasible, build_plan
+
+    try:
+        demo_model = load_demo(demo)
+        scene_model = load_scene(scene)
+    except FormatError as e:
+        fail(str(e))
+    try:
+        plan = build_plan(demo_model, scene_model, retarget_x=not no_retarget_x, seed=seed,
+                          demo_path=demo, scene_path=scene, plan_path=output)
+    except Infeasible as e:
+        fail(f"infeasible: {e}", EXIT_INFEASIBLE)
+    dump_yaml(to_yaml_dict(plan), output)
+    _print_plan(plan, output)
+    if png is not None:
+        from .retarget.render import render_plan
+        render_plan(plan, scene_model, png)
+        console.print(f"rendered {png}")
+
+
+def _print_plan(plan, output: Path) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"plan -> {output}")
+    for col in ("step", "primitive", "object-env", "robot-object", "goal xyz (m)", "max residual", "ms"):
+        table.add_column(col)
+    for i, s in enumerate(plan.steps):
+        worst = max(s.residuals.values(), default=0.0)
+        table.add_row(str(i + 1), s.primitive, ",".join(s.contacts.object_env), s.contacts.robot_object,
+                      "[" + ", ".join(f"{v:.3f}" for v in s.goal.xyz) + "]", f"{worst:.3f}", f"{s.solve_ms:.1f}")
+    console.print(table)
+    console.print(f"total solve {plan.diagnostics.total_solve_ms:.1f} ms, restarts {plan.diagnostics.restarts}")
+
+
+def main() -> None:  # pragma: no cover - console entry for `python -m extretarget`
+    try:
+        app()
+    except FormatError as e:
+        err_console.print(f"[bold red]error:[/] {e}")
+        sys.exit(EXIT_BAD_INPUT)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,6 @@
+name: grasping-test
+description: Occluded grasping (paper Table I, push-pivot-grasp), test scene with the wall at 77.5 cm, -8.5 deg.
+wall: {x: 0.775, yaw_deg: -8.5}
+object: cracker
+initial_pose: {xyz: [0.45, -0.10, 0.03], rpy_deg: [0, 0, 100]}
+goal: {kind: lifted, height: 0.05}
