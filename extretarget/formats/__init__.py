@@ -14,10 +14,12 @@ def load_scene(path: str | Path) -> Scene:
     return load(Scene, path)
 
 
-def load_demo(path: str | Path) -> Demo:
-    """A demo and the demo scene it names (its path is relative to the demo file)."""
+def load_demo(path: str | Path, *, unsegmented: bool = False) -> Demo:
+    """A demo and the demo scene it names (its path is relative to the demo file).
+
+    `unsegmented`: also accept a raw track without primitives or switch times (input of `segment`)."""
     path = Path(path)
-    demo = load(Demo, path)
+    demo = load(Demo, path, context={"unsegmented": True} if unsegmented else None)
     scene_path = (path.resolve().parent / demo.scene)
     try:
         demo._scene_model = load_scene(scene_path)

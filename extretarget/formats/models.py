@@ -324,7 +324,8 @@ class Source(Strict):
 class Demo(Strict):
     name: str
     scene: str
-    primitives: Annotated[list[str], Field(min_length=1)]
+    # Empty only in a raw track loaded with context {"unsegmented": True} (`segment` proposes labels).
+    primitives: list[str] = Field(default_factory=list)
     switch_times: list[float] = Field(default_factory=list)
     trajectory: Trajectory
     source: Source | None = None
@@ -341,7 +342,13 @@ class Demo(Strict):
         return v
 
     @model_validator(mode="after")
-    def _switches(self):
+    def _switches(self, info: ValidationInfo):
+        # `segment` reads raw tracks: no labels yet, or labels without switch times.
+        if (info.context or {}).get("unsegmented") and not (self.primitives and self.switch_times):
+            return self
+        if not self.primitives:
+            raise ValueError("primitives: give at least one primitive label "
+                             "(or run `extretarget segment` to propose them)")
         n = len(self.primitives) - 1
         if len(self.switch_times) != n:
             raise ValueError(f"switch_times needs {n} entries (one per contact switch between "
