@@ -1,0 +1,56 @@
+"""The interface primitives drive: observe, command, advance time.
+
+Controllers (`extretarget.primitives.*`) talk only to a `Backend`, never to a simulator, so the same
+closed-loop code can later drive a real Franka (a hardware backend would wrap libfranka/deoxys and a
+pose tracker behind the same methods). All poses are `pin.SE3` in the world frame W (robot base).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, Sequence
+
+import numpy as np
+import pinocchio as pin
+
+
+@dataclass(frozen=True)
+class RobotState:
+    q: np.ndarray          # (7,) arm joints, rad
+    dq: np.ndarray         # (7,) arm joint velocities, rad/s
+    width: float           # gripper opening (sum of both fingers), m
+    X_WE: pin.SE3          # TCP pose (between the fingertips, `panda_grasptarget`)
+    v_WE: np.ndarray       # (6,) TCP twist, linear then angular, world-aligned
+
+
+class Backend(Protocol):
+    """A robot + object world advanced one control period at a time."""
+
+    control_dt: float      # s per `step()`
+
+    def time(self) -> float:
+        """Time since the last reset, s."""
+
+    def observe_object(self) -> pin.SE3:
+        """The perceived object pose X_WO (a tracker's estimate: may be noisy and late)."""
+
+    def robot_state(self) -> RobotState:
+        """Proprioception (exact on a real robot too)."""
+
+    def command_joint(self, q_target: Sequence[float], stiffness: Sequence[float] | None = None) -> None:
+        """Joint impedance setpoint (7 arm joints); held until the next command."""
+
+    def command_cartesian(self, X_WE_target: pin.SE3, stiffness: Sequence[float] | None = None,
+                          q_null: Sequence[float] | None = None) -> None:
+        """Cartesian impedance setpoint of the TCP (stiffness: 3 translational N/m, 3 rotational
+        Nm/rad); `q_null` is the posture the redundant joint motion is pulled toward."""
+
+    def command_gripper(self, width: float, force: float = 40.0) -> None:
+        """Drive the gripper opening toward `width` (m), squeezing with at most `force` (N)."""
+
+    def step(self) -> None:
+        """Advance one control period (apply the current commands)."""
+
+    def contact_force(self, what: str) -> float:
+        """Magnitude of the normal force (N) between the fingers and `what` ("object" or "env").
+        On a real robot an estimate from the joint torque sensors; used to detect touch."""

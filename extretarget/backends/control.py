@@ -1,0 +1,118 @@
+"""Low-level arm control: joint impedance and Cartesian impedance (operational space) torque laws.
+
+The laws run at the physics rate inside the sim backend (torques recomputed every physics step from
+the measured q, dq, as a real robot's 1 kHz loop does), while primitives move the setpoints at the
+control rate. Dynamics come from Pinocchio on the very URDF the simulator loads (pybullet_data's
+panda.urdf), so gravity/Coriolis compensation is exact for the simulated arm; Pinocchio's RNEA +
+CRBA + Jacobian cost ~4 us per call, far less than PyBullet's own calls.
+
+The fingers are position-controlled by the gripper command (force-limited motor), so the arm laws
+treat them as a fixed load: only the 7x7 arm block of M and the first 7 Jacobian columns are used.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+import pybullet_data
+
+ARM_DOF = 7
+TCP_FRAME = "panda_grasptarget"
+#: Franka joint torque limits (Nm), as in the URDF.
+TORQUE_LIMIT = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
+
+
+def panda_urdf() -> str:
+    """pybullet_data's Panda + hand (the same file the retargeting robot model uses)."""
+    return os.path.join(pybullet_data.getDataPath(), "franka_panda", "panda.urdf")
+
+
+class ArmDynamics:
+    """Pinocchio dynamics of the Panda (9 q: 7 arm + 2 fingers), built once per backend."""
+
+    def __init__(self) -> None:
+        self.model = pin.buildModelFromUrdf(panda_urdf())
+        self.data = self.model.createData()
+        self.tcp = self.model.getFrameId(TCP_FRAME)
+        self.q_lo = self.model.lowerPositionLimit[:ARM_DOF].copy()
+        self.q_hi = self.model.upperPositionLimit[:ARM_DOF].copy()
+
+    def update(self, q9: np.ndarray, dq9: np.ndarray) -> None:
+        """Per physics step: kinematics, TCP placement and nle (gravity + Coriolis) at (q, dq)."""
+        pin.forwardKinematics(self.model, self.data, q9, dq9)
+        pin.updateFramePlacement(self.model, self.data, self.tcp)
+        self.nle = pin.nonLinearEffects(self.model, self.data, q9, dq9)[:ARM_DOF]
+
+    def update_inertia(self, q9: np.ndarray) -> None:
+        """Per control tick (configuration-dependent terms change slowly): M and the TCP Jacobian."""
+        pin.crba(self.model, self.data, q9)
+        M = self.data.M[:ARM_DOF, :ARM_DOF]
+        self.M = np.triu(M) + np.triu(M, 1).T     # CRBA fills only the upper triangle
+        pin.computeJointJacobians(self.model, self.data, q9)
+        self.J = pin.getFrameJacobian(self.model, self.data, self.tcp,
+                                      pin.LOCAL_WORLD_ALIGNED)[:, :ARM_DOF].copy()
+
+    def tcp_pose(self) -> pin.SE3:
+        return self.data.oMf[self.tcp]
+
+    def tcp_pose_at(self, q7) -> pin.SE3:
+        """Forward kinematics of the TCP at an arm configuration (fingers closed)."""
+        q9 = np.zeros(self.model.nq)
+        q9[:ARM_DOF] = q7
+        pin.framesForwardKinematics(self.model, self.data, q9)
+        return self.data.oMf[self.tcp].copy()
+
+
+@dataclass
+class JointImpedance:
+    """tau = K (q_d - q) - D dq + nle; D critically damped against the arm's own inertia."""
+
+    q_target: np.ndarray
+    stiffness: np.ndarray = field(default_factory=lambda: np.array([600.0] * 4 + [250.0, 150.0, 150.0]))
+
+    def prepare(self, dyn: ArmDynamics) -> None:
+        self._damping = 2.0 * np.sqrt(self.stiffness * np.diag(dyn.M))
+
+    def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        return self.stiffness * (self.q_target - q) - self._damping * dq + dyn.nle
+
+
+@dataclass
+class CartesianImpedance:
+    """Operational-space impedance of the TCP.
+
+    F = K e - D v (e: position error and rotation-vector error in W), D = 2 sqrt(K Λ_ii) (critically
+    damped per axis against the operational-space inertia Λ), tau = J^T F + nle plus a posture
+    term in the dynamically consistent null space. K is a real stiffness (N/m, Nm/rad): the force a
+    primitive presses with is K times the offset it commands, whatever the arm configuration.
+    J, Λ and the null-space projector are refreshed once per control tick (`prepare`); the error,
+    velocity and nle every physics step.
+    """
+
+    X_target: pin.SE3
+    stiffness: np.ndarray = field(default_factory=lambda: np.array([1500.0] * 3 + [60.0] * 3))
+    q_null: np.ndarray | None = None
+    null_stiffness: float = 10.0
+
+    def prepare(self, dyn: ArmDynamics) -> None:
+        J = dyn.J
+        Minv_Jt = np.linalg.solve(dyn.M, J.T)
+        Lam = np.linalg.inv(J @ Minv_Jt)
+        self._J, self._Jt = J, J.T.copy()
+        self._damping = 2.0 * np.sqrt(self.stiffness * np.clip(np.diag(Lam), 1e-3, None))
+        # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
+        self._Nt = np.eye(ARM_DOF) - self._Jt @ Lam @ Minv_Jt.T
+        self._null_damping = 2.0 * np.sqrt(self.null_stiffness * np.diag(dyn.M))
+        self._p_t = self.X_target.translation
+        self._R_t = self.X_target.rotation
+
+    def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        X = dyn.data.oMf[dyn.tcp]
+        e = np.concatenate((self._p_t - X.translation, pin.log3(self._R_t @ X.rotation.T)))
+        tau = self._Jt @ (self.stiffness * e - self._damping * (self._J @ dq)) + dyn.nle
+        if self.q_null is not None:
+            tau += self._Nt @ (self.null_stiffness * (self.q_null - q) - self._null_damping * dq)
+        return tau

@@ -1,0 +1,291 @@
+"""PyBullet simulation backend: the world of a `formats.Scene`, built once, reset per trial.
+
+Physics settings (chosen from the pivot/grasp feasibility probe, shared/reference/pybullet-feasibility.md):
+- time step 1/240 s, 50 solver iterations, restitution 0 (1/60 s lost ~15% of pivots; 1/120 and
+  1/480 behaved the same as 1/240);
+- finger contact stiffness / damping 3e4 / 1e3 (pybullet_data's Panda URDF values; softer finger
+  or object contacts lost pivots), rigid contacts everywhere else;
+- arm in torque control: PyBullet's default velocity motors are switched off and the torque laws of
+  `backends.control` run every physics step; the fingers are force-limited position motors.
+
+Friction. PyBullet combines the lateral friction of two touching bodies by MULTIPLYING their
+coefficients (MuJoCo takes the maximum, Drake a harmonic mean, so values do not carry over). Each
+scene friction value is used as that body's coefficient, so the effective pair friction is the
+product:  ground-object = ground.friction * object.friction, wall-object = wall.friction *
+object.friction, obstacle-object likewise, finger-object = 1.0 * object.friction (the Panda URDF's
+finger friction is 1.0). With the defaults (all 0.5) that is 0.25 against the ground, wall and
+obstacles and 0.5 between the fingers and the object.
+
+Perception model: `observe_object()` returns the true pose as a tracker would report it: sampled
+at `perception_hz`, `latency` s old, with Gaussian noise (position std `pose_noise[0]` m per axis,
+rotation std `pose_noise[1]` deg per axis as a rotation vector), all from a seeded generator.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import pybullet as pb
+import pybullet_data
+from scipy.spatial.transform import Rotation
+
+from .. import geometry
+from ..formats import ObjectSpec, Scene
+from .base import RobotState
+from .control import ARM_DOF, TORQUE_LIMIT, ArmDynamics, CartesianImpedance, JointImpedance, panda_urdf
+
+FINGER_JOINTS = (9, 10)
+ARM_JOINTS = tuple(range(ARM_DOF))
+ALL_JOINTS = ARM_JOINTS + FINGER_JOINTS
+FINGER_LINKS = (9, 10)
+MAX_WIDTH = 0.08
+
+
+@dataclass(frozen=True)
+class Physics:
+    dt: float = 1.0 / 240.0
+    solver_iterations: int = 50
+    control_hz: float = 60.0           # primitive ticks; the torque laws run every physics step
+    finger_stiffness: float = 3e4
+    finger_damping: float = 1e3
+    finger_friction: float = 1.0
+
+    @property
+    def substeps(self) -> int:
+        return max(1, round(1.0 / (self.control_hz * self.dt)))
+
+
+class ObjectKnockedOff(RuntimeError):
+    """The object left the workspace (fell off the world or was flung away)."""
+
+
+class SimBackend:
+    """A `Backend` on PyBullet. One instance owns one physics client (DIRECT unless `gui`)."""
+
+    def __init__(self, scene: Scene, *, gui: bool = False, seed: int = 0,
+                 pose_noise: tuple[float, float] = (0.0, 0.0), latency: float = 0.0,
+                 perception_hz: float = 30.0, physics: Physics = Physics()) -> None:
+        self.scene = scene
+        self.physics = physics
+        self.control_dt = physics.substeps * physics.dt
+        self.pose_noise = (float(pose_noise[0]), math.radians(float(pose_noise[1])))
+        self.latency = float(latency)
+        self.perception_dt = 1.0 / perception_hz
+        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        self.dyn = ArmDynamics()
+        self._build()
+        self.reset(seed=seed)
+
+    # ------------------------------------------------------------------------------ world
+    def _call(self, fn, *args, **kw):
+        return fn(*args, physicsClientId=self.client, **kw)
+
+    def _build(self) -> None:
+        c = self.client
+        pb.resetSimulation(physicsClientId=c)
+        pb.setPhysicsEngineParameter(fixedTimeStep=self.physics.dt,
+                                     numSolverIterations=self.physics.solver_iterations,
+                                     physicsClientId=c)
+        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=c)
+        s = self.scene
+        self.ground = pb.loadURDF("plane.urdf", physicsClientId=c)
+        self._dynamics(self.ground, -1, s.ground.friction)
+        self.fixtures: list[int] = []
+        if s.wall is not None:
+            self.fixtures.append(self._box(s.wall.size, s.wall.X_WB, 0.0, s.wall.friction,
+                                           (0.75, 0.75, 0.8, 1)))
+        for ob in s.obstacles:
+            self.fixtures.append(self._box(ob.size, ob.X_WB, 0.0, ob.friction, (0.6, 0.5, 0.4, 1)))
+        self.object = self._make_object(s.object)
+        # Inertias from the file, so the simulated arm is the Pinocchio model the laws compensate
+        # (PyBullet otherwise recomputes them from the collision meshes).
+        self.robot = pb.loadURDF(panda_urdf(), useFixedBase=True,
+                                 flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
+                                 physicsClientId=c)
+        # Torque control needs PyBullet's default velocity motors off (they act as brakes).
+        pb.setJointMotorControlArray(self.robot, ARM_JOINTS, pb.VELOCITY_CONTROL,
+                                     forces=[0.0] * ARM_DOF, physicsClientId=c)
+        for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
+            pb.changeDynamics(self.robot, j, linearDamping=0.0, angularDamping=0.0,
+                              jointDamping=0.0, physicsClientId=c)
+        for link in FINGER_LINKS:
+            pb.changeDynamics(self.robot, link, lateralFriction=self.physics.finger_friction,
+                              contactStiffness=self.physics.finger_stiffness,
+                              contactDamping=self.physics.finger_damping, physicsClientId=c)
+
+    def _dynamics(self, body: int, link: int, friction: float) -> None:
+        pb.changeDynamics(body, link, lateralFriction=friction, restitution=0.0,
+                          physicsClientId=self.client)
+
+    def _box(self, size, X_WB: pin.SE3, mass: float, friction: float, rgba) -> int:
+        c = self.client
+        half = (0.5 * np.asarray(size)).tolist()
+        col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba, physicsClientId=c)
+        p, q = geometry.xyz_quat(X_WB)
+        body = pb.createMultiBody(mass, col, vis, p.tolist(), q.tolist(), physicsClientId=c)
+        self._dynamics(body, -1, friction)
+        return body
+
+    def _make_object(self, obj: ObjectSpec) -> int:
+        c = self.client
+        # PyBullet reports a body's inertial (COM) frame; put the COM at the bounding-box centre and
+        # keep the offset so poses are reported in the object frame O.
+        self._p_OI = np.asarray(obj.center_O, dtype=float)
+        if obj.box is not None:
+            half = (0.5 * np.asarray(obj.box)).tolist()
+            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=(0.85, 0.3, 0.2, 1),
+                                       physicsClientId=c)
+        else:
+            import trimesh
+            mesh = trimesh.load(obj.mesh, force="mesh")
+            verts = (np.asarray(mesh.vertices) * obj.scale - self._p_OI).tolist()
+            # A dynamic PyBullet mesh collides as its convex hull (as Drake's proximity queries do).
+            col = pb.createCollisionShape(pb.GEOM_MESH, vertices=verts, physicsClientId=c)
+            vis = pb.createVisualShape(pb.GEOM_MESH, vertices=verts,
+                                       indices=np.asarray(mesh.faces).ravel().tolist(),
+                                       rgbaColor=(0.85, 0.3, 0.2, 1), physicsClientId=c)
+        body = pb.createMultiBody(obj.mass, col, vis, physicsClientId=c)
+        self._dynamics(body, -1, obj.friction)
+        return body
+
+    # ------------------------------------------------------------------------------ reset
+    def reset(self, X_WO: pin.SE3 | None = None, q=None, width: float = MAX_WIDTH,
+              seed: int | None = None) -> None:
+        """Put the object and robot back without rebuilding the world."""
+        c = self.client
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+        X_WO = self.scene.initial_pose.X if X_WO is None else X_WO
+        self.set_object_pose(X_WO)
+        q = np.asarray(self.scene.robot.home_q if q is None else q, dtype=float)
+        for j, qj in zip(ARM_JOINTS, q):
+            pb.resetJointState(self.robot, j, float(qj), 0.0, physicsClientId=c)
+        for j in FINGER_JOINTS:
+            pb.resetJointState(self.robot, j, 0.5 * width, 0.0, physicsClientId=c)
+        self.steps = 0
+        self._law = JointImpedance(q.copy())
+        self.command_gripper(width)
+        self._read_state()
+        self._tracks: deque = deque()
+        self._last_obs: tuple[float, pin.SE3] | None = None
+        self._record_object()
+
+    def set_object_pose(self, X_WO: pin.SE3) -> None:
+        X_WI = X_WO * pin.SE3(np.eye(3), self._p_OI)
+        p, q = geometry.xyz_quat(X_WI)
+        pb.resetBasePositionAndOrientation(self.object, p.tolist(), q.tolist(), physicsClientId=self.client)
+        pb.resetBaseVelocity(self.object, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+
+    def close(self) -> None:
+        if pb.isConnected(self.client):
+            pb.disconnect(self.client)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # ------------------------------------------------------------------------------ observation
+    def time(self) -> float:
+        return self.steps * self.physics.dt
+
+    def object_pose(self) -> pin.SE3:
+        """Ground-truth X_WO (for judging success; controllers use `observe_object`)."""
+        p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
+        return geometry.se3(p, q) * pin.SE3(np.eye(3), -self._p_OI)
+
+    def object_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        v, w = pb.getBaseVelocity(self.object, physicsClientId=self.client)
+        return np.asarray(v), np.asarray(w)
+
+    def _record_object(self) -> None:
+        # Tracker frames: keep the true poses of the last `latency` seconds.
+        self._tracks.append((self.time(), self.object_pose()))
+        while len(self._tracks) > 1 and self._tracks[1][0] <= self.time() - self.latency:
+            self._tracks.popleft()
+
+    def observe_object(self) -> pin.SE3:
+        t = self.time()
+        if self._last_obs is not None and t - self._last_obs[0] < self.perception_dt - 1e-9:
+            return self._last_obs[1]
+        X = self._tracks[0][1]
+        sp, sr = self.pose_noise
+        if sp > 0 or sr > 0:
+            X = pin.SE3(Rotation.from_rotvec(self.rng.normal(0.0, sr, 3)).as_matrix() @ X.rotation,
+                        X.translation + self.rng.normal(0.0, sp, 3))
+        self._last_obs = (t, X)
+        return X
+
+    def _read_state(self) -> None:
+        states = pb.getJointStates(self.robot, ALL_JOINTS, physicsClientId=self.client)
+        self._q9 = np.array([s[0] for s in states])
+        self._dq9 = np.array([s[1] for s in states])
+        self.dyn.update(self._q9, self._dq9)
+
+    def robot_state(self) -> RobotState:
+        self.dyn.update_inertia(self._q9)
+        J = self.dyn.J
+        return RobotState(q=self._q9[:ARM_DOF].copy(), dq=self._dq9[:ARM_DOF].copy(),
+                          width=float(self._q9[7] + self._q9[8]), X_WE=self.dyn.tcp_pose().copy(),
+                          v_WE=J @ self._dq9[:ARM_DOF])
+
+    def contact_force(self, what: str) -> float:
+        others = [self.object] if what == "object" else [self.ground, *self.fixtures]
+        total = 0.0
+        for body in others:
+            for link in FINGER_LINKS:
+                for cp in pb.getContactPoints(self.robot, body, link, -1, physicsClientId=self.client):
+                    total += cp[9]
+        return total
+
+    def robot_touches(self, body: int, links=None) -> bool:
+        """Any robot link (or one of `links`) in contact with `body`."""
+        pts = pb.getContactPoints(self.robot, body, physicsClientId=self.client)
+        return any(links is None or cp[3] in links for cp in pts)
+
+    # ------------------------------------------------------------------------------ commands
+    def command_joint(self, q_target, stiffness=None) -> None:
+        law = JointImpedance(np.asarray(q_target, dtype=float))
+        if stiffness is not None:
+            law.stiffness = np.asarray(stiffness, dtype=float)
+        self._law = law
+
+    def command_cartesian(self, X_WE_target: pin.SE3, stiffness=None, q_null=None) -> None:
+        law = self._law if isinstance(self._law, CartesianImpedance) else CartesianImpedance(X_WE_target)
+        law.X_target = X_WE_target
+        if stiffness is not None:
+            law.stiffness = np.asarray(stiffness, dtype=float)
+        law.q_null = None if q_null is None else np.asarray(q_null, dtype=float)
+        self._law = law
+
+    def command_gripper(self, width: float, force: float = 40.0) -> None:
+        half = 0.5 * float(np.clip(width, 0.0, MAX_WIDTH))
+        pb.setJointMotorControlArray(self.robot, FINGER_JOINTS, pb.POSITION_CONTROL,
+                                     targetPositions=[half, half], forces=[force, force],
+                                     positionGains=[0.05, 0.05], physicsClientId=self.client)
+
+    def step(self) -> None:
+        c = self.client
+        robot, arm, law = self.robot, ARM_JOINTS, self._law
+        self.dyn.update_inertia(self._q9)
+        law.prepare(self.dyn)
+        for _ in range(self.physics.substeps):
+            tau = law.torque(self.dyn, self._q9[:ARM_DOF], self._dq9[:ARM_DOF])
+            np.clip(tau, -TORQUE_LIMIT, TORQUE_LIMIT, out=tau)
+            pb.setJointMotorControlArray(robot, arm, pb.TORQUE_CONTROL, forces=tau.tolist(),
+                                         physicsClientId=c)
+            pb.stepSimulation(physicsClientId=c)
+            self.steps += 1
+            self._read_state()
+        self._record_object()
+        p = self._tracks[-1][1].translation
+        if p[2] < -0.05 or np.linalg.norm(p[:2]) > 1.6:
+            raise ObjectKnockedOff(f"object left the workspace at {np.round(p, 3).tolist()}")
