@@ -1,0 +1,172 @@
+"""The plan: Algorithm 1's goals G_i and the robot contacts at every switch (paper Sec. IV-C/IV-E).
+
+    x̃_0..x̃_N = remap_x(demo, scene)
+    G_i       = retarget_x(σ_i^x ∪ σ_{i+1}^x, x̃_i)        i = 1..N-1   (x̃_i itself with --no-retarget-x)
+    G_N       = the task goal 𝒢
+    q_i       = retarget_q(σ_i^q, start of step i)
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .. import geometry
+from ..formats import (Contacts, Demo, Diagnostics, GoalBall, LiftedGoal, Plan, PlanStep, Pose, PoseGoal,
+                       RegionGoal, Scene)
+from ..primitives import REGISTRY
+from .object_ik import ObjectIK
+from .remap import remap_x
+
+
+class Infeasible(RuntimeError):
+    """A step whose contact requirement cannot be met: names the primitive and the requirement."""
+
+    def __init__(self, step: int, primitive: str, requirement: str, residual: float, unit: str = "mm"):
+        self.step, self.primitive, self.requirement, self.residual = step, primitive, requirement, residual
+        super().__init__(f"step {step} ({primitive}): contact requirement '{requirement}' cannot be met "
+                         f"(smallest residual reached {residual:.2f} {unit})")
+
+
+def _goal_ball(X: pin.SE3, primitive: str) -> GoalBall:
+    p = REGISTRY[primitive]
+    xyz, quat = geometry.xyz_quat(X)
+    return GoalBall(xyz=xyz.tolist(), quat_xyzw=quat.tolist(), pos_tol=p.pos_tol, rot_tol_deg=p.rot_tol_deg)
+
+
+def task_goal(scene: Scene, last_primitive: str, X_last: pin.SE3, X_guess: pin.SE3) -> GoalBall:
+    """G_N: the scene's task goal as an ε-ball the last primitive drives toward.
+
+    `X_last` is where the last primitive starts, `X_guess` the remapped (and, for ground primitives,
+    retargeted) last demo pose. Without a goal in the scene: lifted for a grasp, else that pose.
+    """
+    goal = scene.goal
+    p = REGISTRY[last_primitive]
+    if goal is None and last_primitive == "grasp":
+        goal = LiftedGoal(kind="lifted")
+    if isinstance(goal, LiftedGoal):
+        X = pin.SE3(X_last.rotation, X_last.translation + np.array([0.0, 0.0, goal.height]))
+        return _goal_ball(X, last_primitive)
+    if isinstance(goal, PoseGoal):
+        R = X_guess.rotation
+        if goal.yaw_deg is not None:
+            # keep the resting face, set the yaw: rotate about z by the difference of headings
+            yaw_now = math.atan2(R[1, 0], R[0, 0])
+            R = pin.utils.rotate("z", math.radians(goal.yaw_deg) - yaw_now) @ R
+        return GoalBall(xyz=list(goal.xyz), quat_xyzw=geometry.xyz_quat(pin.SE3(R, np.zeros(3)))[1].tolist(),
+                        pos_tol=goal.pos_tol, rot_tol_deg=goal.rot_tol_deg)
+    if isinstance(goal, RegionGoal):
+        lo, hi = np.asarray(goal.min), np.asarray(goal.max)
+        p_goal = np.clip(X_guess.translation, lo, hi)
+        X = pin.SE3(X_guess.rotation, p_goal)
+        half = float(np.min(hi - lo)) / 2
+        return GoalBall(**_goal_ball(X, last_primitive).model_dump(exclude={"pos_tol", "rot_tol_deg"}),
+                        pos_tol=min(p.pos_tol, half), rot_tol_deg=p.rot_tol_deg)
+    return _goal_ball(X_guess, last_primitive)
+
+
+def _rel(path: Path | str | None, start: Path | None) -> str:
+    if path is None:
+        return ""
+    if start is None:
+        return str(path)
+    return os.path.relpath(Path(path).resolve(), start.resolve().parent)
+
+
+class Retargeter:
+    """retarget_x and retarget_q for one test scene; the geometry and robot model are built once."""
+
+    def __init__(self, scene: Scene):
+        self.scene = scene
+        self.object_ik = ObjectIK(scene)
+        self._robot_ik = None
+
+    @property
+    def robot_ik(self):
+        if self._robot_ik is None:
+            from .robot_ik import RobotIK
+            self._robot_ik = RobotIK(self.scene)
+        return self._robot_ik
+
+    def plan(self, demo: Demo, *, retarget_x: bool = True, seed: int = 0, x0: pin.SE3 | None = None,
+             demo_path=None, scene_path=None, plan_path=None) -> Plan:
+        prims = demo.primitives
+        N = len(prims)
+        scene = self.scene if x0 is None else self.scene.model_copy(
+            update={"initial_pose": Pose.from_se3(x0)})
+        guesses = remap_x(demo, scene)
+        starts = [scene.initial_pose.X]
+        goals: list[GoalBall] = []
+        residuals: list[dict] = []
+        times: list[float] = []
+        contacts: list[list[str]] = []
+        restarts = 0
+        for i in range(1, N + 1):
+            names = list(REGISTRY[prims[i - 1]].object_env)
+            if i < N:
+                names += [n for n in REGISTRY[prims[i]].object_env if n not in names]
+            contacts.append(names)
+            if i == N:
+                # the last goal is the task goal 𝒢; a ground-bound last primitive keeps the remapped
+                # pose resting and clear (the demo's last pose may be inside the test wall)
+                X_guess = guesses[i]
+                res, ms = {}, 0.0
+                if prims[-1] != "grasp" and retarget_x:
+                    r = self.object_ik.solve(names, X_guess, seed=seed)
+                    X_guess, res, ms, restarts = r.X_WO, r.residuals, r.solve_ms, restarts + r.restarts
+                goal = task_goal(scene, prims[-1], starts[-1], X_guess)
+            elif retarget_x:
+                r = self.object_ik.solve(names, guesses[i], seed=seed)
+                restarts += r.restarts
+                if not r.success:
+                    owner = prims[i] if r.failed in REGISTRY[prims[i]].object_env else prims[i - 1]
+                    raise Infeasible(i + 1 if owner == prims[i] else i, owner, r.failed or "ground", r.worst,
+                                     "deg" if (r.failed or "").endswith("deg") else "mm")
+                goal, res, ms = _goal_ball(r.X_WO, prims[i - 1]), r.residuals, r.solve_ms
+            else:
+                goal, res, ms = _goal_ball(guesses[i], prims[i - 1]), {}, 0.0
+            goals.append(goal)
+            residuals.append(res)
+            times.append(ms)
+            if i < N:
+                starts.append(goal.X)
+
+        steps = []
+        for i, prim in enumerate(prims):
+            req = REGISTRY[prim].robot_object
+            q = None
+            res = dict(residuals[i])
+            ms = times[i]
+            if req is not None:
+                qr = self.robot_ik.solve(req, starts[i], seed=seed)
+                ms += qr.solve_ms
+                restarts += qr.restarts
+                if qr.success:
+                    q = [float(v) for v in qr.q]
+                    res.update(qr.residuals)
+                elif retarget_x:
+                    raise Infeasible(i + 1, prim, qr.failed or req, qr.best_residual)
+                # the ablation keeps going: execute re-solves from the observed pose and fails there
+            steps.append(PlanStep(primitive=prim, start=Pose.from_se3(starts[i]), goal=goals[i],
+                                  contacts=Contacts(object_env=contacts[i], robot_object=req or "none"),
+                                  robot_q=q, residuals={k: round(float(v), 4) for k, v in res.items()},
+                                  solve_ms=round(ms, 3)))
+        plan_path = Path(plan_path) if plan_path is not None else None
+        return Plan(demo=_rel(demo_path, plan_path) or demo.name, scene=_rel(scene_path, plan_path) or scene.name,
+                    retarget_x=retarget_x, steps=steps,
+                    diagnostics=Diagnostics(total_solve_ms=round(sum(s.solve_ms for s in steps), 3),
+                                            restarts=restarts))
+
+
+def build_plan(demo: Demo, scene: Scene, *, retarget_x: bool = True, seed: int = 0,
+               demo_path=None, scene_path=None, plan_path=None) -> Plan:
+    """Retarget `demo` onto `scene` (see the module docstring)."""
+    return Retargeter(scene).plan(demo, retarget_x=retarget_x, seed=seed, demo_path=demo_path,
+                                  scene_path=scene_path, plan_path=plan_path)
+
+
+__all__ = ["Infeasible", "Retargeter", "build_plan", "task_goal"]
