@@ -31,3 +31,19 @@ class ObjectRequirement(Protocol):
     def ineq(self, X_WO: pin.SE3) -> np.ndarray: ...
 
     def report(self, X_WO: pin.SE3) -> dict[str, float]: ...
+
+
+class RobotRequirement(Protocol):
+    """σ^q: a requirement on the robot configuration x (7 arm joints + gripper width) given X_WO.
+
+    Built for one object pose on a `robot.RobotWorld`; evaluated on that world after
+    ``world.update(x)``. ``eq``/``ineq`` return (values (m,), Jacobian (m, 8) w.r.t. x).
+    """
+
+    name: str
+
+    def eq(self, world) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def ineq(self, world) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def report(self, world) -> dict[str, float]: ...

@@ -1,0 +1,84 @@
+"""σ^q `grasp`: the open hand placed so that closing it grasps the object top-down.
+
+Paper Sec. IV-B: "the end effector is placed such that closing the gripper results in a top-down
+object grasp". The configuration is AT grasp depth (use `RobotIK.approach` for the pre-grasp
+waypoint above it):
+
+- the fingers point straight down, the closing axis (hand y) across the SHORT horizontal extent of
+  the object's bounding box (the hand's yaw may be either way round);
+- the pad midpoint DEPTH below the top-face centre (the centre of the 4 highest vertices), or at
+  half the object's height for objects lower than 2 DEPTH;
+- the width = short extent + MARGIN (MARGIN / 2 clearance on each side). An object whose short
+  extent needs more than the hand's 0.08 m opening is infeasible (`infeasible` says why).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..robot import WIDTH_MAX, hand_rotation, tcp_pose_for_pads
+from .top import top_face_center
+
+DEPTH = 0.02
+MARGIN = 0.01
+_Z = np.array([0.0, 0.0, 1.0])
+
+
+class Grasp:
+    name = "grasp"
+    flippable = True
+
+    def __init__(self, world):
+        R_WO = world.X_WO.rotation
+        up = int(np.argmax(np.abs(R_WO[2])))          # object axis closest to vertical
+        horiz = [i for i in range(3) if i != up]
+        ext = world.extents_O
+        short, long_ = sorted(horiz, key=lambda i: ext[i])
+        self.short_extent = float(ext[short])
+        self.u = self._horizontal(R_WO[:, short])      # closing direction
+        self.l = self._horizontal(R_WO[:, long_])      # along the long extent
+        corners = world.object_corners_W()
+        top = top_face_center(corners)
+        height = top[2] - corners[:, 2].min()
+        self.p = top - min(DEPTH, 0.5 * height) * _Z
+        self.width = self.short_extent + MARGIN
+        self.infeasible = (None if self.width <= WIDTH_MAX else
+                           f"short horizontal extent {self.short_extent * 1e3:.0f} mm + "
+                           f"{MARGIN * 1e3:.0f} mm margin exceeds the hand's "
+                           f"{WIDTH_MAX * 1e3:.0f} mm opening")
+
+    @staticmethod
+    def _horizontal(v):
+        v = np.array([v[0], v[1], 0.0])
+        return v / np.linalg.norm(v)
+
+    def target(self, flip: bool = False, front_W=None):
+        # hand x ⟂ closing axis; pick the yaw whose front faces away from the robot base
+        front = np.cross(self.u, -_Z)
+        if front[0] < 0:
+            front = -front
+        R = hand_rotation(-front if flip else front, -_Z)
+        return tcp_pose_for_pads(R, self.p), min(self.width, WIDTH_MAX)
+
+    def eq(self, world):
+        h = world.panda.hand
+        m, Jm = world.pad_midpoint()
+        zx, g_zx = world.axis_dot(h, 2, np.array([1.0, 0.0, 0.0]))
+        zy, g_zy = world.axis_dot(h, 2, np.array([0.0, 1.0, 0.0]))
+        yl, g_yl = world.axis_dot(h, 1, self.l)
+        g_w = np.zeros(8)
+        g_w[7] = 1.0
+        return (np.r_[m - self.p, zx, zy, yl, world.x[7] - self.width],
+                np.vstack([Jm, g_zx, g_zy, g_yl, g_w]))
+
+    def ineq(self, world):
+        return np.zeros(0), np.zeros((0, 8))
+
+    def report(self, world) -> dict[str, float]:
+        R = world.rotation(world.panda.hand)
+        m, _ = world.pad_midpoint()
+        down = np.arccos(np.clip(-R[2, 2], -1.0, 1.0))
+        across = np.arcsin(np.clip(abs(R[:, 1] @ self.l), 0.0, 1.0))
+        return {"grasp_mm": 1e3 * max(float(np.linalg.norm(m - self.p)),
+                                      abs(world.x[7] - self.width)),
+                "grasp_deg": float(np.degrees(max(down, across)))}

@@ -1,0 +1,302 @@
+"""The Franka Panda + hand, shared by the IK (Pinocchio + coal) and the simulator (PyBullet).
+
+The model is ``pybullet_data``'s ``franka_panda/panda.urdf`` (mesh paths ``package://meshes/...``
+relative to that folder), loaded once per process (:func:`panda`). Collision geometry is the convex
+hull of each link's collision mesh — the same hulls PyBullet collides with, since it turns ``.obj``
+collision meshes into convex hulls. The finger collision mesh is itself convex and the visual finger
+lies within 0.6 mm of it, so it is accurate enough for 1 mm contact.
+
+Configuration for users: ``x`` = 8 numbers, the 7 arm joints (rad) and the gripper **width** (m,
+0..0.08, each finger at width / 2). Pinocchio's ``q`` has 9 entries (the two finger joints).
+
+Frames (all fixed to the hand or the fingers):
+
+- ``TCP`` = ``panda_grasptarget``: hand + 0.105 m along the hand z axis (between the fingertips).
+  Hand axes: x = front of the hand, y = closing axis (toward the left finger), z = finger extension.
+- ``LEFT_PAD`` / ``RIGHT_PAD``: the centre of each finger's flat pad, finger frame + (0, 0, 0.045).
+  The pad is the face y = 0 of the finger hull, spanning z 0.036..0.054 (the tip is at 0.0538), so
+  the pad point sits 8.8 mm above the fingertip and 103.4 mm from the hand (Drake's 0.1034 TCP).
+
+:class:`RobotWorld` is the per-scene collision world: ground (half-space z >= 0), wall, obstacles
+and the object's bounding box at a settable pose, with one ``pin.computeDistances`` pass for all
+robot-environment, robot-object and the few self-collision pairs that matter (hand and fingers
+against links 0-4; the other link pairs are adjacent or cannot meet within the joint limits).
+Distance gradients come from coal's nearest points and normal (finite differences of coal distances
+are noisy at ~1e-6 m).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from pathlib import Path
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pybullet_data
+
+from .formats import Scene
+from .geometry import box_corners, transform_points
+
+PANDA_DIR = Path(pybullet_data.getDataPath()) / "franka_panda"
+URDF_PATH = PANDA_DIR / "panda.urdf"
+
+ARM_DOF = 7
+NX = 8                      # user configuration: 7 arm joints + gripper width
+WIDTH_MAX = 0.08            # m, full opening (each finger joint 0..0.04)
+PAD_Z_F = 0.045             # pad centre along the finger frame z (pad spans 0.036..0.054)
+FINGERTIP_Z_F = 0.0538      # lowest point of the finger hull along the finger frame z
+TCP_FRAME = "panda_grasptarget"
+HAND_FRAME = "panda_hand"
+LEFT_PAD = "panda_leftfinger_pad"
+RIGHT_PAD = "panda_rightfinger_pad"
+
+#: Pairs farther apart than this are inactive: their distance is not read further (no gradient).
+ACTIVATION = 0.03
+
+
+@dataclass(frozen=True)
+class Panda:
+    """The loaded robot: kinematic model and the robot-only collision model (convex hulls)."""
+
+    model: pin.Model
+    geom: pin.GeometryModel
+    lower: np.ndarray       # (8,) bounds of x
+    upper: np.ndarray
+    tcp: int                # frame ids
+    hand: int
+    left_pad: int
+    right_pad: int
+    left_finger_geom: int   # geometry ids
+    right_finger_geom: int
+    hand_geom: int
+    X_PT: pin.SE3           # TCP pose in the pad-midpoint frame (hand orientation), width-independent
+
+
+@functools.cache
+def panda() -> Panda:
+    """The Panda model, loaded once per process."""
+    model = pin.buildModelFromUrdf(str(URDF_PATH))
+    for name, joint in ((LEFT_PAD, "panda_finger_joint1"), (RIGHT_PAD, "panda_finger_joint2")):
+        jid = model.getJointId(joint)
+        parent = model.getFrameId(model.names[jid])
+        model.addFrame(pin.Frame(name, jid, parent, pin.SE3(np.eye(3), np.array([0, 0, PAD_Z_F])),
+                                 pin.OP_FRAME))
+    geom = pin.buildGeomFromUrdf(model, str(URDF_PATH), pin.COLLISION, package_dirs=[str(PANDA_DIR)])
+    for go in geom.geometryObjects:
+        bvh = go.geometry
+        bvh.buildConvexHull(True, "Qt")
+        go.geometry = bvh.convex
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    tcp, left, right = (model.getFrameId(n) for n in (TCP_FRAME, LEFT_PAD, RIGHT_PAD))
+    p_mid = 0.5 * (data.oMf[left].translation + data.oMf[right].translation)
+    X_PT = pin.SE3(np.eye(3), data.oMf[tcp].rotation.T @ (data.oMf[tcp].translation - p_mid))
+    lower = np.r_[model.lowerPositionLimit[:ARM_DOF], 0.0]
+    upper = np.r_[model.upperPositionLimit[:ARM_DOF], WIDTH_MAX]
+    return Panda(model=model, geom=geom, lower=lower, upper=upper,
+                 tcp=tcp, hand=model.getFrameId(HAND_FRAME), left_pad=left, right_pad=right,
+                 left_finger_geom=geom.getGeometryId("panda_leftfinger_0"),
+                 right_finger_geom=geom.getGeometryId("panda_rightfinger_0"),
+                 hand_geom=geom.getGeometryId("panda_hand_0"), X_PT=X_PT)
+
+
+def pin_q(x: np.ndarray) -> np.ndarray:
+    """Pinocchio configuration (9) of a user configuration x (7 arm joints + width)."""
+    q = np.empty(9)
+    q[:ARM_DOF] = x[:ARM_DOF]
+    q[7] = q[8] = 0.5 * x[7]
+    return q
+
+
+def _to_x_columns(J9: np.ndarray) -> np.ndarray:
+    """Jacobian columns w.r.t. x from columns w.r.t. the 9 pinocchio velocities (width = 2 x finger)."""
+    J = J9[..., :NX].copy()
+    J[..., 7] = 0.5 * (J9[..., 7] + J9[..., 8])
+    return J
+
+
+# Robot links that can reach each environment body (link0 stands on the ground, link1 only spins
+# about the vertical axis 0.14 m above it, link2 never comes lower than 0.13 m).
+_GROUND_LINKS = ("panda_link3", "panda_link4", "panda_link5", "panda_link6", "panda_link7",
+                 "panda_hand", "panda_leftfinger", "panda_rightfinger")
+_ENV_LINKS = ("panda_link1", "panda_link2") + _GROUND_LINKS
+_SELF_PAIRS = [(a, b) for a in ("panda_hand", "panda_leftfinger", "panda_rightfinger")
+               for b in ("panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4")]
+
+
+class RobotWorld:
+    """Robot, environment and object of one Scene; evaluate everything at a configuration at once.
+
+    ``update(x)`` runs forward kinematics, joint Jacobians and one distance pass; the accessors then
+    read the results. Pair kinds: ``pair_kind[k]`` is "env", "object" or "self".
+    """
+
+    def __init__(self, scene: Scene, activation: float = ACTIVATION):
+        p = panda()
+        self.panda = p
+        self.model = p.model
+        self.data = p.model.createData()
+        self.lower, self.upper = p.lower, p.upper
+        self.activation = activation
+        geom = p.geom.copy()
+        gid = {geom.geometryObjects[i].name.rsplit("_", 1)[0]: i for i in range(geom.ngeoms)}
+        n_robot = geom.ngeoms
+
+        def add_env(name, X_WB, shape):
+            return geom.addGeometryObject(pin.GeometryObject(name, 0, 0, X_WB, shape))
+
+        env = [("ground", add_env("ground", pin.SE3.Identity(),
+                                  coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0)), _GROUND_LINKS)]
+        if scene.wall is not None:
+            env.append(("wall", add_env("wall", scene.wall.X_WB, coal.Box(*scene.wall.size)),
+                        _ENV_LINKS))
+        for i, ob in enumerate(scene.obstacles):
+            env.append((f"obstacle{i}", add_env(f"obstacle{i}", ob.X_WB, coal.Box(*ob.size)),
+                        _ENV_LINKS))
+        self.center_O = np.asarray(scene.object.center_O, dtype=float)
+        self.extents_O = np.asarray(scene.object.extents, dtype=float)
+        self.object_geom = add_env("object", pin.SE3.Identity(), coal.Box(*self.extents_O))
+
+        pairs, kinds = [], []
+        for _, g, links in env:
+            for link in links:
+                pairs.append((gid[link], g)); kinds.append("env")
+        for link in _GROUND_LINKS:
+            pairs.append((gid[link], self.object_geom)); kinds.append("object")
+        for a, b in _SELF_PAIRS:
+            pairs.append((gid[a], gid[b])); kinds.append("self")
+        for a, b in pairs:
+            geom.addCollisionPair(pin.CollisionPair(a, b))
+        # pinocchio stores pairs as (smaller, larger) index; robot geometries come first, so the
+        # first geometry of an env/object pair is always the robot's.
+        self.geom = geom
+        self.geom_data = pin.GeometryData(geom)
+        self.pair_kind = np.array(kinds)
+        self.pair_names = [f"{geom.geometryObjects[geom.collisionPairs[k].first].name}-"
+                           f"{geom.geometryObjects[geom.collisionPairs[k].second].name}"
+                           for k in range(len(pairs))]
+        firsts = [geom.collisionPairs[k].first for k in range(len(pairs))]
+        seconds = [geom.collisionPairs[k].second for k in range(len(pairs))]
+        self._joint1 = [geom.geometryObjects[i].parentJoint for i in firsts]
+        self._joint2 = [geom.geometryObjects[i].parentJoint if i < n_robot else 0 for i in seconds]
+        self.left_finger_pair = self._pair_index(firsts, seconds, p.left_finger_geom)
+        self.right_finger_pair = self._pair_index(firsts, seconds, p.right_finger_geom)
+        self.n_pairs = len(pairs)
+        self.x = None
+        self.X_WO = pin.SE3.Identity()
+
+    def _pair_index(self, firsts, seconds, robot_geom) -> int:
+        return next(k for k in range(len(firsts))
+                    if firsts[k] == robot_geom and seconds[k] == self.object_geom)
+
+    # ------------------------------------------------------------------ state
+    def set_object_pose(self, X_WO: pin.SE3) -> None:
+        self.X_WO = X_WO
+        self.geom.geometryObjects[self.object_geom].placement = X_WO * pin.SE3(np.eye(3),
+                                                                              self.center_O)
+        self.x = None
+
+    def update(self, x: np.ndarray) -> None:
+        """Kinematics, Jacobians and all pair distances at x (7 arm joints + width)."""
+        x = np.asarray(x, dtype=float)
+        q = pin_q(x)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.geom_data)
+        pin.computeDistances(self.geom, self.geom_data)
+        self.x = x.copy()
+        self._d = np.fromiter((r.min_distance for r in self.geom_data.distanceResults),
+                              float, self.n_pairs)
+        self._grad = {}
+        self._frame_J = {}
+
+    # ------------------------------------------------------------------ kinematics
+    def pose(self, frame: int) -> pin.SE3:
+        return self.data.oMf[frame]
+
+    def position(self, frame: int) -> np.ndarray:
+        return self.data.oMf[frame].translation
+
+    def rotation(self, frame: int) -> np.ndarray:
+        return self.data.oMf[frame].rotation
+
+    def frame_jacobian(self, frame: int) -> np.ndarray:
+        """(6, 8) Jacobian of the frame: rows 0-2 its origin velocity, 3-5 its angular velocity, in W."""
+        J = self._frame_J.get(frame)
+        if J is None:
+            J = _to_x_columns(pin.getFrameJacobian(self.model, self.data, frame,
+                                                   pin.LOCAL_WORLD_ALIGNED))
+            self._frame_J[frame] = J
+        return J
+
+    def axis_dot(self, frame: int, axis: int, s: np.ndarray) -> tuple[float, np.ndarray]:
+        """R_WF[:, axis] · s for a fixed world vector s, and its (8,) gradient."""
+        a = self.data.oMf[frame].rotation[:, axis]
+        # d a = ω × a, so d(a·s) = ω · (a × s)
+        axs = np.array([a[1] * s[2] - a[2] * s[1], a[2] * s[0] - a[0] * s[2],
+                        a[0] * s[1] - a[1] * s[0]])
+        return float(a @ s), axs @ self.frame_jacobian(frame)[3:]
+
+    def pad_midpoint(self) -> tuple[np.ndarray, np.ndarray]:
+        """Midpoint of the two pad points and its (3, 8) Jacobian."""
+        p = self.panda
+        m = 0.5 * (self.data.oMf[p.left_pad].translation + self.data.oMf[p.right_pad].translation)
+        J = 0.5 * (self.frame_jacobian(p.left_pad)[:3] + self.frame_jacobian(p.right_pad)[:3])
+        return m, J
+
+    # ------------------------------------------------------------------ distances
+    @property
+    def distances(self) -> np.ndarray:
+        """Signed distance of every pair (negative: penetration depth), m."""
+        return self._d
+
+    def distance_gradient(self, k: int) -> np.ndarray:
+        """(8,) gradient of pair k's distance w.r.t. x, from coal's nearest points and normal."""
+        g = self._grad.get(k)
+        if g is not None:
+            return g
+        r = self.geom_data.distanceResults[k]
+        n = r.normal           # unit, from the first geometry toward the second
+        g = np.zeros(9)
+        for joint, p, sign in ((self._joint1[k], r.getNearestPoint1(), -1.0),
+                               (self._joint2[k], r.getNearestPoint2(), 1.0)):
+            if joint == 0:
+                continue
+            J = pin.getJointJacobian(self.model, self.data, joint, pin.WORLD)
+            # velocity of the material point p: v = v_O + ω × p (WORLD Jacobian, origin O of W)
+            pxn = np.array([p[1] * n[2] - p[2] * n[1], p[2] * n[0] - p[0] * n[2],
+                            p[0] * n[1] - p[1] * n[0]])
+            g += sign * (n @ J[:3] + pxn @ J[3:])
+        g = _to_x_columns(g)
+        self._grad[k] = g
+        return g
+
+    def clipped_distances(self, pairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """min(d, activation) of the given pairs and its (n, 8) Jacobian (zero for far pairs)."""
+        d = np.minimum(self._d[pairs], self.activation)
+        J = np.zeros((len(pairs), NX))
+        for i in np.flatnonzero(d < self.activation):
+            J[i] = self.distance_gradient(int(pairs[i]))
+        return d, J
+
+    def object_corners_W(self) -> np.ndarray:
+        """The 8 bounding-box corners of the object at its current pose, (8, 3) in W."""
+        return transform_points(self.X_WO, box_corners(self.extents_O) + self.center_O)
+
+    def object_center_W(self) -> np.ndarray:
+        return self.X_WO.act(self.center_O)
+
+
+def hand_rotation(x_W: np.ndarray, z_W: np.ndarray) -> np.ndarray:
+    """R_WH of a hand whose front is x_W (made orthogonal to z_W) and whose fingers point along z_W."""
+    z = z_W / np.linalg.norm(z_W)
+    x = x_W - (x_W @ z) * z
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def tcp_pose_for_pads(R_WH: np.ndarray, p_W_padmid: np.ndarray) -> pin.SE3:
+    """The TCP pose that puts the pad midpoint at p_W_padmid with hand orientation R_WH."""
+    return pin.SE3(R_WH, p_W_padmid) * panda().X_PT
