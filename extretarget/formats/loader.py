@@ -35,16 +35,16 @@ def _child(node: yaml.Node | None, key: Any) -> yaml.Node | None:
     return None
 
 
-def locate(node: yaml.Node | None, loc: tuple) -> tuple[tuple, int | None]:
-    """The data path of a pydantic error location (union tags dropped) and its YAML line."""
+def locate(node: yaml.Node | None, loc: tuple, missing: bool = False) -> tuple[tuple, int | None]:
+    """The data path of a pydantic error location and its YAML line. pydantic puts union and
+    discriminator tags into loc; they name no YAML node and are dropped. A missing key (the last
+    part of loc) is named, on its parent's line."""
     path, line = [], (node.start_mark.line + 1) if node is not None else None
-    for part in loc:
+    for i, part in enumerate(loc):
         child = _child(node, part)
         if child is None:
-            # pydantic inserts union/validator tags into loc; they name no YAML node.
-            if isinstance(node, yaml.MappingNode) and isinstance(part, str) and part.isidentifier() \
-                    and not part[0].isupper() and part not in ("str", "int", "float", "list", "dict", "bool"):
-                path.append(part)  # a missing key: name it, keep the parent's line
+            if missing and i == len(loc) - 1:
+                path.append(part)
             continue
         node = child
         path.append(part)
@@ -97,7 +97,8 @@ def validate(model: type[pydantic.BaseModel], data: Any, node: yaml.Node | None,
         return model.model_validate(data, context=context)
     except pydantic.ValidationError as e:
         err = e.errors(include_url=False)[0]
-        path, line = locate(node, tuple(err["loc"]))
+        loc = tuple(err["loc"]) + tuple(getattr((err.get("ctx") or {}).get("error"), "loc", ()))
+        path, line = locate(node, loc, missing=err["type"] == "missing")
         msg = err["msg"]
         if msg.startswith("Value error, "):
             msg = msg[len("Value error, "):]

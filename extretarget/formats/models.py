@@ -7,7 +7,6 @@ robot base frame (x forward, z up, ground at z = 0).
 from __future__ import annotations
 
 import math
-from functools import cached_property
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
@@ -27,9 +26,16 @@ Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 
 
+class FieldError(ValueError):
+    """A model-level check that concerns one field: the loader reports that field and its line."""
+
+    def __init__(self, loc: tuple, message: str):
+        self.loc = loc
+        super().__init__(message)
+
+
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=False, populate_by_name=True,
-                              ignored_types=(cached_property,))
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
 
 
 def _finite(values, what: str):
@@ -44,7 +50,8 @@ def normalise_quat(q) -> list[float]:
     n = float(np.linalg.norm(q))
     if abs(n - 1.0) > QUAT_NORM_TOL:
         raise ValueError(f"quaternion norm is {n:.4f}, not 1 (tolerance {QUAT_NORM_TOL})")
-    return (q / n).tolist()
+    # leave unit quaternions bit-identical so files round-trip exactly
+    return (q if abs(n - 1.0) < 1e-12 else q / n).tolist()
 
 
 class Pose(Strict):
@@ -100,37 +107,37 @@ class ObjectSpec(Strict):
             raise ValueError(f"mesh file not found: {path}")
         return str(path.resolve())
 
+    # (min, max) corner of the bounding box in the object frame; a tuple so models compare by value
+    _bounds: tuple = PrivateAttr(default=())
+
     @model_validator(mode="after")
     def _shape(self):
         if (self.box is None) == (self.mesh is None):
             raise ValueError("give exactly one of box or mesh")
-        if self.mesh is not None:
-            self._bounds  # fail at load time on an unreadable mesh
-        return self
-
-    @cached_property
-    def _bounds(self) -> np.ndarray:
         if self.box is not None:
             half = 0.5 * np.asarray(self.box)
-            return np.stack([-half, half])
-        import trimesh
-        try:
-            mesh = trimesh.load(self.mesh, force="mesh")
-        except Exception as e:  # trimesh raises many kinds
-            raise ValueError(f"cannot read mesh {self.mesh}: {e}") from None
-        if mesh.is_empty:
-            raise ValueError(f"mesh {self.mesh} has no geometry")
-        return np.asarray(mesh.bounds) * self.scale
+            bounds = np.stack([-half, half])
+        else:
+            import trimesh
+            try:
+                mesh = trimesh.load(self.mesh, force="mesh")
+            except Exception as e:  # trimesh raises many kinds
+                raise ValueError(f"cannot read mesh {self.mesh}: {e}") from None
+            if mesh.is_empty:
+                raise ValueError(f"mesh {self.mesh} has no geometry")
+            bounds = np.asarray(mesh.bounds) * self.scale
+        self._bounds = tuple(map(tuple, bounds.tolist()))
+        return self
 
     @property
     def extents(self) -> np.ndarray:
         """Bounding-box extents (x, y, z) in the object frame, m."""
-        return self._bounds[1] - self._bounds[0]
+        return np.subtract(self._bounds[1], self._bounds[0])
 
     @property
     def center_O(self) -> np.ndarray:
         """Bounding-box centre in the object frame (zero for a box)."""
-        return self._bounds.mean(axis=0)
+        return 0.5 * np.add(self._bounds[0], self._bounds[1])
 
     @property
     def corners_O(self) -> np.ndarray:
@@ -257,12 +264,12 @@ class Scene(Strict):
         X = self.initial_pose.X
         lowest = float(np.min(geometry.transform_points(X, self.object.corners_O)[:, 2]))
         if abs(lowest) > REST_TOL:
-            raise ValueError(f"initial_pose: the object's lowest corner is at z = {lowest:.4f} m; it must "
+            raise FieldError(("initial_pose",), f"the object's lowest corner is at z = {lowest:.4f} m; it must "
                              f"rest on the ground (z = {geometry.rest_height(X.rotation, self.object.corners_O):.4f} "
                              f"for this orientation)")
         clearance = self.wall_clearance(X)
         if clearance is not None and clearance < -REST_TOL:
-            raise ValueError(f"initial_pose: the object penetrates the wall by {-clearance * 1e3:.1f} mm")
+            raise FieldError(("initial_pose",), f"the object penetrates the wall by {-clearance * 1e3:.1f} mm")
         return self
 
     def wall_clearance(self, X_WO: pin.SE3, obj: ObjectSpec | None = None) -> float | None:
@@ -351,14 +358,14 @@ class Demo(Strict):
                              "(or run `extretarget segment` to propose them)")
         n = len(self.primitives) - 1
         if len(self.switch_times) != n:
-            raise ValueError(f"switch_times needs {n} entries (one per contact switch between "
+            raise FieldError(("switch_times",), f"switch_times needs {n} entries (one per contact switch between "
                              f"{len(self.primitives)} primitives), got {len(self.switch_times)}")
         s = _finite(self.switch_times, "switch_times") if n else np.zeros(0)
         if n and np.any(np.diff(s) <= 0):
-            raise ValueError("switch_times must be strictly increasing")
+            raise FieldError(("switch_times",), "switch_times must be strictly increasing")
         t_end = self.trajectory.t[-1]
         if n and (s[0] <= 0 or s[-1] >= t_end):
-            raise ValueError(f"switch_times must lie strictly inside the trajectory (0, {t_end})")
+            raise FieldError(("switch_times",), f"switch_times must lie strictly inside the trajectory (0, {t_end})")
         return self
 
     @property
