@@ -1,0 +1,105 @@
+"""`extretarget report run|show`: run a suite of trials, and tables from the trial records."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+from typer.core import TyperCommand
+
+from ..formats import FormatError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Experiments at scale: run suites of trials, tables and plots (paper Sec. VI).")
+console = Console()
+err_console = Console(stderr=True)
+EXIT_BAD_INPUT = 2
+EXIT_RUN_FAILED = 1
+
+
+def _fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+class _OptionalRayAddress(TyperCommand):
+    """Lets `--ray` stand alone (a new local instance) or take an ADDRESS, like click's optional
+    values, which typer does not support: a bare `--ray` (last, or before another option) gets
+    the value "local"."""
+
+    def parse_args(self, ctx, args):
+        args = list(args)
+        for i, a in enumerate(args):
+            if a == "--":
+                break
+            if a == "--ray" and (i + 1 == len(args) or args[i + 1].startswith("-")):
+                args.insert(i + 1, "local")
+                break
+        return super().parse_args(ctx, args)
+
+
+@app.command(cls=_OptionalRayAddress)
+def run(
+    suite: Path = typer.Argument(..., help="Suite YAML (e.g. scenes/suites/paper.yaml)."),
+    workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-j", min=1,
+                                help="Parallel worker processes (Ray: CPUs of a new local instance)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                       help="Results directory [default: out/<suite name>]."),
+    ray: Optional[str] = typer.Option(None, "--ray", metavar="[ADDRESS]",
+                                      help="Run as Ray tasks: bare for a new local instance, or the "
+                                           "address of a running cluster (e.g. auto, ray://host:10001)."),
+    only: Optional[list[str]] = typer.Option(None, "--only", help="Run only this cell (repeatable)."),
+    trial_fn: str = typer.Option("extretarget.execute:run_trial", "--trial-fn", metavar="MODULE:FUNC",
+                                 help="The function that runs one trial."),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Show the progress bar."),
+):
+    """Run a suite's trials in parallel; resumable: a rerun repeats no finished trial."""
+    from .runner import RunnerError, resolve_trial_fn, run_suite
+    from .suite import load_suite, plan_trials
+    from .tables import show as show_tables
+
+    try:
+        suite_model = load_suite(suite)
+        plan = plan_trials(suite_model)
+        resolve_trial_fn(trial_fn)  # fail here, once, rather than in every worker
+    except (FormatError, ValueError) as e:
+        _fail(str(e))
+    out = out or Path("out") / suite_model.name
+    try:
+        summary = run_suite(plan, out, workers=workers, trial_fn=trial_fn, use_ray=ray is not None,
+                            ray_address=ray, only=only, console=err_console, progress=progress)
+    except ValueError as e:
+        _fail(str(e))
+    except RunnerError as e:
+        _fail(str(e), EXIT_RUN_FAILED)
+    rate = f", {summary.successes} succeeded" if summary.ran else ""
+    console.print(f"{summary.planned} trials planned, {summary.already_done} already done, "
+                  f"ran {summary.ran}{rate} in {summary.elapsed_s:.1f} s -> {out}", highlight=False)
+    show_tables(out, console)
+    if summary.errors:
+        first = dict.fromkeys(e["error"] for e in summary.errors)
+        for msg in list(first)[:5]:
+            err_console.print(f"[bold red]trial error:[/] {msg}", highlight=False, soft_wrap=True)
+        _fail(f"{len(summary.errors)} trials raised (tracebacks in {out / 'errors.jsonl'}); "
+              f"they are not recorded, a rerun tries them again", EXIT_RUN_FAILED)
+
+
+@app.command()
+def show(
+    results: Path = typer.Argument(..., help="Results directory of `report run` (holds trials.jsonl)."),
+    write: bool = typer.Option(True, "--write/--no-write",
+                               help="Write results.md, results.csv, eval_info.json, results.png."),
+):
+    """Tables, statistics and a plot from trial records (never runs physics)."""
+    from .tables import show as show_tables
+
+    try:
+        show_tables(results, console, write=write)
+    except FileNotFoundError as e:
+        _fail(str(e))
+    if write:
+        console.print(f"wrote {results}/results.md, results.csv, eval_info.json, results.png",
+                      highlight=False)

@@ -1,0 +1,314 @@
+"""Run a suite's trials in parallel (process pool or Ray), resumably.
+
+Every finished trial is one line of DIR/trials.jsonl, written with a single append, flushed and
+fsynced before the next is taken, so a SIGKILL loses at most the trials still running. A rerun skips
+every key already in the file. Only the parent process writes the file, and a lock keeps two runners
+out of one directory.
+
+Worker processes live for the whole run and resolve the trial function once, so whatever the trial
+function caches per process (a physics client, a loaded robot model) is built once per worker, not
+once per trial. Trials of a cell are queued together so those caches see the same scene in a row.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import importlib
+import json
+import os
+import time
+import traceback
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from multiprocessing import get_context
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
+                           TimeRemainingColumn)
+
+from ..formats import TrialResult
+from .suite import SuitePlan, TrialSpec
+
+DEFAULT_TRIAL_FN = "extretarget.execute:run_trial"
+TRIALS_FILE = "trials.jsonl"
+LAYOUT_FILE = "suite.json"
+ERRORS_FILE = "errors.jsonl"
+RUNS_FILE = "runs.jsonl"
+# One BLAS/OpenMP thread per worker: the workers are the parallelism.
+THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+TrialFn = Callable[..., TrialResult]
+
+
+class RunnerError(RuntimeError):
+    """The run could not go on (busy directory, dead worker, Ray missing); finished trials are kept."""
+
+
+# ----------------------------------------------------------------------------------- records
+def append_line(path: Path, record: dict) -> None:
+    """Append one JSON line with a single write, then fsync: a kill leaves whole lines only."""
+    data = (json.dumps(record, separators=(",", ":")) + "\n").encode()
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        os.write(fd, data)
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def read_records(path: Path, *, repair: bool = False) -> tuple[list[dict], int]:
+    """The JSON records of a .jsonl file, and how many whole lines were unreadable.
+
+    Text after the last newline is a torn line (a kill mid-write) and is ignored; with repair=True
+    the file is truncated to its last whole line so the next append starts clean. The trial it held
+    is simply run again.
+    """
+    if not path.exists():
+        return [], 0
+    raw = path.read_bytes()
+    end = raw.rfind(b"\n") + 1
+    records, bad = [], 0
+    for line in raw[:end].splitlines():
+        if not line.strip():
+            continue
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            rec = None
+        if isinstance(rec, dict):
+            records.append(rec)
+        else:
+            bad += 1
+    if repair and end < len(raw):
+        with open(path, "r+b") as f:
+            f.truncate(end)
+            f.flush()
+            os.fsync(f.fileno())
+    return records, bad
+
+
+def write_json_atomic(path: Path, data) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=1) + "\n")
+    tmp.replace(path)
+
+
+# ----------------------------------------------------------------------------------- trial side
+def resolve_trial_fn(trial_fn: str | TrialFn) -> TrialFn:
+    """A callable, or "module:function" imported here (lazily: the default needs the simulator)."""
+    if callable(trial_fn):
+        return trial_fn
+    module, _, name = trial_fn.partition(":")
+    if not name:
+        raise ValueError(f"trial function must be given as module:function, not {trial_fn!r}")
+    try:
+        fn = getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as e:
+        raise ValueError(f"cannot import trial function {trial_fn}: {e}") from None
+    if not callable(fn):
+        raise ValueError(f"trial function {trial_fn} is not callable")
+    return fn
+
+
+def execute_trial(fn: TrialFn, spec: TrialSpec | dict) -> dict:
+    """Run one trial; the record to store, or {"error": ...} if the trial function raised.
+
+    Exceptions are data here, not failures of the manipulation: they are reported and not stored, so a
+    rerun tries the trial again.
+    """
+    spec = spec if isinstance(spec, TrialSpec) else TrialSpec(**spec)
+    t0 = time.perf_counter()
+    try:
+        result = fn(Path(spec.demo), Path(spec.scene), object=spec.object, seed=spec.seed,
+                    retarget_x=spec.retarget_x, pose_noise=tuple(spec.pose_noise), push=spec.push)
+        result = result if isinstance(result, TrialResult) else TrialResult.model_validate(result)
+    except Exception as e:  # any bug in a trial must not take the other trials down
+        return {"key": spec.key, "error": f"{type(e).__name__}: {e}".splitlines()[0],
+                "traceback": traceback.format_exc()}
+    update = {"key": spec.key, "task": spec.cell}
+    if not result.wall_time:
+        update["wall_time"] = time.perf_counter() - t0
+    return result.model_copy(update=update).model_dump(mode="json")
+
+
+_WORKER_FN: dict[str, TrialFn] = {}  # per process: the resolved trial function, resolved once
+
+
+def _init_worker(trial_fn) -> None:
+    _die_with_parent()
+    _WORKER_FN["fn"] = resolve_trial_fn(trial_fn)
+
+
+def _die_with_parent() -> None:
+    """Linux: SIGKILL this worker when the runner dies, so a killed run leaves no orphans behind."""
+    try:
+        import ctypes
+        import signal
+        PR_SET_PDEATHSIG = 1
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (OSError, AttributeError):
+        pass  # not Linux: orphans exit when their task queue closes
+
+
+def _pool_task(spec: dict) -> dict:
+    return execute_trial(_WORKER_FN["fn"], spec)
+
+
+def _ray_task(spec: dict, trial_fn) -> dict:
+    # Ray reuses worker processes across tasks, so this resolves once per worker too.
+    if "fn" not in _WORKER_FN:
+        _WORKER_FN["fn"] = resolve_trial_fn(trial_fn)
+    return execute_trial(_WORKER_FN["fn"], spec)
+
+
+# ----------------------------------------------------------------------------------- executors
+def _serial(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tuple[TrialSpec, dict]]:
+    fn = resolve_trial_fn(trial_fn)
+    for spec in todo:
+        yield spec, execute_trial(fn, spec)
+
+
+def _pool(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tuple[TrialSpec, dict]]:
+    for k, v in THREAD_ENV.items():  # inherited by the spawned workers
+        os.environ.setdefault(k, v)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
+                             initializer=_init_worker, initargs=(trial_fn,)) as pool:
+        pending = {pool.submit(_pool_task, spec.as_dict()): spec for spec in todo}
+        try:
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    yield pending.pop(fut), fut.result()
+        except BrokenProcessPool:
+            raise RunnerError("a worker process died (crash or out of memory); finished trials are "
+                              "saved, rerun the same command to resume") from None
+        finally:
+            for fut in pending:
+                fut.cancel()
+
+
+def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tuple[TrialSpec, dict]]:
+    try:
+        import ray
+    except ImportError:
+        raise RunnerError("--ray needs Ray: pip install 'extretarget[ray]'") from None
+    started = not ray.is_initialized()
+    if started:
+        if address in (None, "local"):
+            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
+                     runtime_env={"env_vars": THREAD_ENV})
+        else:
+            ray.init(address=address, log_to_driver=False)
+    try:
+        task = ray.remote(num_cpus=1)(_ray_task)
+        fn_ref = ray.put(trial_fn)
+        pending = {task.remote(spec.as_dict(), fn_ref): spec for spec in todo}
+        while pending:
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            for ref in ready:
+                yield pending.pop(ref), ray.get(ref)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+# ----------------------------------------------------------------------------------- the run
+@dataclass
+class RunSummary:
+    planned: int
+    already_done: int
+    ran: int = 0
+    successes: int = 0
+    errors: list[dict] = field(default_factory=list)
+    elapsed_s: float = 0.0
+
+
+def _lock(out: Path):
+    f = open(out / ".lock", "w")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.close()
+        raise RunnerError(f"another run is writing to {out}") from None
+    return f
+
+
+def _write_layout(out: Path, plan: SuitePlan) -> None:
+    path = out / LAYOUT_FILE
+    if path.exists():
+        try:
+            old = json.loads(path.read_text())["suite"]["name"]
+        except (ValueError, KeyError, TypeError):
+            old = None
+        if old is not None and old != plan.suite.name:
+            raise RunnerError(f"{out} holds results of suite {old!r}, not {plan.suite.name!r}: "
+                              f"use another --out")
+    write_json_atomic(path, plan.layout())
+
+
+def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
+              trial_fn: str | TrialFn = DEFAULT_TRIAL_FN, ray_address: str | None = None,
+              use_ray: bool = False, only: list[str] | None = None,
+              console: Console | None = None, progress: bool = True) -> RunSummary:
+    """Run every trial of `plan` not yet in OUT/trials.jsonl; return what happened.
+
+    workers: parallel processes (1 = in this process). use_ray: run as Ray tasks, on a new local
+    instance with `workers` CPUs (ray_address None or "local") or on the cluster at ray_address.
+    only: restrict to these cells. The trial function is called as
+    fn(demo, scene, object=, seed=, retarget_x=, pose_noise=, push=) -> TrialResult; when given as a
+    callable (not "module:function") it must be picklable for workers > 1.
+    """
+    if workers < 1:
+        raise ValueError("workers must be at least 1")
+    names = [c.name for c in plan.suite.cells]
+    for c in only or []:
+        if c not in names:
+            raise ValueError(f"unknown cell {c!r} (cells: {', '.join(names)})")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    console = console or Console(stderr=True)
+    lock = _lock(out)
+    try:
+        records, _ = read_records(out / TRIALS_FILE, repair=True)
+        by_key = {r["key"]: r for r in records if r.get("key")}
+        _write_layout(out, plan)
+        selected = [t for t in plan.trials if not only or t.cell in only]
+        todo = [t for t in selected if t.key not in by_key]
+        summary = RunSummary(planned=len(selected), already_done=len(selected) - len(todo))
+        successes = sum(bool(by_key[t.key].get("success")) for t in selected if t.key in by_key)
+        if not todo:
+            return summary
+        backend = _ray if use_ray else (_pool if workers > 1 else _serial)
+        t0 = time.perf_counter()
+        columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TextColumn("success {task.fields[ok]}/{task.completed:.0f}"),
+                   TextColumn("errors {task.fields[err]}"), TimeElapsedColumn(),
+                   TextColumn("eta"), TimeRemainingColumn()]
+        with Progress(*columns, console=console, disable=not progress, transient=False) as bar:
+            task = bar.add_task(plan.suite.name, total=len(selected), completed=summary.already_done,
+                                ok=successes, err=0)
+            try:
+                for spec, outcome in backend(todo, trial_fn, workers, ray_address):
+                    if "error" in outcome:
+                        summary.errors.append({"cell": spec.cell, "object": spec.object,
+                                               "seed": spec.seed, **outcome})
+                        append_line(out / ERRORS_FILE, summary.errors[-1])
+                    else:
+                        append_line(out / TRIALS_FILE, outcome)
+                        summary.ran += 1
+                        summary.successes += bool(outcome["success"])
+                        successes += bool(outcome["success"])
+                    bar.update(task, advance=1, ok=successes, err=len(summary.errors))
+            finally:
+                summary.elapsed_s = time.perf_counter() - t0
+                append_line(out / RUNS_FILE, {
+                    "suite": plan.suite.name, "started": time.time() - summary.elapsed_s,
+                    "elapsed_s": round(summary.elapsed_s, 3), "workers": workers,
+                    "ray": (ray_address or "local") if use_ray else None, "ran": summary.ran,
+                    "errors": len(summary.errors), "complete": summary.ran + len(summary.errors) == len(todo)})
+        return summary
+    finally:
+        lock.close()

@@ -1,0 +1,238 @@
+"""Suite files: which trials to run (demo, test scene, objects, trials per object, options).
+
+A suite is a list of cells; a cell is one demo retargeted onto one test scene with one set of
+options, run on each listed object `trials` times. `tables`, `comparisons` and `failure_analysis`
+only say how `report show` lays the results out. Paths are relative to the suite file.
+
+Every trial gets a key: the sha256 of canonical JSON of everything that determines its outcome
+(contents of the demo, the demo's scene and the test scene, the object's catalogue entry, the options
+and the seed). The runner skips trials whose key is already recorded, so editing a demo makes its
+trials new ones while everything else resumes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import AfterValidator, Field, ValidationInfo, field_validator, model_validator
+
+from .. import formats
+from ..formats.catalogue import catalogue_entry
+from ..formats.loader import FormatError, field_path, locate, read_yaml, validate
+from ..formats.models import Strict
+from . import paper
+
+KEY_FORMAT = 1  # bump when the key's recipe changes, so old records are not mistaken for new ones
+Name = Annotated[str, Field(pattern=r"^[A-Za-z0-9_.-]+$")]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+def _known_object(name: str) -> str:
+    catalogue_entry(name)  # raises with the list of known objects
+    return name
+
+
+ObjectName = Annotated[str, AfterValidator(_known_object)]
+
+
+class CellSpec(Strict):
+    name: Name
+    label: str | None = None             # column header; default: the name
+    demo: str
+    scene: str
+    objects: Annotated[list[ObjectName], Field(min_length=1)]
+    trials: Annotated[int, Field(ge=1)] | None = None   # per object; default: the suite's
+    retarget_x: bool = True              # false: the paper's ablation (goals from remap_x only)
+    pose_noise: Annotated[list[NonNegative], Field(min_length=2, max_length=2)] = \
+        Field(default_factory=lambda: [0.0, 0.0])     # perception noise [m, deg]
+    push: Literal["designed", "learned"] = "designed"
+    paper: str | None = None             # key of the hardware counterpart in report.paper.CELLS
+
+    @field_validator("demo", "scene")
+    @classmethod
+    def _path(cls, v: str, info: ValidationInfo):
+        ctx = info.context or {}
+        base = ctx.get("base_dir")
+        path = Path(v) if Path(v).is_absolute() or base is None else Path(base) / v
+        path = path.resolve()
+        if ctx.get("check_files", True) and not path.is_file():
+            raise ValueError(f"{info.field_name} file not found: {path}")
+        return str(path)
+
+    @field_validator("objects")
+    @classmethod
+    def _objects(cls, v: list[str]):
+        if len(set(v)) != len(v):
+            raise ValueError("objects must not repeat")
+        return v
+
+    @field_validator("paper")
+    @classmethod
+    def _paper(cls, v):
+        if v is not None and v not in paper.CELLS:
+            raise ValueError(f"unknown paper cell {v!r} (known: {', '.join(paper.CELLS)})")
+        return v
+
+
+class TableSpec(Strict):
+    name: Name
+    title: str
+    cells: Annotated[list[str], Field(min_length=1)]
+    rows: Literal["objects", "cells"] = "objects"   # cells: one row per cell (e.g. per demo)
+
+
+class Comparison(Strict):
+    """Fisher exact test of cell `b` against cell `a` (e.g. an ablation against its full method)."""
+
+    name: Name
+    title: str | None = None
+    a: str
+    b: str
+
+
+class Suite(Strict):
+    name: Name
+    description: str | None = None
+    seed: Annotated[int, Field(ge=0)] = 0
+    trials: Annotated[int, Field(ge=1)] = 5
+    cells: Annotated[list[CellSpec], Field(min_length=1)]
+    tables: list[TableSpec] = Field(default_factory=list)
+    comparisons: list[Comparison] = Field(default_factory=list)
+    failure_analysis: list[str] | None = None      # cells whose failures are analysed; default all
+
+    @model_validator(mode="after")
+    def _defaults(self):
+        for c in self.cells:
+            c.trials = c.trials or self.trials
+            c.label = c.label or c.name
+        return self
+
+    def cell(self, name: str) -> CellSpec:
+        return next(c for c in self.cells if c.name == name)
+
+
+def _check_references(suite: Suite, node, path: Path) -> None:
+    """Names that must refer to cells: errors at the line of the bad reference."""
+    def bad(loc: tuple, message: str):
+        p, line = locate(node, loc)
+        raise FormatError(path, field_path(p), line, message)
+
+    names = [c.name for c in suite.cells]
+    for i, n in enumerate(names):
+        if names.index(n) != i:
+            bad(("cells", i, "name"), f"duplicate cell name {n!r}")
+    known = f"(cells: {', '.join(names)})"
+    for i, t in enumerate(suite.tables):
+        for j, c in enumerate(t.cells):
+            if c not in names:
+                bad(("tables", i, "cells", j), f"unknown cell {c!r} {known}")
+    for i, c in enumerate(suite.comparisons):
+        for side in ("a", "b"):
+            if getattr(c, side) not in names:
+                bad(("comparisons", i, side), f"unknown cell {getattr(c, side)!r} {known}")
+    for j, c in enumerate(suite.failure_analysis or []):
+        if c not in names:
+            bad(("failure_analysis", j), f"unknown cell {c!r} {known}")
+
+
+def load_suite(path: str | Path, *, check_files: bool = True) -> Suite:
+    """Parse and validate a suite file; bad input raises FormatError (file:line: field: message)."""
+    path = Path(path)
+    data, node = read_yaml(path)
+    suite = validate(Suite, data, node, path,
+                     {"base_dir": path.resolve().parent, "check_files": check_files})
+    _check_references(suite, node, path)
+    return suite
+
+
+# ----------------------------------------------------------------------------------- trials
+@dataclass(frozen=True)
+class TrialSpec:
+    """One trial: the arguments of the trial function plus where it sits in the suite."""
+
+    key: str
+    cell: str
+    object: str
+    index: int
+    seed: int
+    demo: str
+    scene: str
+    retarget_x: bool
+    pose_noise: tuple[float, float]
+    push: str
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def derive_seed(suite_seed: int, cell: str, obj: str, index: int) -> int:
+    """A 31-bit seed from (suite seed, cell, object, index); sha256, not hash(), so it is stable."""
+    digest = hashlib.sha256(f"{suite_seed}|{cell}|{obj}|{index}".encode()).digest()
+    return int.from_bytes(digest[:4], "big") & 0x7FFF_FFFF
+
+
+def canonical_json(data) -> str:
+    return json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+
+def trial_key(config: dict) -> str:
+    return hashlib.sha256(canonical_json({"key_format": KEY_FORMAT, **config}).encode()).hexdigest()
+
+
+def _sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+@dataclass
+class SuitePlan:
+    suite: Suite
+    trials: list[TrialSpec]
+    primitives: dict[str, list[str]]   # cell -> the demo's primitive sequence
+
+    def layout(self) -> dict:
+        """What `report show` needs besides the trial records (written to DIR/suite.json)."""
+        return {
+            "suite": self.suite.model_dump(mode="json"),
+            "primitives": self.primitives,
+            "trials": [{k: t.as_dict()[k] for k in ("key", "cell", "object", "index", "seed")}
+                       for t in self.trials],
+        }
+
+
+def plan_trials(suite: Suite) -> SuitePlan:
+    """Every trial of the suite, with seeds and keys.
+
+    Loads each demo and scene once through formats, so a bad file fails here (FormatError) before any
+    trial runs, and hashes the files' bytes for the keys.
+    """
+    demo_hash: dict[str, dict] = {}
+    scene_hash: dict[str, str] = {}
+    primitives: dict[str, list[str]] = {}
+    trials = []
+    for cell in suite.cells:
+        if cell.demo not in demo_hash:
+            demo = formats.load_demo(cell.demo)
+            demo_hash[cell.demo] = {"demo": _sha256(cell.demo), "demo_scene": _sha256(demo._scene_path),
+                                    "primitives": list(demo.primitives)}
+        if cell.scene not in scene_hash:
+            formats.load_scene(cell.scene)
+            scene_hash[cell.scene] = _sha256(cell.scene)
+        d = demo_hash[cell.demo]
+        primitives[cell.name] = d["primitives"]
+        for obj in cell.objects:
+            entry = catalogue_entry(obj).model_dump(mode="json", by_alias=True)
+            for index in range(cell.trials):
+                seed = derive_seed(suite.seed, cell.name, obj, index)
+                config = {"demo": d["demo"], "demo_scene": d["demo_scene"],
+                          "scene": scene_hash[cell.scene], "object": entry, "seed": seed,
+                          "retarget_x": cell.retarget_x, "pose_noise": list(cell.pose_noise),
+                          "push": cell.push}
+                trials.append(TrialSpec(key=trial_key(config), cell=cell.name, object=obj,
+                                        index=index, seed=seed, demo=cell.demo, scene=cell.scene,
+                                        retarget_x=cell.retarget_x,
+                                        pose_noise=tuple(cell.pose_noise), push=cell.push))
+    return SuitePlan(suite, trials, primitives)
