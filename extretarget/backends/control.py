@@ -116,3 +116,14 @@ class CartesianImpedance:
         if self.q_null is not None:
             tau += self._Nt @ (self.null_stiffness * (self.q_null - q) - self._null_damping * dq)
         return tau
+
+
+_FK: ArmDynamics | None = None
+
+
+def tcp_pose(q7) -> pin.SE3:
+    """TCP pose of the Panda at arm configuration q (kinematics only; any backend)."""
+    global _FK
+    if _FK is None:
+        _FK = ArmDynamics()
+    return _FK.tcp_pose_at(q7)

@@ -12,5 +12,158 @@ class Primitive:
     object_env: tuple[str, ...]          # σ^x: object-environment contact requirements
     robot_object: str | None             # σ^q: robot-object contact requirement (None: decided by π)
     description: str = ""
+    # Default ε-ball of the goal G_i this primitive is asked to reach (m, deg).
+    pos_tol: float = 0.02
+    rot_tol_deg: float = 15.0
     # Factory of the closed-loop controller run by `execute`; set by the primitive's file.
     controller: Callable[..., Any] | None = field(default=None, compare=False)
+
+
+# ----------------------------------------------------------------------------------- controllers
+# What `execute` hands a primitive's controller, and what the controller hands back. Controllers
+# talk only to a `backends.base.Backend`; the helpers below are the motions they share.
+import numpy as np  # noqa: E402
+import pinocchio as pin  # noqa: E402
+
+from ..formats import GoalBall, Scene  # noqa: E402
+
+#: Gripper opening of the Franka hand, m.
+MAX_WIDTH = 0.08
+#: Translational / rotational Cartesian stiffness for free motion (N/m, Nm/rad).
+FREE_STIFFNESS = np.array([1500.0, 1500.0, 1500.0, 60.0, 60.0, 60.0])
+
+
+class PrimitiveFailed(RuntimeError):
+    """A primitive could not reach its goal; the message says why."""
+
+
+@dataclass
+class Task:
+    """One step of a plan as its controller sees it."""
+
+    goal: GoalBall                      # G_i
+    scene: Scene                        # environment E and object O (geometry only)
+    robot_q: np.ndarray | None = None   # retarget_q result (7 arm + width), if the primitive has σ^q
+    time_limit: float = 20.0            # s of (simulated) time before giving up
+
+    @property
+    def posture(self) -> np.ndarray:
+        """Arm posture for the null space of Cartesian moves: the retargeted q, else home."""
+        q = self.robot_q if self.robot_q is not None else self.scene.robot.home_q
+        return np.asarray(q, dtype=float)[:7]
+
+
+@dataclass
+class Outcome:
+    success: bool
+    reason: str | None = None
+    detail: dict = field(default_factory=dict)
+
+
+def hand_down(x_axis_W) -> np.ndarray:
+    """Rotation of a TCP pointing straight down whose x axis is the horizontal direction given."""
+    x = np.array([x_axis_W[0], x_axis_W[1], 0.0])
+    x /= np.linalg.norm(x)
+    z = np.array([0.0, 0.0, -1.0])
+    return np.column_stack((x, np.cross(z, x), z))
+
+
+def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray) -> np.ndarray:
+    """The target, or the target turned 180 deg about its z (the hand is symmetric), whichever is
+    closer to the current hand orientation (so the wrist never spins half a turn)."""
+    flipped = R_target @ np.diag([-1.0, -1.0, 1.0])
+    return min((R_target, flipped), key=lambda R: np.linalg.norm(pin.log3(R_now.T @ R)))
+
+
+def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
+          speed: float = 0.25, stiffness=None, q_null=None, until=None) -> bool:
+    """Move the TCP to `X_target` along a straight line at `speed` m/s (Cartesian impedance), then
+    wait until within `tol`. Returns whether it arrived (or `until(state)` fired) in `max_time`."""
+    X0 = backend.robot_state().X_WE
+    dist = float(np.linalg.norm(X_target.translation - X0.translation))
+    ang = float(np.linalg.norm(pin.log3(X0.rotation.T @ X_target.rotation)))
+    duration = max(dist / speed, ang / 1.5, backend.control_dt)
+    t0 = backend.time()
+    while True:
+        t = backend.time() - t0
+        s = min(t / duration, 1.0)
+        s = s * s * (3.0 - 2.0 * s)                 # smooth start and stop
+        X = pin.SE3.Interpolate(X0, X_target, s)
+        backend.command_cartesian(X, stiffness=FREE_STIFFNESS if stiffness is None else stiffness,
+                                  q_null=q_null)
+        backend.step()
+        state = backend.robot_state()
+        if until is not None and until(state):
+            return True
+        if s >= 1.0 and np.linalg.norm(state.X_WE.translation - X_target.translation) < tol:
+            return True
+        if t > duration + max_time:
+            return False
+
+
+def hold(backend, seconds: float) -> None:
+    """Keep the current commands for a while (settling)."""
+    for _ in range(max(1, round(seconds / backend.control_dt))):
+        backend.step()
+
+
+def gripper_to(backend, width: float, force: float = 40.0, max_time: float = 1.5) -> float:
+    """Command the gripper and wait until the fingers stop moving; returns the width reached."""
+    backend.command_gripper(width, force)
+    last = backend.robot_state().width
+    t0 = backend.time()
+    still = 0
+    while backend.time() - t0 < max_time:
+        backend.step()
+        w = backend.robot_state().width
+        still = still + 1 if abs(w - last) < 2e-4 else 0
+        last = w
+        if still >= 5:
+            break
+    return last
+
+
+def retreat(backend, up: float = 0.08, back_W=None, speed: float = 0.2, q_null=None) -> None:
+    """Lift the TCP off the object (and back along `back_W`), keeping the hand orientation."""
+    X = backend.robot_state().X_WE
+    p = X.translation + np.array([0.0, 0.0, up])
+    if back_W is not None:
+        p = p + np.asarray(back_W, dtype=float)
+    servo(backend, pin.SE3(X.rotation, p), tol=0.02, max_time=1.0, speed=speed, q_null=q_null)
+
+
+def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max_time: float = 3.0) -> bool:
+    """Joint-impedance move along a straight joint-space line (peak joint speed `speed` rad/s)."""
+    q0 = backend.robot_state().q
+    q_target = np.asarray(q_target, dtype=float)[:7]
+    duration = max(float(np.max(np.abs(q_target - q0))) * 1.5 / speed, backend.control_dt)
+    t0 = backend.time()
+    while True:
+        t = backend.time() - t0
+        s = min(t / duration, 1.0)
+        backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * (q_target - q0))
+        backend.step()
+        if s >= 1.0 and np.max(np.abs(backend.robot_state().q - q_target)) < tol:
+            return True
+        if t > duration + max_time:
+            return False
+
+
+def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
+    """Collision-free relocation to a contact configuration (the paper's move_robot_to).
+
+    Joint impedance along joint-space lines, as the authors do, to the home configuration and to
+    the pre-contact waypoint `q_pre` (retarget_q's configuration backed off a few cm along the
+    approach normal, collision-free); then in to `q_goal` (7 arm joints + gripper width) along the
+    straight Cartesian line of the approach normal, slowly, with the posture held at q_goal, so the
+    fingers never sweep sideways into the object. Returns whether every waypoint was reached.
+    """
+    from ..backends.control import tcp_pose
+
+    q_goal = np.asarray(q_goal, dtype=float)
+    backend.command_gripper(float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH)
+    ok = move_joints(backend, home_q)
+    ok &= move_joints(backend, q_pre)
+    ok &= servo(backend, tcp_pose(q_goal[:7]), tol=0.004, speed=0.05, max_time=1.0,
+                q_null=q_goal[:7])
+    return ok

@@ -1,12 +1,119 @@
-"""grasp: Top-down grasp across the short horizontal extent."""
+"""grasp: Top-down grasp across the short horizontal extent.
+
+Controller (designed, closed loop on the observed object pose, Cartesian impedance): from the
+observed pose it finds the object's horizontal axes and closes across the shorter one, hand
+pointing down, fingertips `depth` below the top face (kept above the wall top when the object
+stands against the wall, so the wall-side finger passes over the wall). It opens, hovers, descends
+while re-centring on the observed top face, closes with a set force, and lifts. Success is
+verified, never assumed: the fingers must stop on the object (width close to the object's extent,
+not closed on air) and the object must rise with the hand.
+"""
 
 from __future__ import annotations
 
-from .base import Primitive
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .. import geometry
+from .base import (MAX_WIDTH, Outcome, Primitive, Task, gripper_to, hand_down, hold,
+                   nearest_hand_yaw, servo)
+
+#: Fingertip below the TCP (`panda_grasptarget`), m: the pads end ~1.2 cm lower.
+TIP_BELOW_TCP = 0.012
+
+
+@dataclass(frozen=True)
+class GraspPose:
+    X_WE: pin.SE3           # TCP at the grasp
+    extent: float           # object extent across the fingers, m
+    top_z: float
+
+
+def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035) -> GraspPose:
+    """The top-down grasp of the object at X_WO (raises PrimitiveFailed-worthy ValueError)."""
+    R = X_WO.rotation
+    ext = np.asarray(obj.extents, dtype=float)
+    corners = geometry.transform_points(X_WO, obj.corners_O)
+    top = float(corners[:, 2].max())
+    centre = X_WO.act(np.asarray(obj.center_O, dtype=float))
+    horizontal = [i for i in range(3) if abs(R[2, i]) < 0.5]
+    if len(horizontal) < 2:
+        raise ValueError("grasp: object is not resting on a face (contact requirement 'ground')")
+    i = min(horizontal, key=lambda k: ext[k])
+    if ext[i] > MAX_WIDTH - 0.006:
+        raise ValueError(f"grasp: shortest horizontal extent {ext[i] * 100:.1f} cm does not fit the "
+                         f"{MAX_WIDTH * 100:.0f} cm opening (contact requirement 'grasp')")
+    closing = R[:, i].copy()
+    closing[2] = 0.0
+    closing /= np.linalg.norm(closing)
+    x_axis = np.cross(closing, [0.0, 0.0, -1.0])
+    z = top - depth
+    if wall is not None:
+        gap = float((centre[:2] - wall.p_WF[:2]) @ wall.normal_W[:2])
+        if gap < 0.5 * ext[i] + 0.03:         # a finger passes over the wall: keep the tips above it
+            z = max(z, wall.height + 0.012 + TIP_BELOW_TCP)
+    z = max(z, TIP_BELOW_TCP + 0.005)
+    if z > top - 0.012:
+        where = "the wall for the wall-side finger" if wall is not None else "the ground"
+        raise ValueError(f"grasp: the object's top ({top * 100:.1f} cm) does not stand clear above "
+                         f"{where} (contact requirement 'grasp')")
+    R_WE = nearest_hand_yaw(hand_down(x_axis), R_now)
+    return GraspPose(pin.SE3(R_WE, np.array([centre[0], centre[1], z])), float(ext[i]), top)
+
+
+@dataclass
+class GraspController:
+    depth: float = 0.035            # fingertips this far below the top face
+    force: float = 40.0             # N per finger
+    lift: float = 0.10              # m
+    lift_speed: float = 0.05        # m/s
+    min_lift: float = 0.08          # the object must rise at least this much
+
+    def __call__(self, backend, task: Task) -> Outcome:
+        obj, wall = task.scene.object, task.scene.wall
+        X_WO = backend.observe_object()
+        try:
+            g = grasp_pose(X_WO, obj, wall, backend.robot_state().X_WE.rotation, self.depth)
+        except ValueError as e:
+            return Outcome(False, str(e))
+        gripper_to(backend, MAX_WIDTH)
+        above = pin.SE3(g.X_WE.rotation, g.X_WE.translation + np.array([0.0, 0.0, 0.08]))
+        if not servo(backend, above, tol=0.01, speed=0.3, q_null=task.posture):
+            return Outcome(False, "grasp: could not reach above the object")
+        # Descend, re-centring on the observed top face (closed loop on x).
+        for z_off in (0.04, 0.0):
+            X_WO = backend.observe_object()
+            try:
+                g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth)
+            except ValueError as e:
+                return Outcome(False, str(e))
+            servo(backend, pin.SE3(g.X_WE.rotation, g.X_WE.translation + [0.0, 0.0, z_off]),
+                  tol=0.004, speed=0.08, max_time=1.0, q_null=task.posture)
+        z0 = backend.observe_object().translation[2]
+        width = gripper_to(backend, 0.0, self.force)
+        detail = {"width_m": width, "extent_m": g.extent}
+        if width < 0.005 or abs(width - g.extent) > 0.02:
+            return Outcome(False, f"grasp: fingers closed to {width * 100:.1f} cm on a "
+                                  f"{g.extent * 100:.1f} cm object (missed it)", detail)
+        X = backend.robot_state().X_WE
+        servo(backend, pin.SE3(X.rotation, X.translation + [0.0, 0.0, self.lift]), tol=0.01,
+              speed=self.lift_speed, max_time=1.0, q_null=task.posture)
+        hold(backend, 0.5)
+        rise = backend.observe_object().translation[2] - z0
+        width = backend.robot_state().width
+        detail.update(rise_m=rise, width_m=width)
+        if rise < self.min_lift or width < 0.005:
+            return Outcome(False, f"grasp: object rose {rise * 100:.1f} cm with the hand "
+                                  f"(needs {self.min_lift * 100:.0f}); it slipped", detail)
+        return Outcome(True, None, detail)
+
 
 GRASP = Primitive(
     name="grasp",
     object_env=("ground",),
     robot_object="grasp",
     description="Top-down grasp across the short horizontal extent",
+    controller=GraspController,
 )

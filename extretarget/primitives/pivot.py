@@ -1,12 +1,150 @@
-"""pivot: Pivot against the wall: stand the object up about its wall-side bottom edge."""
+"""pivot: Pivot against the wall: stand the object up about its wall-side bottom edge.
+
+Controller (designed, compliant, closed loop on the observed object pose). The object lies against
+the wall; the closed fingers press on the face opposite the wall. The motion is a trammel of
+Archimedes, not a rotation about a fixed edge: the top wall-side edge slides down the wall while
+the bottom wall-side edge slides away from it, and the far face's centre P follows
+
+    P(θ) = ((h/2) sin θ + L cos θ,  L sin θ + (h/2) cos θ)      (distance from the wall, height)
+
+for a box of length L along the wall normal and height h, θ the tilt of its long axis. Every tick
+the controller reads the object pose, computes θ and P, and sets a Cartesian-impedance target a
+lead Δθ ahead along that arc plus a small offset into the face: the impedance turns the offsets
+into a lifting force (tangential) and a normal force (friction at the finger), so the fingers
+follow the face instead of a fixed path (the feasibility probe: a fixed-path arc fails, the closed
+loop succeeds). It stops near vertical, retreats and lets the object settle; success = the object
+within 15 deg of upright, resting against the wall.
+"""
 
 from __future__ import annotations
 
-from .base import Primitive
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .. import geometry
+from .base import (MAX_WIDTH, Outcome, Primitive, Task, gripper_to, hand_down, hold, retreat,
+                   servo)
+
+
+@dataclass(frozen=True)
+class PivotGeometry:
+    """How the object sits against the wall at the start (axes fixed in the object frame)."""
+
+    axis_O: np.ndarray      # object-frame unit axis pointing from the wall end to the robot end
+    up_O: np.ndarray        # object-frame unit axis pointing up at the start
+    length: float           # extent along axis_O, m
+    height: float           # extent along up_O, m
+    center_O: np.ndarray
+    normal_W: np.ndarray    # wall normal toward the robot (horizontal)
+
+    @classmethod
+    def of(cls, X_WO: pin.SE3, extents, center_O, normal_W) -> "PivotGeometry":
+        R = X_WO.rotation
+        axes = np.vstack([np.eye(3), -np.eye(3)])
+        axis = axes[np.argmax(axes @ (R.T @ normal_W))]
+        up = axes[np.argmax(axes @ (R.T @ np.array([0.0, 0.0, 1.0])))]
+        ext = np.asarray(extents, dtype=float)
+        return cls(axis, up, float(ext @ np.abs(axis)), float(ext @ np.abs(up)),
+                   np.asarray(center_O, dtype=float), np.asarray(normal_W, dtype=float))
+
+    def tilt(self, X_WO: pin.SE3) -> float:
+        """θ: elevation of the long axis above the horizontal, toward the robot."""
+        d = X_WO.rotation @ self.axis_O
+        return math.atan2(d[2], float(d @ self.normal_W))
+
+    def face_point(self, X_WO: pin.SE3) -> np.ndarray:
+        """Centre of the face opposite the wall, in W."""
+        return X_WO.act(self.center_O + 0.5 * self.length * self.axis_O)
+
+    def stood_pose(self, X_WO: pin.SE3, wall) -> pin.SE3:
+        """Where the trammel motion ends: long axis up, the former top face against the wall."""
+        z = np.array([0.0, 0.0, 1.0])
+        n = self.normal_W
+        third_O = np.cross(self.axis_O, self.up_O)
+        R = np.column_stack((z, -n, np.cross(z, -n))) @ np.vstack((self.axis_O, self.up_O, third_O))
+        t = wall.tangent_W
+        c0 = X_WO.act(self.center_O)
+        c = wall.p_WF + 0.5 * self.height * n + 0.5 * self.length * z + t * float((c0 - wall.p_WF) @ t)
+        return pin.SE3(R, c - R @ self.center_O)
+
+    def arc(self, theta: float) -> np.ndarray:
+        """P(θ) as (distance from the wall, height)."""
+        L, h = self.length, self.height
+        return np.array([0.5 * h * math.sin(theta) + L * math.cos(theta),
+                         L * math.sin(theta) + 0.5 * h * math.cos(theta)])
+
+
+@dataclass
+class PivotController:
+    lead: float = 0.03              # m along the arc ahead of the face centre
+    push: float = 0.012             # m into the face (includes the finger's half thickness)
+    stiffness: float = 1500.0       # N/m, translational Cartesian stiffness while pivoting
+    stop_deg: float = 86.0          # stop pushing at this tilt
+    success_deg: float = 15.0       # upright within this after settling
+    settle_s: float = 1.0
+
+    def __call__(self, backend, task: Task) -> Outcome:
+        scene = task.scene
+        if scene.wall is None:
+            return Outcome(False, "pivot needs a wall (contact requirement 'wall')")
+        n = scene.wall.normal_W
+        X_WO = backend.observe_object()
+        geo = PivotGeometry.of(X_WO, scene.object.extents, scene.object.center_O, n)
+        R_hand = hand_down(-n)
+        backend.command_gripper(0.0, 40.0)
+        t0 = backend.time()
+        K = np.array([self.stiffness] * 3 + [60.0] * 3)
+        q_null = task.posture
+        theta_max = 0.0
+        # Press: approach the face centre until touching (the start may be only near σ^q).
+        P = geo.face_point(X_WO)
+        servo(backend, pin.SE3(R_hand, P + 0.01 * n), tol=0.006, max_time=1.0, speed=0.05,
+              stiffness=K, q_null=q_null)
+        while True:
+            X_WO = backend.observe_object()
+            theta = geo.tilt(X_WO)
+            theta_max = max(theta_max, theta)
+            if theta >= math.radians(self.stop_deg):
+                break
+            if backend.time() - t0 > task.time_limit:
+                return Outcome(False, f"pivot stalled at {math.degrees(theta):.0f} deg "
+                                      f"(time limit {task.time_limit:.0f} s)",
+                               {"tilt_deg": math.degrees(theta)})
+            if theta < math.radians(20.0) and theta_max > math.radians(45.0):
+                return Outcome(False, f"object fell back after reaching {math.degrees(theta_max):.0f} deg")
+            P = geo.face_point(X_WO)
+            dtheta = self.lead / geo.length
+            du, dz = geo.arc(min(theta + dtheta, math.pi / 2)) - geo.arc(theta)
+            d_W = X_WO.rotation @ geo.axis_O           # outward normal of the pushed face
+            target = P + du * n + np.array([0.0, 0.0, dz]) - self.push * d_W
+            backend.command_cartesian(pin.SE3(R_hand, target), stiffness=K, q_null=q_null)
+            backend.step()
+        # Withdraw up and away from the wall, then let the object settle on its own.
+        retreat(backend, up=0.06, back_W=0.06 * n, q_null=q_null)
+        hold(backend, self.settle_s)
+        return self.judge(backend, task, geo)
+
+    def judge(self, backend, task: Task, geo: PivotGeometry) -> Outcome:
+        X_WO = backend.observe_object()
+        tilt = math.degrees(geo.tilt(X_WO))
+        wall = task.scene.wall
+        corners = geometry.transform_points(X_WO, task.scene.object.corners_O)
+        gap = float(np.min((corners[:, :2] - wall.p_WF[:2]) @ wall.normal_W[:2]))
+        detail = {"tilt_deg": tilt, "wall_gap_m": gap}
+        if abs(90.0 - tilt) > self.success_deg:
+            return Outcome(False, f"object not upright after the pivot (tilt {tilt:.0f} deg)", detail)
+        if gap > 0.02:
+            return Outcome(False, f"object stands {gap * 100:.1f} cm off the wall after the pivot", detail)
+        return Outcome(True, None, detail)
+
 
 PIVOT = Primitive(
     name="pivot",
     object_env=("ground", "wall"),
     robot_object="antipodal",
     description="Pivot against the wall: stand the object up about its wall-side bottom edge",
+    controller=PivotController,
 )
