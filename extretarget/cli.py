@@ -93,6 +93,14 @@ def _print_plan(plan, output: Path) -> None:
     console.print(f"total solve {plan.diagnostics.total_solve_ms:.1f} ms, restarts {plan.diagnostics.restarts}")
 
 
+# ----------------------------------------------------------------------------- demos (issue 4)
+# record-demo and segment live in extretarget/demos/cli.py.
+from .demos.cli import record_demo as _record_demo, segment as _segment  # noqa: E402
+
+app.command("record-demo")(_record_demo)
+app.command("segment")(_segment)
+
+
 def main() -> None:  # pragma: no cover - console entry for `python -m extretarget`
     try:
         app()

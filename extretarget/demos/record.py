@@ -88,7 +88,7 @@ class Stroke:
 
 def min_jerk(tau: np.ndarray) -> np.ndarray:
     tau = np.clip(tau, 0.0, 1.0)
-    return tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
+    return np.clip(tau ** 3 * (10 - 15 * tau + 6 * tau ** 2), 0.0, 1.0)
 
 
 # ------------------------------------------------------------------------------------- task geometry
@@ -388,7 +388,10 @@ def record_sim(scene: Scene, task: str, params: TaskParams = TaskParams(), rate_
     w = _World(scene, dt)
     pb, c = w.pb, w.client
     try:
-        hand = pb.createMultiBody(0.2, -1, -1, xyz_s[0].tolist(), quat_s[0].tolist(), physicsClientId=c)
+        # The hand needs a shape for its inertia (a shapeless body does not turn), but touches nothing.
+        ball = pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.03, physicsClientId=c)
+        hand = pb.createMultiBody(0.2, ball, -1, xyz_s[0].tolist(), quat_s[0].tolist(), physicsClientId=c)
+        pb.setCollisionFilterGroupMask(hand, -1, 0, 0, physicsClientId=c)
         drive = pb.createConstraint(hand, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
                                     xyz_s[0].tolist(), childFrameOrientation=quat_s[0].tolist(),
                                     physicsClientId=c)

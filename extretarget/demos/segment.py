@@ -209,34 +209,24 @@ def segment_track(t, xyz, quat, scene: Scene, labels: list[str] | None = None,
     rest = (s.v < p.v_rest) & (s.w < math.radians(p.w_rest_deg))
     min_rest = int(round(p.min_rest_s * p.rate_hz))
     notes = []
-    runs = [(a, b) for a, b in _runs(rest) if b - a >= min_rest]
-    k_end = _odd(p.window_s * p.rate_hz)
+    runs = [[a, b] for a, b in _runs(rest) if b - a >= min_rest]
+    n, k_end = len(s.t), _odd(p.window_s * p.rate_hz)
 
     def pose(r) -> pin.SE3:
         """Mean pose over a rest [a, b) (a window at the track's ends): one sample is too noisy."""
-        a, b = r
-        a, b = (0, k_end) if b <= 1 else (len(s.t) - k_end, len(s.t)) if a >= len(s.t) - 1 else (a, b)
+        a, b = (0, k_end) if r[1] <= 1 else (n - k_end, n) if r[0] >= n - 1 else r
         return pin.SE3(s.rot[a:b].mean().as_matrix(), s.xyz[a:b].mean(axis=0))
-    n = len(s.t)
-    # Interior rests must be freestanding: on the ground, not held in the air.
-    keep = []
-    for a, b in runs:
-        m = (a + b) // 2
-        if a > 0 and b < n and s.low[m] > p.support_tol:
-            notes.append(f"rest {s.t[a]:.2f}-{s.t[b - 1]:.2f} s is off the ground "
-                         f"({s.low[m] * 100:.1f} cm): held, not freestanding; not a switch")
-            continue
-        keep.append([a, b])
+
     # The track's ends act as rests; consecutive rests with no net displacement between them (the
     # filter's edge effects, the hand bumping the object) are one rest.
     mid = lambda r: (r[0] + r[1] - 1) // 2
     merged: list[list[int]] = []
-    for r in [[0, 1], *keep, [n - 1, n]]:
+    for r in [[0, 1], *runs, [n - 1, n]]:
         if merged:
             A, B = pose(merged[-1]), pose(r)
             if (np.linalg.norm(B.translation - A.translation) < p.min_move and
                     math.degrees(geometry.rotation_angle(A.rotation, B.rotation)) < p.min_turn_deg):
-                if r[0] > merged[-1][1] and 0 < r[0] and r[1] < n and merged[-1][0] > 0:
+                if merged[-1][1] > 1 and r[0] < n - 1 and r[0] > merged[-1][1]:
                     notes.append(f"motion {s.t[merged[-1][1]]:.2f}-{s.t[r[0]]:.2f} s moves the object < "
                                  f"{p.min_move * 100:.0f} cm / {p.min_turn_deg:g} deg: ignored")
                 merged[-1] = [min(merged[-1][0], r[0]), max(merged[-1][1], r[1])]
@@ -245,7 +235,15 @@ def segment_track(t, xyz, quat, scene: Scene, labels: list[str] | None = None,
     if len(merged) < 2:
         raise SegmentationError("the object never moves more than "
                                 f"{p.min_move * 100:.0f} cm / {p.min_turn_deg:g} deg")
-    interior = merged[1:-1]
+    # A switch needs a freestanding state: on the ground, not held still in the air.
+    interior = []
+    for r in merged[1:-1]:
+        low = float(np.median(s.low[r[0]:r[1]]))
+        if low > p.support_tol:
+            notes.append(f"rest {s.t[r[0]]:.2f}-{s.t[r[1] - 1]:.2f} s is {low * 100:.1f} cm off the ground: "
+                         "held, not freestanding; not a switch")
+        else:
+            interior.append(r)
     n_motion = len(interior) + 1
     if labels:
         if n_motion < len(labels):
