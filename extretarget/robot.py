@@ -54,6 +54,8 @@ RIGHT_PAD = "panda_rightfinger_pad"
 
 #: Pairs farther apart than this are inactive: their distance is not read further (no gradient).
 ACTIVATION = 0.03
+#: coal GJK/EPA tolerance (m): tighter than the 1e-6 default, which makes distances noisy.
+GJK_TOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -172,7 +174,7 @@ class RobotWorld:
         # pinocchio stores pairs as (smaller, larger) index; robot geometries come first, so the
         # first geometry of an env/object pair is always the robot's.
         self.geom = geom
-        self.geom_data = pin.GeometryData(geom)
+        self._fresh_geometry_data()
         self.pair_kind = np.array(kinds)
         self.pair_names = [f"{geom.geometryObjects[geom.collisionPairs[k].first].name}-"
                            f"{geom.geometryObjects[geom.collisionPairs[k].second].name}"
@@ -191,8 +193,18 @@ class RobotWorld:
         return next(k for k in range(len(firsts))
                     if firsts[k] == robot_geom and seconds[k] == self.object_geom)
 
+    def _fresh_geometry_data(self) -> None:
+        # coal's distance functors keep warm-start state between calls; a fresh GeometryData per
+        # object pose makes every solve a function of its inputs alone (deterministic)
+        self.geom_data = pin.GeometryData(self.geom)
+        for req in self.geom_data.distanceRequests:
+            req.gjk_tolerance = req.epa_tolerance = GJK_TOL
+        self._results = list(self.geom_data.distanceResults)   # references, read after each pass
+
     # ------------------------------------------------------------------ state
     def set_object_pose(self, X_WO: pin.SE3) -> None:
+        """Place the object (and start from fresh distance caches)."""
+        self._fresh_geometry_data()
         self.X_WO = X_WO
         self.geom.geometryObjects[self.object_geom].placement = X_WO * pin.SE3(np.eye(3),
                                                                               self.center_O)
@@ -207,8 +219,7 @@ class RobotWorld:
         pin.updateGeometryPlacements(self.model, self.data, self.geom, self.geom_data)
         pin.computeDistances(self.geom, self.geom_data)
         self.x = x.copy()
-        self._d = np.fromiter((r.min_distance for r in self.geom_data.distanceResults),
-                              float, self.n_pairs)
+        self._d = np.fromiter((r.min_distance for r in self._results), float, self.n_pairs)
         self._grad = {}
         self._frame_J = {}
 
@@ -257,7 +268,7 @@ class RobotWorld:
         g = self._grad.get(k)
         if g is not None:
             return g
-        r = self.geom_data.distanceResults[k]
+        r = self._results[k]
         n = r.normal           # unit, from the first geometry toward the second
         g = np.zeros(9)
         for joint, p, sign in ((self._joint1[k], r.getNearestPoint1(), -1.0),

@@ -70,7 +70,7 @@ class Antipodal:
         g_front = g_front_rot - world.rotation(p.tcp)[:, 0] @ world.frame_jacobian(p.tcp)[:3]
         below_l = self.z_top - world.position(p.left_pad)[2]
         below_r = self.z_top - world.position(p.right_pad)[2]
-        return (np.r_[cone_l, cone_r, down - self._cos_down, front, below_l, below_r],
+        return (np.array([cone_l, cone_r, down - self._cos_down, front, below_l, below_r]),
                 np.vstack([g_l, g_r, g_down, g_front,
                            -world.frame_jacobian(p.left_pad)[2],
                            -world.frame_jacobian(p.right_pad)[2]]))

@@ -22,7 +22,7 @@ class JointLimits:
         return np.zeros(0), np.zeros((0, NX))
 
     def ineq(self, world) -> tuple[np.ndarray, np.ndarray]:
-        return np.r_[world.x - self.lower, self.upper - world.x], self._J
+        return np.concatenate([world.x - self.lower, self.upper - world.x]), self._J
 
     def report(self, world) -> dict[str, float]:
         over = np.maximum(0.0, np.maximum(self.lower - world.x, world.x - self.upper))

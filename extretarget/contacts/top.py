@@ -47,14 +47,14 @@ class Top:
         J = np.zeros((3, 8))
         J[:2] = Jm[:2]
         J[2, 7] = 1.0
-        return np.r_[m[:2] - self.c[:2], world.x[7]], J
+        return np.array([m[0] - self.c[0], m[1] - self.c[1], world.x[7]]), J
 
     def ineq(self, world):
         k = list(self.finger_pairs)
         d = world.distances[k]
         G = np.vstack([world.distance_gradient(i) for i in k])
         down, g_down = world.axis_dot(world.panda.hand, 2, -_Z)
-        return (np.r_[d, STANDOFF_MAX - d, down - self._cos],
+        return (np.concatenate([d, STANDOFF_MAX - d, (down - self._cos,)]),
                 np.vstack([G, -G, g_down]))
 
     def report(self, world) -> dict[str, float]:

@@ -49,7 +49,7 @@ from ..formats import Scene
 from ..robot import ARM_DOF, NX, RobotWorld, pin_q
 
 MAX_RESTARTS = 3
-MAX_ITER = 40
+MAX_ITER = 25
 DLS_ITERS = 60
 DLS_DAMPING = 1e-3
 RESTART_SIGMA = 0.3          # rad, perturbation of the arm seed on restarts
@@ -103,7 +103,7 @@ class PoseTarget:
         a, ga = world.axis_dot(t, 0, R[:, 1])
         b, gb = world.axis_dot(t, 0, R[:, 2])
         c, gc = world.axis_dot(t, 1, R[:, 2])
-        return (np.r_[world.position(t) - self.X.translation, a, b, c],
+        return (np.concatenate([world.position(t) - self.X.translation, (a, b, c)]),
                 np.vstack([J[:3], ga, gb, gc]))
 
     def ineq(self, world):
