@@ -111,8 +111,8 @@ def _push_to_wall(X: pin.SE3, scene: Scene, p: TaskParams) -> Stroke:
     wall = _need_wall(scene, "push to the wall")
     n = wall.normal_W
     # Turn about the vertical by the least angle that squares a horizontal box axis to the wall.
-    axes = X.rotation[:2, :2].T                          # object x, y axes in world xy
-    yaw_err = [math.atan2(np.cross(a, n[:2]), a @ n[:2]) for a in axes]
+    axes = X.rotation[:, :2].T * [1.0, 1.0, 0.0]         # object x, y axes projected on world xy
+    yaw_err = [math.atan2(np.cross(a, n)[2], a @ n) for a in axes]
     yaw = min((((e + math.pi / 4) % (math.pi / 2)) - math.pi / 4 for e in yaw_err), key=abs)
     R = geometry.yaw_rotation(yaw) @ X.rotation
     X1 = pin.SE3(R, X.translation.copy())
