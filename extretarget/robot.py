@@ -174,6 +174,9 @@ class RobotWorld:
         # pinocchio stores pairs as (smaller, larger) index; robot geometries come first, so the
         # first geometry of an env/object pair is always the robot's.
         self.geom = geom
+        self._geom_data_template = pin.GeometryData(geom)
+        for req in self._geom_data_template.distanceRequests:
+            req.gjk_tolerance = req.epa_tolerance = GJK_TOL
         self._fresh_geometry_data()
         self.pair_kind = np.array(kinds)
         self.pair_names = [f"{geom.geometryObjects[geom.collisionPairs[k].first].name}-"
@@ -196,9 +199,7 @@ class RobotWorld:
     def _fresh_geometry_data(self) -> None:
         # coal's distance functors keep warm-start state between calls; a fresh GeometryData per
         # object pose makes every solve a function of its inputs alone (deterministic)
-        self.geom_data = pin.GeometryData(self.geom)
-        for req in self.geom_data.distanceRequests:
-            req.gjk_tolerance = req.epa_tolerance = GJK_TOL
+        self.geom_data = self._geom_data_template.copy()
         self._results = list(self.geom_data.distanceResults)   # references, read after each pass
 
     # ------------------------------------------------------------------ state

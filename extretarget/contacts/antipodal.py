@@ -39,10 +39,10 @@ class Antipodal:
         self.c = world.object_center_W()
         self.z_top = float(corners[:, 2].max())
         self.reach = float(np.max((corners - self.c) @ self.n))   # support of the box along n
-        self.finger_pairs = (world.left_finger_pair, world.right_finger_pair)
+        self.contact_pairs = (world.left_finger_pair, world.right_finger_pair)
         self._cos_cone, self._cos_down = np.cos(CONE_ANGLE), np.cos(DOWN_ANGLE)
 
-    def target(self, flip: bool = False, front_W=None):
+    def target(self, flip: bool = False):
         z_H = -np.cos(TILT) * _Z - np.sin(TILT) * self.n
         R = hand_rotation(-self.n, z_H)
         p = self.c + (self.reach + FINGER_FRONT + 0.002) * self.n
@@ -56,7 +56,7 @@ class Antipodal:
         return r @ self.n - self._cos_cone * nr, g
 
     def eq(self, world):
-        k = list(self.finger_pairs)
+        k = list(self.contact_pairs)
         return world.distances[k], np.vstack([world.distance_gradient(i) for i in k])
 
     def ineq(self, world):
@@ -77,7 +77,7 @@ class Antipodal:
 
     def report(self, world) -> dict[str, float]:
         p = world.panda
-        d = world.distances[list(self.finger_pairs)]
+        d = world.distances[list(self.contact_pairs)]
         cone = 0.0
         for frame in (p.left_pad, p.right_pad):
             r = world.position(frame) - self.c

@@ -60,7 +60,7 @@ class Grasp:
         v = np.array([v[0], v[1], 0.0])
         return v / np.linalg.norm(v)
 
-    def target(self, flip: bool = False, front_W=None):
+    def target(self, flip: bool = False):
         # hand x ⟂ closing axis; pick the yaw whose front faces away from the robot base
         front = np.cross(self.u, -_Z)
         if front[0] < 0:

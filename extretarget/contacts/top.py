@@ -32,14 +32,14 @@ class Top:
 
     def __init__(self, world):
         self.c = top_face_center(world.object_corners_W())
-        self.finger_pairs = (world.left_finger_pair, world.right_finger_pair)
+        self.contact_pairs = (world.left_finger_pair, world.right_finger_pair)
         self._cos = np.cos(DOWN_ANGLE)
         self._pad_to_tip = FINGERTIP_Z_F - PAD_Z_F
 
-    def target(self, flip: bool = False, front_W: np.ndarray | None = None):
-        """(TCP pose, width) that satisfies the requirement with the hand front along front_W."""
-        front = np.array([1.0, 0.0, 0.0]) if front_W is None else front_W
-        R = hand_rotation(-front if flip else front, -_Z)
+    def target(self, flip: bool = False):
+        """(TCP pose, width) that satisfies the requirement: hand front along world +x (or -x)."""
+        front = np.array([-1.0 if flip else 1.0, 0.0, 0.0])
+        R = hand_rotation(front, -_Z)
         return tcp_pose_for_pads(R, self.c + (STANDOFF + self._pad_to_tip) * _Z), 0.0
 
     def eq(self, world):
@@ -50,7 +50,7 @@ class Top:
         return np.array([m[0] - self.c[0], m[1] - self.c[1], world.x[7]]), J
 
     def ineq(self, world):
-        k = list(self.finger_pairs)
+        k = list(self.contact_pairs)
         d = world.distances[k]
         G = np.vstack([world.distance_gradient(i) for i in k])
         down, g_down = world.axis_dot(world.panda.hand, 2, -_Z)
@@ -59,7 +59,7 @@ class Top:
 
     def report(self, world) -> dict[str, float]:
         m, _ = world.pad_midpoint()
-        d = world.distances[list(self.finger_pairs)]
+        d = world.distances[list(self.contact_pairs)]
         band = max(0.0, -d.min(), d.max() - STANDOFF_MAX)
         down = np.arccos(np.clip(-world.rotation(world.panda.hand)[2, 2], -1.0, 1.0))
         return {"top_mm": 1e3 * max(float(np.linalg.norm(m[:2] - self.c[:2])), band, world.x[7]),

@@ -13,6 +13,14 @@ API (stable; the plan builder calls it)::
     a = ik.approach(r.q, X_WO, distance=0.07)   # pre-contact waypoint, same QResult shape
     ik.check("antipodal", q, X_WO)              # residuals of a given configuration
 
+Residual keys: ``top_mm/top_deg``, ``antipodal_mm/antipodal_deg``, ``grasp_mm/grasp_deg`` (the
+requirement), ``collision_free_mm`` (deepest penetration), ``joint_limits_deg/joint_limits_mm``.
+What each requirement means is in its file under `extretarget/contacts/`. Conventions the
+controllers rely on: `top` returns the gripper closed with the fingertips 0-10 mm above the top-face
+centre (the pull descends the rest); `antipodal` returns the fingers touching the object's
+robot-facing side; `grasp` returns the hand AT grasp depth with the gripper open to the short
+extent + 10 mm (closing it grasps; `approach` gives the pre-grasp waypoint straight above).
+
 Method (what the IK speed probe found fast, ik-speed-notes.md):
 
 1. the requirement computes a target hand pose geometrically (contact point, wall normal, hand
@@ -93,7 +101,7 @@ class PoseTarget:
     def __init__(self, X_WT: pin.SE3):
         self.X = X_WT
 
-    def target(self, flip=False, front_W=None):
+    def target(self, flip=False):
         return self.X, None
 
     def eq(self, world):
@@ -146,16 +154,15 @@ class RobotIK:
     def solve(self, requirement: str, X_WO: pin.SE3, seed: int = 0, q_seed=None) -> QResult:
         t0 = time.perf_counter()
         req = self.requirement(requirement, X_WO)
-        excluded = req.finger_pairs if requirement in ("top", "antipodal") else ()
         start = self._seed_x(q_seed)
         if getattr(req, "infeasible", None):
             self.world.update(start)
-            res = self._residuals([req], start)
+            res = self._residuals([req])
             return QResult(q=start, success=False, residuals=res,
                            solve_ms=1e3 * (time.perf_counter() - t0), restarts=0,
                            failed=req.name, best_residual=_violation(res)[0],
                            message=f"{req.name}: {req.infeasible}", requirement=requirement)
-        return self._run(req, CollisionFree(self.world, exclude=excluded), start, seed, t0)
+        return self._run(req, self._collision(req), start, seed, t0)
 
     def approach(self, q, X_WO: pin.SE3, distance: float = 0.07, seed: int = 0) -> QResult:
         """A configuration with the TCP `distance` m back from the contact configuration q.
@@ -179,10 +186,8 @@ class RobotIK:
     def check(self, requirement: str, q, X_WO: pin.SE3) -> dict[str, float]:
         """Residuals (mm / deg violations) of configuration q for the requirement at X_WO."""
         req = self.requirement(requirement, X_WO)
-        excluded = req.finger_pairs if requirement in ("top", "antipodal") else ()
-        x = self._seed_x(q)
-        self.world.update(x)
-        return self._residuals([req, CollisionFree(self.world, exclude=excluded)], x)
+        self.world.update(self._seed_x(q))
+        return self._residuals([req, self._collision(req)])
 
     # ------------------------------------------------------------------ internals
     def _seed_x(self, q) -> np.ndarray:
@@ -193,7 +198,11 @@ class RobotIK:
             raise ValueError(f"q must have 7 (arm) or 8 (arm + width) entries, got {q.shape}")
         return q.copy() if q.shape == (NX,) else np.r_[q, SEED_WIDTH]
 
-    def _residuals(self, reqs, x) -> dict[str, float]:
+    def _collision(self, req) -> CollisionFree:
+        """Collision-freedom except the finger-object pairs the requirement itself sets (contact)."""
+        return CollisionFree(self.world, exclude=getattr(req, "contact_pairs", ()))
+
+    def _residuals(self, reqs) -> dict[str, float]:
         out = {}
         for r in (*reqs, self.limits):
             out.update(r.report(self.world))
@@ -217,7 +226,7 @@ class RobotIK:
             x_ws = self._dls(X_T, x0)
             x, how = self._polish(reqs, x_ws)
             self.world.update(x)
-            res = self._residuals(reqs, x)
+            res = self._residuals(reqs)
             viol, name = _violation(res)
             attempts.append(f"{how}{' flipped' if flip else ''}: {viol:.3g}")
             if best is None or viol < best[0]:
@@ -226,8 +235,14 @@ class RobotIK:
                 break
         viol, name, x, res = best
         ok = viol <= 1.0
-        msg = "" if ok else (f"{name}: could not be met (smallest max residual "
-                             f"{viol:.3g} mm/deg after {len(attempts)} attempts)")
+        msg = ""
+        if not ok:
+            msg = (f"{name}: could not be met (smallest max residual {viol:.3g} mm/deg after "
+                   f"{len(attempts)} attempts)")
+            if name == collision.name:
+                self.world.update(x)
+                pair, d = collision.worst_pair(self.world)
+                msg += f"; deepest penetration {pair} {-d * 1e3:.1f} mm"
         return QResult(q=x, success=ok, residuals=res, solve_ms=1e3 * (time.perf_counter() - t0),
                        restarts=len(attempts) - 1, failed=None if ok else name,
                        best_residual=float(viol), message=msg, requirement=req.name,
