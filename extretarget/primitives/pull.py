@@ -1,12 +1,96 @@
-"""pull: Pull from the top: press down on the top face and drag."""
+"""pull: Pull from the top: press down on the top face and drag.
+
+Designed controller (Cartesian impedance). From the top contact σ^q (closed fingertips over the top
+face centre) it descends until the fingers feel the object, then drags the object toward G_i while
+pressing down: the target sits `press` below the contact height, so the impedance presses with
+about K * press newtons and finger-object friction (0.5 here) beats ground friction (0.25). The
+drag is re-aimed every tick from the observed object pose, and the hand turns about the vertical
+by the remaining yaw error (the pressed patch carries the object's yaw). Then it releases upward.
+"""
 
 from __future__ import annotations
 
-from .base import Primitive
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .. import geometry
+from .base import Outcome, Primitive, Task, hold, retreat, servo
+
+
+@dataclass
+class PullController:
+    press: float = 0.015            # m below the contact height (force ~ stiffness * press)
+    speed: float = 0.05             # m/s drag speed
+    touch_force: float = 2.0        # N: contact detected
+    margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
+    stiffness: float = 1500.0
+
+    def __call__(self, backend, task: Task) -> Outcome:
+        goal = task.goal
+        X_G = goal.X
+        K = np.array([self.stiffness] * 3 + [80.0] * 3)
+        backend.command_gripper(0.0)
+        X = backend.observe_object()
+        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        tcp = backend.robot_state().X_WE
+        touched = servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)),
+                        tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
+                        until=lambda s: backend.contact_force("object") > self.touch_force)
+        if not touched or backend.contact_force("object") <= self.touch_force:
+            return Outcome(False, "pull: no contact with the top face (contact requirement 'top')")
+        z_contact = backend.robot_state().X_WE.translation[2]
+        t0 = backend.time()
+        target = backend.robot_state().X_WE.copy()
+        lost = 0
+        while True:
+            X = backend.observe_object()
+            e = X_G.translation[:2] - X.translation[:2]
+            dist = float(np.linalg.norm(e))
+            yaw_err = float(pin.log3(X_G.rotation @ X.rotation.T)[2])
+            if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
+                break
+            if backend.time() - t0 > task.time_limit:
+                return Outcome(False, f"pull did not reach G_i in {task.time_limit:.0f} s "
+                                      f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)")
+            # Contact points flicker for a tick or two; a lost contact is one that stays lost.
+            lost = lost + 1 if backend.contact_force("object") < 0.5 else 0
+            if lost * backend.control_dt > 0.3:
+                return Outcome(False, "pull: lost the top contact while dragging")
+            step = min(self.speed * backend.control_dt, dist)
+            tcp = backend.robot_state().X_WE
+            p = target.translation.copy()
+            p[:2] += step * e / max(dist, 1e-6)
+            # Keep the target close to the hand so a stalled object does not wind up a big force.
+            lag = p[:2] - tcp.translation[:2]
+            if np.linalg.norm(lag) > 0.02:
+                p[:2] = tcp.translation[:2] + 0.02 * lag / np.linalg.norm(lag)
+            p[2] = z_contact - self.press
+            dyaw = float(np.clip(yaw_err, -0.5 * backend.control_dt, 0.5 * backend.control_dt))
+            R = geometry.yaw_rotation(dyaw) @ target.rotation
+            target = pin.SE3(R, p)
+            backend.command_cartesian(target, stiffness=K, q_null=task.posture)
+            backend.step()
+        backend.command_cartesian(pin.SE3(target.rotation, np.append(target.translation[:2], z_contact)),
+                                  stiffness=K, q_null=task.posture)
+        hold(backend, 0.2)
+        retreat(backend, up=0.06, q_null=task.posture)
+        hold(backend, 0.3)
+        X = backend.observe_object()
+        pos = float(np.linalg.norm(X.translation - X_G.translation))
+        rot = math.degrees(geometry.rotation_angle(X.rotation, X_G.rotation))
+        if not goal.contains(X):
+            return Outcome(False, f"pull ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i",
+                           {"pos_err": pos, "rot_err_deg": rot})
+        return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot})
+
 
 PULL = Primitive(
     name="pull",
     object_env=("ground",),
     robot_object="top",
     description="Pull from the top: press down on the top face and drag",
+    controller=PullController,
 )

@@ -1,12 +1,153 @@
-"""push: Push from the side; the policy chooses its own contact."""
+"""push: Push from the side; the policy chooses its own contact.
+
+Designed controller (goal-conditioned, closed loop on the observed object pose; the learned policy
+of issue 6 may replace it behind the same interface). Every tick it compares the object pose with
+G_i and picks a contact itself:
+- the face whose inward normal best matches the direction to the goal, kept with hysteresis (a
+  face change must be clearly better, the probe's designed push flip-flopped without it);
+- a point offset along that face so the push turns the object toward the goal yaw: pushing at
+  r = a n + s t with force -n gives a torque -s (t x n)_z, so the sign of the offset follows from
+  the yaw error (choosing it from the push direction turned boxes the wrong way in the probe);
+- a push direction tilted toward the goal within the finger-object friction cone.
+Re-contacts (a new face, or the object turned away from the fingers) go over the top of the object,
+never around it. Goals flush against a wall need nothing special: pushing into the wall uses it as
+a fence that squares the face. Long pushes are split: the translation target is at most
+`max_leg` ahead, re-aimed each tick. Done when the observed pose is well inside G_i.
+"""
 
 from __future__ import annotations
 
-from .base import Primitive
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .. import geometry
+from .base import (Outcome, Primitive, Task, hand_down, hold, nearest_hand_yaw, retreat, servo)
+
+
+def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
+    return float(pin.log3(R_goal @ R_now.T)[2])
+
+
+@dataclass
+class PushController:
+    margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
+    hysteresis: float = 0.35        # alignment gain a new face needs over the current one
+    lead: float = 0.012             # m the TCP target runs ahead of the contact point
+    max_tilt_deg: float = 20.0      # push direction off the face normal (friction cone 26 deg)
+    yaw_gain: float = 0.25          # m of contact offset per rad of yaw error
+    stiffness: float = 1500.0
+
+    def __call__(self, backend, task: Task) -> Outcome:
+        obj, goal = task.scene.object, task.goal
+        X_G = goal.X
+        ext = np.asarray(obj.extents, dtype=float)
+        K = np.array([self.stiffness] * 3 + [60.0] * 3)
+        t0 = backend.time()
+        face = None
+        backend.command_gripper(0.0)
+        while True:
+            X = backend.observe_object()
+            e = X_G.translation[:2] - X.translation[:2]
+            dist = float(np.linalg.norm(e))
+            yaw_err = _yaw_error(X.rotation, X_G.rotation)
+            if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
+                # Hold still a moment: done only if the object stays inside once it stops.
+                tcp = backend.robot_state().X_WE
+                backend.command_cartesian(tcp, stiffness=K, q_null=task.posture)
+                hold(backend, 0.25)
+                X = backend.observe_object()
+                if goal.contains(X):
+                    break
+                continue
+            if backend.time() - t0 > task.time_limit:
+                return Outcome(False, f"push did not reach G_i in {task.time_limit:.0f} s "
+                                      f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)",
+                               {"pos_err": dist, "rot_err_deg": math.degrees(yaw_err)})
+            faces = self._faces(X, ext, obj.center_O)
+            u = e / dist if dist > 1e-3 else None
+            score = [(-f["n"]) @ u if u is not None else 0.0 for f in faces]
+            best = int(np.argmax(score))
+            # Faces change only for translation: in the turning regime near the goal u is noise.
+            translating = u is not None and dist > 0.75 * goal.pos_tol
+            if face is None or (translating and score[best] > score[face] + self.hysteresis):
+                face = best
+                contact = True
+            else:
+                contact = False
+            f = faces[face]
+            # Offset along the face that turns the object toward the goal yaw.
+            turn = float(np.cross(f["t"], f["n"]))
+            s = float(np.clip(-self.yaw_gain * yaw_err / turn, -0.7 * f["b"], 0.7 * f["b"]))
+            if u is not None and dist > 0.5 * goal.pos_tol:
+                d = -f["n"]
+                tilt = math.atan2(float(np.cross(d, u)), float(d @ u))
+                tilt = float(np.clip(tilt, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
+                d = geometry.yaw_rotation(tilt)[:2, :2] @ d
+            else:
+                d = -f["n"]
+            p_c = f["c"] + s * f["t"]
+            z = max(0.5 * f["h"], 0.02)
+            tcp = backend.robot_state().X_WE
+            R = nearest_hand_yaw(hand_down(np.append(f["t"], 0.0)), tcp.rotation)
+            off = np.append(p_c - tcp.translation[:2], 0.0)
+            far = np.linalg.norm(off[:2] - (off[:2] @ f["n"]) * f["n"]) > 0.03 or \
+                (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
+            if contact or far:
+                self._recontact(backend, task, X, f, p_c, z, R)
+                continue
+            step = min(self.lead, max(dist, f["b"] * abs(yaw_err)) + 0.004)
+            target = np.append(p_c + step * d - 0.004 * f["n"], z)
+            backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=task.posture)
+            backend.step()
+        retreat(backend, up=0.06, back_W=np.append(0.03 * faces[face]["n"], 0.0), q_null=task.posture)
+        hold(backend, 0.3)
+        X = backend.observe_object()
+        pos = float(np.linalg.norm(X.translation[:2] - X_G.translation[:2]))
+        rot = math.degrees(abs(_yaw_error(X.rotation, X_G.rotation)))
+        detail = {"pos_err": pos, "rot_err_deg": rot}
+        if not goal.contains(X):
+            return Outcome(False, f"push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
+        return Outcome(True, None, detail)
+
+    @staticmethod
+    def _faces(X: pin.SE3, ext: np.ndarray, center_O) -> list[dict]:
+        """The object's vertical faces: outward normal n, tangent t, centre c (2-D), half-length b."""
+        R = X.rotation
+        c0 = X.act(np.asarray(center_O, dtype=float))
+        up = int(np.argmax(np.abs(R[2, :])))
+        horizontal = [i for i in range(3) if i != up]
+        faces = []
+        for i in horizontal:
+            j = next(k for k in horizontal if k != i)
+            for sign in (1.0, -1.0):
+                n = sign * R[:2, i]
+                n = n / np.linalg.norm(n)
+                faces.append({"n": n, "t": np.array([-n[1], n[0]]), "c": c0[:2] + 0.5 * ext[i] * n,
+                              "b": 0.5 * ext[j], "h": ext[up]})
+        return faces
+
+    def _recontact(self, backend, task: Task, X: pin.SE3, f: dict, p_c, z, R) -> None:
+        """Over the top of the object to a point 4 cm out from the face, then down beside it."""
+        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        tcp = backend.robot_state().X_WE
+        high = max(top + 0.06, tcp.translation[2])
+        pre = np.append(p_c + 0.04 * f["n"], z)
+        servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
+              speed=0.3, max_time=0.5, q_null=task.posture)
+        servo(backend, pin.SE3(R, np.append(pre[:2], high)), tol=0.015, speed=0.3, max_time=0.5,
+              q_null=task.posture)
+        servo(backend, pin.SE3(R, pre), tol=0.006, speed=0.2, max_time=0.5, q_null=task.posture)
+        servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.08,
+              max_time=0.3, q_null=task.posture)
+
 
 PUSH = Primitive(
     name="push",
     object_env=("ground",),
     robot_object=None,
     description="Push from the side; the policy chooses its own contact",
+    controller=PushController,
 )
