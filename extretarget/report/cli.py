@@ -18,6 +18,7 @@ console = Console()
 err_console = Console(stderr=True)
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 1
+EXIT_INTERRUPTED = 130
 
 
 def _fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
@@ -75,6 +76,9 @@ def run(
         _fail(str(e))
     except RunnerError as e:
         _fail(str(e), EXIT_RUN_FAILED)
+    except KeyboardInterrupt:
+        _fail(f"interrupted; finished trials are saved in {out / 'trials.jsonl'}, rerun the same "
+              f"command to resume", EXIT_INTERRUPTED)
     rate = f", {summary.successes} succeeded" if summary.ran else ""
     console.print(f"{summary.planned} trials planned, {summary.already_done} already done, "
                   f"ran {summary.ran}{rate} in {summary.elapsed_s:.1f} s -> {out}", highlight=False)

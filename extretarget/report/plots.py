@@ -38,14 +38,16 @@ def success_chart(cells: dict[str, dict], path: str | Path, title: str) -> Path:
     ax.bar(x[has_hw] + width / 2, hw[has_hw], width, yerr=hw_err[:, has_hw], capsize=3,
            color="tab:gray", hatch="//", edgecolor="white", label="hardware (paper)")
     for i, c in enumerate(names):
-        e = cells[c]["sim"]
-        ax.text(x[i] - width / 2, 0.02, f"{e['k']}/{e['n']}", ha="center", va="bottom", fontsize=7,
-                color="white" if e["n"] and e["k"] / e["n"] > 0.1 else "black", rotation=90)
+        for side, e in ((-1, cells[c]["sim"]), (1, cells[c]["paper"])):
+            if e:
+                ax.text(x[i] + side * width / 2, 0.02, f"{e['k']}/{e['n']}", ha="center",
+                        va="bottom", fontsize=7, rotation=90)
     ax.set_xticks(x, [cells[c]["label"] for c in names], rotation=30, ha="right")
-    ax.set_ylim(0, 1.05)
+    ax.set_ylim(0, 1.2)  # the band above 1 holds the legend
+    ax.set_yticks(np.linspace(0, 1, 6))
     ax.set_ylabel("success rate (Wilson 95% CI)")
     ax.set_title(title, fontsize=10)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper center", ncols=2, fontsize=8, frameon=False)
     ax.grid(axis="y", alpha=0.3)
     path = Path(path)
     fig.savefig(path, dpi=120)

@@ -138,6 +138,8 @@ _WORKER_FN: dict[str, TrialFn] = {}  # per process: the resolved trial function,
 
 
 def _init_worker(trial_fn) -> None:
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the runner's to handle
     _die_with_parent()
     _WORKER_FN["fn"] = resolve_trial_fn(trial_fn)
 
@@ -174,20 +176,24 @@ def _serial(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[
 def _pool(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tuple[TrialSpec, dict]]:
     for k, v in THREAD_ENV.items():  # inherited by the spawned workers
         os.environ.setdefault(k, v)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
-                             initializer=_init_worker, initargs=(trial_fn,)) as pool:
-        pending = {pool.submit(_pool_task, spec.as_dict()): spec for spec in todo}
-        try:
-            while pending:
-                done, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    yield pending.pop(fut), fut.result()
-        except BrokenProcessPool:
-            raise RunnerError("a worker process died (crash or out of memory); finished trials are "
-                              "saved, rerun the same command to resume") from None
-        finally:
-            for fut in pending:
-                fut.cancel()
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
+                               initializer=_init_worker, initargs=(trial_fn,))
+    pending = {pool.submit(_pool_task, spec.as_dict()): spec for spec in todo}
+    try:
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                yield pending.pop(fut), fut.result()
+    except BrokenProcessPool:
+        raise RunnerError("a worker process died (crash or out of memory); finished trials are "
+                          "saved, rerun the same command to resume") from None
+    finally:
+        # Interrupted (Ctrl-C, an error, the consumer gone): drop queued trials and stop the running
+        # ones now rather than after they finish. Python < 3.14 has no pool.terminate_workers().
+        workers_left = list((pool._processes or {}).values()) if pending else []
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in workers_left:
+            proc.terminate()
 
 
 def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tuple[TrialSpec, dict]]:
@@ -209,7 +215,13 @@ def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tup
         while pending:
             ready, _ = ray.wait(list(pending), num_returns=1)
             for ref in ready:
-                yield pending.pop(ref), ray.get(ref)
+                spec = pending.pop(ref)
+                try:
+                    outcome = ray.get(ref)
+                except ray.exceptions.RayError as e:  # the worker died even after Ray's retries
+                    outcome = {"key": spec.key, "error": f"{type(e).__name__}: {e}".splitlines()[0],
+                               "traceback": str(e)}
+                yield spec, outcome
     finally:
         if started:
             ray.shutdown()
