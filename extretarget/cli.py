@@ -100,6 +100,11 @@ from .demos.cli import record_demo as _record_demo, segment as _segment  # noqa:
 app.command("record-demo")(_record_demo)
 app.command("segment")(_segment)
 
+# ----------------------------------------------------------------------------- report (issue 5)
+from .report.cli import app as _report_app  # noqa: E402
+
+app.add_typer(_report_app, name="report")
+
 
 def main() -> None:  # pragma: no cover - console entry for `python -m extretarget`
     try:

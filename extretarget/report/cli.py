@@ -48,7 +48,7 @@ def run(
     workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-j", min=1,
                                 help="Parallel worker processes (Ray: CPUs of a new local instance)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o",
-                                       help="Results directory [default: out/<suite name>]."),
+                                       help="Results directory (default: out/<suite name>)."),
     ray: Optional[str] = typer.Option(None, "--ray", metavar="[ADDRESS]",
                                       help="Run as Ray tasks: bare for a new local instance, or the "
                                            "address of a running cluster (e.g. auto, ray://host:10001)."),
