@@ -132,7 +132,7 @@ class RobotWorld:
     """Robot, environment and object of one Scene; evaluate everything at a configuration at once.
 
     ``update(x)`` runs forward kinematics, joint Jacobians and one distance pass; the accessors then
-    read the results. Pair kinds: ``pair_kind[k]`` is "env", "object" or "self".
+    read the results; ``pair_names[k]`` names pair k.
     """
 
     def __init__(self, scene: Scene, activation: float = ACTIVATION):
@@ -149,26 +149,19 @@ class RobotWorld:
         def add_env(name, X_WB, shape):
             return geom.addGeometryObject(pin.GeometryObject(name, 0, 0, X_WB, shape))
 
-        env = [("ground", add_env("ground", pin.SE3.Identity(),
-                                  coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0)), _GROUND_LINKS)]
+        env = [(add_env("ground", pin.SE3.Identity(),
+                        coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0)), _GROUND_LINKS)]
         if scene.wall is not None:
-            env.append(("wall", add_env("wall", scene.wall.X_WB, coal.Box(*scene.wall.size)),
-                        _ENV_LINKS))
+            env.append((add_env("wall", scene.wall.X_WB, coal.Box(*scene.wall.size)), _ENV_LINKS))
         for i, ob in enumerate(scene.obstacles):
-            env.append((f"obstacle{i}", add_env(f"obstacle{i}", ob.X_WB, coal.Box(*ob.size)),
-                        _ENV_LINKS))
+            env.append((add_env(f"obstacle{i}", ob.X_WB, coal.Box(*ob.size)), _ENV_LINKS))
         self.center_O = np.asarray(scene.object.center_O, dtype=float)
         self.extents_O = np.asarray(scene.object.extents, dtype=float)
         self.object_geom = add_env("object", pin.SE3.Identity(), coal.Box(*self.extents_O))
 
-        pairs, kinds = [], []
-        for _, g, links in env:
-            for link in links:
-                pairs.append((gid[link], g)); kinds.append("env")
-        for link in _GROUND_LINKS:
-            pairs.append((gid[link], self.object_geom)); kinds.append("object")
-        for a, b in _SELF_PAIRS:
-            pairs.append((gid[a], gid[b])); kinds.append("self")
+        pairs = [(gid[link], g) for g, links in env for link in links]
+        pairs += [(gid[link], self.object_geom) for link in _GROUND_LINKS]
+        pairs += [(gid[a], gid[b]) for a, b in _SELF_PAIRS]
         for a, b in pairs:
             geom.addCollisionPair(pin.CollisionPair(a, b))
         # pinocchio stores pairs as (smaller, larger) index; robot geometries come first, so the
@@ -178,7 +171,6 @@ class RobotWorld:
         for req in self._geom_data_template.distanceRequests:
             req.gjk_tolerance = req.epa_tolerance = GJK_TOL
         self._fresh_geometry_data()
-        self.pair_kind = np.array(kinds)
         self.pair_names = [f"{geom.geometryObjects[geom.collisionPairs[k].first].name}-"
                            f"{geom.geometryObjects[geom.collisionPairs[k].second].name}"
                            for k in range(len(pairs))]
