@@ -76,6 +76,7 @@ class SimBackend:
         self.latency = float(latency)
         self.perception_dt = 1.0 / perception_hz
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        self.observers: list = []           # called after every control step (video recording)
         self.dyn = ArmDynamics()
         self._build()
         self.reset(seed=seed)
@@ -286,6 +287,8 @@ class SimBackend:
             self.steps += 1
             self._read_state()
         self._record_object()
+        for observer in self.observers:
+            observer(self)
         p = self._tracks[-1][1].translation
         if p[2] < -0.05 or np.linalg.norm(p[:2]) > 1.6:
             raise ObjectKnockedOff(f"object left the workspace at {np.round(p, 3).tolist()}")

@@ -1,0 +1,181 @@
+"""Algorithm 1 (paper Sec. IV-E, compose_policy) on a backend: `extretarget execute`.
+
+    plan = build_plan(demo, scene)                   (or a saved plan: its goals G_i)
+    for each step i:
+        x   = the OBSERVED object pose
+        q   = retarget_q(σ_i^q, x)                    (re-solved online from what is seen)
+        move_robot_to(q)                              (home -> pre-contact waypoint -> contact)
+        run π_σi until x ∈ G_i or its time limit      (the primitive's own success check)
+        withdraw
+    success = the scene's task goal 𝒢 (FORMATS.md `goal`) on the true object pose
+
+Every outcome is a `formats.TrialResult`: infeasible plans, unreachable goals, an object knocked off
+the table or a primitive that times out give `success: false` with the reason and the failing
+primitive, never an exception. Bad input (unreadable files, unknown options) raises FormatError /
+ValueError as everywhere else.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import geometry
+from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
+                      load_plan, load_scene)
+from .primitives import REGISTRY
+from .primitives.base import PrimitiveFailed, Task, hold, move_joints, move_robot_to, retreat
+
+log = logging.getLogger(__name__)
+
+#: Simulated-time budget of each primitive, s.
+TIME_LIMITS = {"push": 30.0, "pull": 20.0, "pivot": 20.0, "grasp": 15.0}
+PUSH_CONTROLLERS = ("designed",)
+
+
+class _Failed(Exception):
+    def __init__(self, primitive: str | None, reason: str):
+        super().__init__(reason)
+        self.primitive, self.reason = primitive, reason
+
+
+def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int = 0,
+              retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
+              push: str = "designed", plan: Path | None = None, video: Path | None = None,
+              gui: bool = False) -> TrialResult:
+    """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring)."""
+    from .backends.sim import ObjectKnockedOff, SimBackend
+    from .retarget.plan import Infeasible, build_plan
+
+    if push not in PUSH_CONTROLLERS:
+        raise ValueError(f"push controller {push!r} is not available (available: "
+                         f"{', '.join(PUSH_CONTROLLERS)})")
+    t_wall = time.perf_counter()
+    demo_m = load_demo(demo)
+    scene_m = load_scene(scene)
+    if object is not None:
+        scene_m = scene_m.with_object(object)
+    result = TrialResult(scene=str(scene), demo=str(demo), object=scene_m.object.name,
+                         task=demo_m.name, retarget_x=retarget_x, seed=seed,
+                         pose_noise=[float(pose_noise[0]), float(pose_noise[1])], push=push,
+                         success=False)
+    try:
+        plan_m = load_plan(plan) if plan is not None else build_plan(
+            demo_m, scene_m, retarget_x=retarget_x, seed=seed)
+    except Infeasible as e:
+        result.failure_reason, result.failed_primitive = f"infeasible plan: {e}", e.primitive
+        result.wall_time = time.perf_counter() - t_wall
+        return result
+
+    with SimBackend(scene_m, seed=seed, pose_noise=pose_noise, gui=gui) as backend:
+        recorder = None
+        if video is not None:
+            from .render import Recorder
+            recorder = Recorder(backend)
+        try:
+            _execute(backend, scene_m, plan_m, seed, result)
+            result.success, reason = _task_success(backend, scene_m, plan_m)
+            if not result.success:
+                result.failure_reason = reason
+                result.failed_primitive = plan_m.steps[-1].primitive
+        except _Failed as e:
+            result.failure_reason, result.failed_primitive = e.reason, e.primitive
+        except ObjectKnockedOff as e:
+            current = result.steps[-1].primitive if result.steps else plan_m.steps[0].primitive
+            result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current
+        result.sim_time = backend.time()
+        if recorder is not None and recorder.frames:
+            recorder.save(video)
+    result.wall_time = time.perf_counter() - t_wall
+    log.info("trial %s: %s", "succeeded" if result.success else "failed",
+             result.failure_reason or f"{len(result.steps)} steps")
+    return result
+
+
+def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> None:
+    from .retarget.robot_ik import RobotIK
+
+    ik = RobotIK(scene)
+    home = scene.robot.home_q
+    for i, step in enumerate(plan.steps):
+        prim = REGISTRY[step.primitive]
+        log.info("step %d/%d: %s", i + 1, len(plan.steps), step.primitive)
+        t0, n0 = backend.time(), backend.steps
+        X_obs = backend.observe_object()
+        q = None
+        if prim.robot_object is not None:
+            q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
+            r = ik.solve(prim.robot_object, X_obs, seed=seed, q_seed=q_seed)
+            if not r.success:
+                raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
+                                              f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
+            pre = ik.approach(r.q, X_obs, seed=seed)
+            if not pre.success:
+                raise _Failed(step.primitive, f"move_robot_to: no collision-free pre-contact "
+                                              f"waypoint for '{prim.robot_object}'")
+            move_robot_to(backend, r.q, q_pre=pre.q, home_q=home)
+            q = r.q
+        else:
+            move_joints(backend, home)
+        task = Task(goal=step.goal, scene=scene, robot_q=q,
+                    time_limit=TIME_LIMITS.get(step.primitive, 20.0))
+        try:
+            out = prim.controller()(backend, task)
+        except PrimitiveFailed as e:
+            out = None
+            reason = str(e)
+        X = backend.object_pose()
+        pos_err = float(np.linalg.norm(X.translation - step.goal.X.translation))
+        rot_err = math.degrees(geometry.rotation_angle(X.rotation, step.goal.X.rotation))
+        ok = out is not None and out.success
+        reason = (out.reason if out is not None else reason) if not ok else None
+        result.steps.append(StepResult(primitive=step.primitive, success=ok, failure_reason=reason,
+                                       steps=round((backend.steps - n0) * backend.physics.dt / backend.control_dt),
+                                       sim_time=backend.time() - t0, final_pos_err=pos_err,
+                                       final_rot_err_deg=rot_err))
+        if not ok:
+            raise _Failed(step.primitive, reason or "primitive failed")
+        if step.primitive != "grasp":
+            retreat(backend, up=0.05)
+
+
+def _task_success(backend, scene: Scene, plan) -> tuple[bool, str | None]:
+    """The task goal 𝒢 on the true object pose (FORMATS.md `goal`; default per its rules)."""
+    goal = scene.goal
+    last = plan.steps[-1]
+    if goal is None:
+        goal = LiftedGoal(kind="lifted") if last.primitive == "grasp" else None
+    if isinstance(goal, LiftedGoal):
+        X0 = backend.object_pose()
+        hold(backend, goal.hold_s)
+        X = backend.object_pose()
+        rest = geometry.rest_height(X.rotation, scene.object.corners_O)
+        lift = min(X.translation[2], X0.translation[2]) - rest
+        if lift >= goal.height:
+            return True, None
+        return False, f"task goal: object lifted {lift * 100:.1f} cm, needs {goal.height * 100:.0f} cm"
+    X = backend.object_pose()
+    if isinstance(goal, RegionGoal):
+        c = X.act(np.asarray(scene.object.center_O, dtype=float))
+        if np.all(c >= goal.min) and np.all(c <= goal.max):
+            return True, None
+        return False, f"task goal: object centre {np.round(c, 3).tolist()} outside the region"
+    if isinstance(goal, PoseGoal):
+        pos = float(np.linalg.norm(X.translation - np.asarray(goal.xyz)))
+        rot = 0.0
+        if goal.yaw_deg is not None:
+            yaw = math.degrees(math.atan2(X.rotation[1, 0], X.rotation[0, 0]))
+            rot = abs((yaw - goal.yaw_deg + 180.0) % 360.0 - 180.0)
+        if pos <= goal.pos_tol and rot <= goal.rot_tol_deg:
+            return True, None
+        return False, f"task goal: {pos * 100:.1f} cm, {rot:.0f} deg from the goal pose"
+    if last.goal.contains(X):
+        return True, None
+    return False, "task goal: final pose outside the last goal"
+
+
+__all__ = ["run_trial"]
