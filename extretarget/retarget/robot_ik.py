@@ -59,6 +59,7 @@ from ..robot import ARM_DOF, NX, RobotWorld, pin_q
 MAX_RESTARTS = 3
 MAX_ITER = 25
 DLS_ITERS = 60
+NEWTON_STEPS = 3
 DLS_DAMPING = 1e-3
 RESTART_SIGMA = 0.3          # rad, perturbation of the arm seed on restarts
 SEED_WIDTH = 0.04
@@ -272,7 +273,7 @@ class RobotIK:
         return x
 
     def _polish(self, reqs, x_ws: np.ndarray) -> tuple[np.ndarray, str]:
-        """The warm start if it is feasible, else SLSQP from it."""
+        """The warm start if it is feasible, else Newton steps on the equalities, else SLSQP."""
         world = self.world
         cache = {}
 
@@ -287,9 +288,21 @@ class RobotIK:
                               np.concatenate([v for v, _ in i]), np.vstack([J for _, J in i]))
             return cache[key]
 
-        e, _, g, _ = evaluate(x_ws)
-        if (e.size == 0 or np.abs(e).max() <= FEAS_TOL) and (g.size == 0 or g.min() >= -FEAS_TOL):
-            return x_ws, "warm start"
+        def feasible(e, g):
+            return ((e.size == 0 or np.abs(e).max() <= FEAS_TOL) and
+                    (g.size == 0 or g.min() >= -FEAS_TOL))
+
+        # a few minimum-norm Newton steps on the equalities alone (e.g. the fingertip-object
+        # distances of `antipodal`); often enough, and much cheaper than an SLSQP run
+        x = x_ws
+        for it in range(NEWTON_STEPS + 1):
+            e, Je, g, _ = evaluate(x)
+            if feasible(e, g):
+                return x, "warm start" if it == 0 else f"newton {it}"
+            if it == NEWTON_STEPS or e.size == 0 or np.abs(e).max() <= FEAS_TOL:
+                break
+            x = np.clip(x - Je.T @ np.linalg.solve(Je @ Je.T + 1e-12 * np.eye(len(e)), e),
+                        world.lower, world.upper)
 
         def objective(x):
             d = x - x_ws
