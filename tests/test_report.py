@@ -226,7 +226,7 @@ def test_cli_bad_suite_exits_2(suite_file, tmp_path):
     res = CliRunner().invoke(app, ["run", str(suite_file), "--out", str(tmp_path / "o")])
     assert res.exit_code == 2 and "cells[2].trials" in res.output and "Traceback" not in res.output
     res = CliRunner().invoke(app, ["show", str(tmp_path / "nowhere")])
-    assert res.exit_code == 2 and "no trials.jsonl" in res.output
+    assert res.exit_code == 2 and "no trials.jsonl or trial .json files" in res.output
 
 
 # ----------------------------------------------------------------------------------- runner
@@ -400,6 +400,18 @@ def test_tables_mark_missing_and_ignore_stale(suite_file, tmp_path):
     assert t1.rows[0][2] == "0/0*" and any("fewer trials finished" in n for n in t1.notes)
     assert report.info["trials"]["ignored"] == {"invalid": 1, "stale": 1}
     assert report.info["trials"]["missing"] == len(plan.trials) - 6
+
+
+def test_show_reads_a_directory_of_trial_files(tmp_path):
+    def trial(obj, seed, success):
+        return TrialResult(scene="s.yaml", demo="demos/grasping.yaml", object=obj, seed=seed,
+                           success=success, failed_primitive=None if success else "pivot")
+    for i, (obj, ok) in enumerate([("cracker", True), ("cracker", False), ("oat", True)]):
+        (tmp_path / f"trial{i}.json").write_text(trial(obj, i, ok).model_dump_json())
+    report = show(tmp_path)
+    t = report.tables[0]
+    assert t.columns == ["", "grasping"] and t.rows[:2] == [["cracker", "1/2"], ["oat", "1/1"]]
+    assert show(tmp_path).info == report.info  # its own eval_info.json is not read back as a trial
 
 
 def test_failure_counts_attribute_primitive():

@@ -28,6 +28,7 @@ from .runner import LAYOUT_FILE, RUNS_FILE, TRIALS_FILE, read_records
 from .stats import Rate, fisher, pvalue_str
 
 HARDWARE = "hardware (paper)"
+INFO_FILE = "eval_info.json"
 
 
 # ----------------------------------------------------------------------------------- collect
@@ -72,11 +73,22 @@ class Results:
 
 
 def collect(out: str | Path) -> Results:
-    """Read a results directory (trials.jsonl and, if present, suite.json)."""
+    """Read a results directory: trials.jsonl and, if present, suite.json (from `report run`), or
+    else the trial .json files in it (e.g. from `extretarget execute`)."""
     out = Path(out)
-    if not (out / TRIALS_FILE).exists():
-        raise FileNotFoundError(f"no {TRIALS_FILE} in {out}")
-    raw, unreadable = read_records(out / TRIALS_FILE)
+    if (out / TRIALS_FILE).exists():
+        raw, unreadable = read_records(out / TRIALS_FILE)
+    else:
+        raw, unreadable = [], 0
+        for f in sorted(out.glob("*.json")) if out.is_dir() else []:
+            if f.name in (LAYOUT_FILE, INFO_FILE):
+                continue
+            try:
+                raw.append(json.loads(f.read_text()))
+            except ValueError:
+                unreadable += 1
+        if not raw:
+            raise FileNotFoundError(f"no {TRIALS_FILE} or trial .json files in {out}")
     issues = Counter(unreadable=unreadable)
     records, seen = [], set()
     for r in raw:
@@ -85,7 +97,7 @@ def collect(out: str | Path) -> Results:
         except pydantic.ValidationError:
             issues["invalid"] += 1
             continue
-        if t.key is not None and t.key in seen:
+        if t.key is not None and t.key in seen:  # two runners despite the lock, or a copied file
             issues["duplicate"] += 1
             continue
         seen.add(t.key)
@@ -400,7 +412,7 @@ def write_report(report: Report, out: str | Path, title: str) -> list[Path]:
     from .plots import success_chart
 
     out = Path(out)
-    paths = [out / "results.md", out / "results.csv", out / "eval_info.json", out / "results.png"]
+    paths = [out / "results.md", out / "results.csv", out / INFO_FILE, out / "results.png"]
     paths[0].write_text(to_markdown(report, title) + "\n")
     with open(paths[1], "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(report.csv_rows[0]) if report.csv_rows else ["table"])
