@@ -27,9 +27,11 @@ Method (what the IK speed probe found fast, ik-speed-notes.md):
    down) and the gripper width;
 2. damped least-squares IK on the 7 arm joints toward it (Pinocchio, analytic Jacobians), from the
    scene's ``robot.home_q`` (or ``q_seed``);
-3. if that warm start already satisfies every constraint it is the answer; otherwise SciPy SLSQP
-   over the 7 arm joints + width with all constraints (the requirement, collision-freedom against
-   environment and object, joint limits as bounds) and a small pull toward the warm start;
+3. if that warm start already satisfies every constraint it is the answer; else up to
+   NEWTON_STEPS minimum-norm Newton steps on the equality constraints (the antipodal fingertip
+   distances, usually 1-2 steps) if that makes it feasible; otherwise SciPy SLSQP over the 7 arm
+   joints + width with all constraints (the requirement, collision-freedom against environment
+   and object, joint limits as bounds) and a small pull toward the warm start;
 4. on failure, seeded restarts (``np.random.default_rng(seed)``): the other hand yaw where the
    requirement allows it, then perturbed seeds; at most MAX_RESTARTS, each SLSQP run capped at
    MAX_ITER iterations, so an infeasible problem returns in well under 0.2 s.
