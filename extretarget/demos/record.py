@@ -56,7 +56,7 @@ class TaskParams:
     lead_s: float = 1.0            # rest before the first and after the last primitive
     wall_gap: float = 0.0005       # m left between the object and the wall face
     clearance: float = 0.03        # m margin past obstacles when pulling out or going around
-    pull_away: float = 0.06        # m pulled back from the wall before a grasp
+    pull_away: float = 0.08        # m pulled back from the wall before a grasp (finger room)
     lift: float = 0.10             # m
     wall_shift: float = 0.0        # m along the wall added to the push to the wall
 
