@@ -22,6 +22,11 @@ from .base import (MAX_WIDTH, Outcome, Primitive, Task, gripper_to, hand_down, h
 
 #: Fingertip below the TCP (`panda_grasptarget`), m: the pads end ~1.2 cm lower.
 TIP_BELOW_TCP = 0.012
+#: Finger hull (pybullet_data finger.obj): 1.43 cm thick outward over its lowest 3.4 cm, 2.64 cm
+#: above that.
+FINGER_TIP_THICK, FINGER_BASE_THICK, FINGER_TIP_LEN = 0.0143, 0.0264, 0.034
+#: Opening beyond the object's extent when the hand comes down around it, m.
+OPEN_MARGIN = 0.012
 
 
 @dataclass(frozen=True)
@@ -29,6 +34,7 @@ class GraspPose:
     X_WE: pin.SE3           # TCP at the grasp
     extent: float           # object extent across the fingers, m
     top_z: float
+    open_width: float       # opening on the way down, m
 
 
 def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035) -> GraspPose:
@@ -50,17 +56,21 @@ def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035
     closing /= np.linalg.norm(closing)
     x_axis = np.cross(closing, [0.0, 0.0, -1.0])
     z = top - depth
+    width = min(MAX_WIDTH, float(ext[i]) + OPEN_MARGIN)
     if wall is not None:
-        gap = float((centre[:2] - wall.p_WF[:2]) @ wall.normal_W[:2])
-        if gap < 0.5 * ext[i] + 0.03:         # a finger passes over the wall: keep the tips above it
+        # The wall-side finger either fits between object and wall, or must stay above the wall.
+        gap = float((centre[:2] - wall.p_WF[:2]) @ wall.normal_W[:2]) - 0.5 * width - 0.002
+        if gap < FINGER_TIP_THICK:
             z = max(z, wall.height + 0.012 + TIP_BELOW_TCP)
+        elif gap < FINGER_BASE_THICK:
+            z = max(z, wall.height - FINGER_TIP_LEN + 0.004 + TIP_BELOW_TCP)
     z = max(z, TIP_BELOW_TCP + 0.005)
     if z > top - 0.012:
         where = "the wall for the wall-side finger" if wall is not None else "the ground"
         raise ValueError(f"grasp: the object's top ({top * 100:.1f} cm) does not stand clear above "
                          f"{where} (contact requirement 'grasp')")
     R_WE = nearest_hand_yaw(hand_down(x_axis), R_now)
-    return GraspPose(pin.SE3(R_WE, np.array([centre[0], centre[1], z])), float(ext[i]), top)
+    return GraspPose(pin.SE3(R_WE, np.array([centre[0], centre[1], z])), float(ext[i]), top, width)
 
 
 @dataclass
@@ -78,7 +88,7 @@ class GraspController:
             g = grasp_pose(X_WO, obj, wall, backend.robot_state().X_WE.rotation, self.depth)
         except ValueError as e:
             return Outcome(False, str(e))
-        gripper_to(backend, MAX_WIDTH)
+        gripper_to(backend, g.open_width)
         above = pin.SE3(g.X_WE.rotation, g.X_WE.translation + np.array([0.0, 0.0, 0.08]))
         if not servo(backend, above, tol=0.01, speed=0.3, q_null=task.posture):
             return Outcome(False, "grasp: could not reach above the object")
