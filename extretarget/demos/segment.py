@@ -54,6 +54,8 @@ class SegmentParams:
     contact: float = 0.015             # m: object-fixture distance counted as touching
     enclosure_gap: float = 0.04        # m: fixtures this close on opposite sides box the object in
     toward_wall: float = 0.01          # m: moving this much toward the wall is a push to the wall
+    stop_tol: float = 0.0005           # m: a rest ends where the pose leaves it by this (or the noise) ...
+    stop_tol_deg: float = 0.2          # ... or turns by this
 
 
 @dataclass
@@ -92,6 +94,7 @@ class _Smoothed:
     v: np.ndarray                 # (n,) m/s
     w: np.ndarray                 # (n,) rad/s
     low: np.ndarray               # (n,) filtered height of the lowest bounding-box corner
+    ang: np.ndarray               # (n, 3) filtered integrated rotation vector, rad
 
 
 def _smooth(t, xyz, quat, corners_O, p: SegmentParams) -> _Smoothed:
@@ -111,7 +114,8 @@ def _smooth(t, xyz, quat, corners_O, p: SegmentParams) -> _Smoothed:
     w = np.linalg.norm(savgol_filter(ang_m, k_sg, 2, deriv=1, delta=dt, axis=0), axis=1)
     low = np.min(np.einsum("nij,cj->nci", rot.as_matrix(), corners_O)[:, :, 2], axis=1) + pos[:, 2]
     low = savgol_filter(medfilt(low, k_med), k_sg, 2)
-    return _Smoothed(tu, savgol_filter(pos_m, k_sg, 2, axis=0), rot, v, w, low)
+    return _Smoothed(tu, savgol_filter(pos_m, k_sg, 2, axis=0), rot, v, w, low,
+                     savgol_filter(ang_m, k_sg, 2, axis=0))
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -196,6 +200,22 @@ def _label(A: pin.SE3, B: pin.SE3, lift: float, fx: _Fixtures, scene: Scene,
 
 
 # ------------------------------------------------------------------------------------- segmentation
+def _rest_middle(s: _Smoothed, r: list[int], p: SegmentParams) -> int:
+    """Middle of a rest between where the object stops and starts moving. The speed thresholds
+    find the rest's core; its edges are then moved out to where the pose leaves the core's mean by
+    more than the noise there (or `stop_tol`), so slow and fast motions around it end alike."""
+    a, b = r
+    dp = np.linalg.norm(s.xyz - s.xyz[a:b].mean(axis=0), axis=1)
+    da = np.linalg.norm(s.ang - s.ang[a:b].mean(axis=0), axis=1)
+    tol_p = max(p.stop_tol, 4.0 * float(np.median(dp[a:b])))
+    tol_a = max(math.radians(p.stop_tol_deg), 4.0 * float(np.median(da[a:b])))
+    moving = (dp > tol_p) | (da > tol_a)
+    before, after = np.flatnonzero(moving[:a]), np.flatnonzero(moving[b:])
+    start = before[-1] + 1 if before.size else a
+    end = b + after[0] - 1 if after.size else b - 1
+    return (start + end) // 2
+
+
 def segment_track(t, xyz, quat, scene: Scene, labels: list[str] | None = None,
                   params: SegmentParams = SegmentParams()) -> SegmentResult:
     """Freestanding rests, contact switches and proposed labels of a world-frame pose track."""
@@ -260,7 +280,7 @@ def segment_track(t, xyz, quat, scene: Scene, labels: list[str] | None = None,
                          + ", ".join(f"{s.t[a]:.1f}-{s.t[b - 1]:.1f} s" for a, b in dropped)
                          + " are taken as pauses inside a primitive")
             interior = longest
-    switch_idx = [mid(r) for r in interior]
+    switch_idx = [_rest_middle(s, r, p) for r in interior]
     switch_times = [float(s.t[i]) for i in switch_idx]
     # Each motion runs between the middles of the rests around it; its end poses are their mean poses.
     bounds = [mid(merged[0]), *switch_idx, mid(merged[-1])]
