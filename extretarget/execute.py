@@ -28,7 +28,8 @@ from . import geometry
 from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
                       load_plan, load_scene)
 from .primitives import REGISTRY
-from .primitives.base import PrimitiveFailed, Task, hold, move_joints, move_robot_to, retreat
+from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
+                              retreat)
 
 log = logging.getLogger(__name__)
 
@@ -122,7 +123,8 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
         else:
             move_joints(backend, home)
         task = Task(goal=step.goal, scene=scene, robot_q=q,
-                    time_limit=TIME_LIMITS.get(step.primitive, 20.0))
+                    time_limit=TIME_LIMITS.get(step.primitive, 20.0),
+                    posture_at=ik_posture(scene, seed, ik))
         try:
             out = prim.controller()(backend, task)
         except PrimitiveFailed as e:

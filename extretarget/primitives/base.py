@@ -27,6 +27,23 @@ import pinocchio as pin  # noqa: E402
 
 from ..formats import GoalBall, Scene  # noqa: E402
 
+
+def ik_posture(scene: Scene, seed: int = 0, ik=None) -> Callable[[pin.SE3], np.ndarray | None]:
+    """`Task.posture_at` from retarget_q: the 'top' configuration at X_WO backed off 7 cm up
+    (a collision-free configuration hovering over the object)."""
+    from ..retarget.robot_ik import RobotIK
+
+    ik = RobotIK(scene) if ik is None else ik
+
+    def posture(X_WO: pin.SE3) -> np.ndarray | None:
+        r = ik.solve("top", X_WO, seed=seed)
+        if not r.success:
+            return None
+        a = ik.approach(r.q, X_WO, distance=0.07, seed=seed)
+        return np.asarray(a.q[:7]) if a.success else None
+
+    return posture
+
 #: Gripper opening of the Franka hand, m.
 MAX_WIDTH = 0.08
 #: Translational / rotational Cartesian stiffness for free motion (N/m, Nm/rad).
@@ -45,6 +62,9 @@ class Task:
     scene: Scene                        # environment E and object O (geometry only)
     robot_q: np.ndarray | None = None   # retarget_q result (7 arm + width), if the primitive has σ^q
     time_limit: float = 20.0            # s of (simulated) time before giving up
+    # An arm posture for working close to the object at a given pose (e.g. retarget_q's 'top'
+    # configuration there), for primitives without σ^q whose contacts move (push).
+    posture_at: Callable[[pin.SE3], np.ndarray | None] | None = None
 
     @property
     def posture(self) -> np.ndarray:

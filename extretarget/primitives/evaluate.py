@@ -30,7 +30,7 @@ import pinocchio as pin
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene, Wall, catalogue_entry
 from . import REGISTRY
-from .base import MAX_WIDTH, PrimitiveFailed, Task, hand_down, move_robot_to
+from .base import MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to
 from .pivot import PivotGeometry
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
@@ -188,8 +188,9 @@ def run_one(primitive: str, obj: str, seed: int, pose_noise=(0.0, 0.0), gui: boo
             requirement = REGISTRY[primitive].robot_object
             if requirement is not None:
                 q = relocate(backend, sc.scene, requirement, seed)
-            out = REGISTRY[primitive].controller()(backend, Task(goal=sc.goal, scene=sc.scene,
-                                                                 robot_q=q, time_limit=sc.time_limit))
+            out = REGISTRY[primitive].controller()(backend, Task(
+                goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
+                posture_at=ik_posture(sc.scene, seed)))
             ok, reason = out.success, out.reason
         except (ObjectKnockedOff, PrimitiveFailed) as e:
             ok, reason = False, str(e)

@@ -24,7 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import (Outcome, Primitive, Task, hand_down, hold, nearest_hand_yaw, retreat, servo)
+from .base import (Outcome, Primitive, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat,
+                   servo)
 
 
 def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
@@ -47,6 +48,7 @@ class PushController:
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
         t0 = backend.time()
         face = None
+        self._posture = task.posture
         backend.command_gripper(0.0)
         while True:
             X = backend.observe_object()
@@ -56,7 +58,7 @@ class PushController:
             if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
                 # Hold still a moment: done only if the object stays inside once it stops.
                 tcp = backend.robot_state().X_WE
-                backend.command_cartesian(tcp, stiffness=K, q_null=task.posture)
+                backend.command_cartesian(tcp, stiffness=K, q_null=self._posture)
                 hold(backend, 0.25)
                 X = backend.observe_object()
                 if goal.contains(X):
@@ -91,7 +93,8 @@ class PushController:
             p_c = f["c"] + s * f["t"]
             z = max(0.5 * f["h"], 0.02)
             tcp = backend.robot_state().X_WE
-            R = nearest_hand_yaw(hand_down(np.append(f["t"], 0.0)), tcp.rotation)
+            # Thin side of the closed fingers (1.05 cm half thickness) toward the face.
+            R = nearest_hand_yaw(hand_down(np.append(f["n"], 0.0)), tcp.rotation)
             off = np.append(p_c - tcp.translation[:2], 0.0)
             far = np.linalg.norm(off[:2] - (off[:2] @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
@@ -100,9 +103,9 @@ class PushController:
                 continue
             step = min(self.lead, max(dist, f["b"] * abs(yaw_err)) + 0.004)
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
-            backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=task.posture)
+            backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=self._posture)
             backend.step()
-        retreat(backend, up=0.06, back_W=np.append(0.03 * faces[face]["n"], 0.0), q_null=task.posture)
+        retreat(backend, up=0.06, back_W=np.append(0.03 * faces[face]["n"], 0.0), q_null=self._posture)
         hold(backend, 0.3)
         X = backend.observe_object()
         pos = float(np.linalg.norm(X.translation[:2] - X_G.translation[:2]))
@@ -136,12 +139,20 @@ class PushController:
         high = max(top + 0.06, tcp.translation[2])
         pre = np.append(p_c + 0.04 * f["n"], z)
         servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
-              speed=0.3, max_time=0.5, q_null=task.posture)
+              speed=0.3, max_time=0.5, q_null=self._posture)
+        # Joint-space to a posture hovering over the object: Cartesian moves from far away can
+        # stretch the arm into its joint limits.
+        if task.posture_at is not None:
+            q = task.posture_at(X)
+            if q is not None:
+                self._posture = q
+                move_joints(backend, q)
+                high = max(high, backend.robot_state().X_WE.translation[2])
         servo(backend, pin.SE3(R, np.append(pre[:2], high)), tol=0.015, speed=0.3, max_time=0.5,
-              q_null=task.posture)
-        servo(backend, pin.SE3(R, pre), tol=0.006, speed=0.2, max_time=0.5, q_null=task.posture)
+              q_null=self._posture)
+        servo(backend, pin.SE3(R, pre), tol=0.006, speed=0.2, max_time=0.5, q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.08,
-              max_time=0.3, q_null=task.posture)
+              max_time=0.3, q_null=self._posture)
 
 
 PUSH = Primitive(
