@@ -82,3 +82,27 @@ def test_no_wall_no_pivot():
     scene = load_scene(SCENES / "grasping_demo.yaml").model_copy(update={"wall": None})
     with pytest.raises(record.DemonstratorError, match="no wall"):
         record.plan_task(scene, "grasping")
+
+
+@pytest.mark.benchmark
+def test_acceptance_table():
+    """The issue's acceptance table: `python -m pytest tests/test_record.py -m benchmark -s`."""
+    seeds = range(20)
+    print(f"\n{'demo':26s} {'primitives':28s} {'clean max|dt| s':>16s} {'noisy mean|dt| s':>17s} "
+          f"{'noisy max|dt| s':>16s} {'labels ok':>10s}")
+    worst = 0.0
+    for task, scene_name in DEMOS:
+        scene = load_scene(SCENES / f"{scene_name}.yaml")
+        rec = record.record_sim(scene, task)
+        errs, ok = {}, 0
+        for seed in [None, *seeds]:
+            noise, drop = ((0.0, 0.0), 0.0) if seed is None else ((0.003, 2.0), 0.1)
+            res = segment.segment_track(*record.corrupt(rec.t, rec.xyz, rec.quat, noise, drop, seed or 0), scene)
+            ok += res.proposed == rec.primitives
+            errs[seed] = np.abs(np.subtract(res.switch_times, rec.switch_times))
+        noisy = np.concatenate([errs[s] for s in seeds])
+        worst = max(worst, float(np.max(noisy)), float(np.max(errs[None])))
+        print(f"{scene_name:26s} {'-'.join(rec.primitives):28s} {np.max(errs[None]):16.3f} {np.mean(noisy):17.3f} "
+              f"{np.max(noisy):16.3f} {ok:>6d}/{len(seeds) + 1}")
+        assert ok == len(seeds) + 1
+    assert worst < 0.25
