@@ -114,3 +114,17 @@ def test_segment_cli_fills_an_unsegmented_demo(tmp_path):
     assert res.exit_code == 1 and "disagreement" in res.output
     res = CliRunner().invoke(app, ["segment", str(DEMOS / "storage.yaml")])
     assert res.exit_code == 2 and "full pose track" in res.output
+
+
+def test_tracker_glitches_and_gaps():
+    """Single-sample jumps (10 cm / 30 deg) and a 0.4 s gap inside a rest change nothing."""
+    scene, (t, xyz, quat), truth = _track("retrieval", *NOISY, seed=4)
+    rng = np.random.default_rng(0)
+    xyz, quat = xyz.copy(), quat.copy()
+    for i in rng.choice(np.arange(5, len(t) - 5), 4, replace=False):
+        xyz[i] += [0.1, -0.05, 0.02]
+        quat[i] = (record.Rotation.from_rotvec([0.5, 0, 0]) * record.Rotation.from_quat(quat[i])).as_quat()
+    keep = np.abs(t - truth[1]) > 0.2
+    res = segment.segment_track(t[keep], xyz[keep], quat[keep], scene)
+    assert res.proposed == ["pull", "push", "pivot", "grasp"]
+    assert np.max(np.abs(np.subtract(res.switch_times, truth))) < 0.25

@@ -26,7 +26,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 from scipy.signal import medfilt, savgol_filter
-from scipy.spatial.transform import Rotation, Slerp
+from scipy.spatial.transform import Rotation
 
 from .. import geometry
 from ..formats.models import Demo, Scene
