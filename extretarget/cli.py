@@ -105,6 +105,62 @@ from .report.cli import app as _report_app  # noqa: E402
 
 app.add_typer(_report_app, name="report")
 
+# ----------------------------------------------------------------------------- execute (issue 3)
+@app.command()
+def execute(
+    demo: Path = typer.Argument(..., help="Demo YAML (its scene is the demo scene)."),
+    scene: Path = typer.Argument(..., help="Test scene YAML."),
+    backend: str = typer.Option("sim", "--backend", help="Where to run: sim (PyBullet)."),
+    plan: Optional[Path] = typer.Option(None, "--plan", help="Run a saved plan instead of retargeting."),
+    object_name: Optional[str] = typer.Option(None, "--object", help="Catalogue object replacing the scene's."),
+    seed: int = typer.Option(0, "--seed", help="Seed of perception noise and solver restarts."),
+    pose_noise: str = typer.Option("0,0", "--pose-noise", metavar="POS_M,ROT_DEG",
+                                   help="Gaussian tracker noise, e.g. 0.005,2."),
+    no_retarget_x: bool = typer.Option(False, "--no-retarget-x", help="Paper ablation: goals from remap_x."),
+    push: str = typer.Option("designed", "--push", help="Push controller."),
+    video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
+    gui: bool = typer.Option(False, "--gui", help="Show the PyBullet GUI."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
+):
+    """Run the retargeted task on a simulated Panda (paper Algorithm 1) and report the outcome."""
+    import logging
+
+    from rich.logging import RichHandler
+
+    from .execute import run_trial
+
+    if backend != "sim":
+        fail(f"unknown backend {backend!r} (available: sim)")
+    try:
+        noise = tuple(float(v) for v in pose_noise.split(","))
+        if len(noise) != 2 or min(noise) < 0:
+            raise ValueError
+    except ValueError:
+        fail(f"--pose-noise must be POS_M,ROT_DEG with two non-negative numbers, got {pose_noise!r}")
+    logging.basicConfig(level=logging.INFO, format="%(message)s", handlers=[
+        RichHandler(console=err_console, show_path=False, show_level=False)])
+    try:
+        with err_console.status("executing..."):
+            result = run_trial(demo, scene, object=object_name, seed=seed, retarget_x=not no_retarget_x,
+                               pose_noise=noise, push=push, plan=plan, video=video, gui=gui)
+    except (FormatError, ValueError) as e:
+        fail(str(e))
+    if output is not None:
+        output.write_text(result.model_dump_json(indent=1))
+    for st in result.steps:
+        mark = "[green]ok[/]" if st.success else f"[red]failed[/] {st.failure_reason}"
+        console.print(f"  {st.primitive:6s} {mark}  ({st.sim_time:.1f} s, goal error "
+                      f"{(st.final_pos_err or 0) * 100:.1f} cm / {st.final_rot_err_deg or 0:.0f} deg)",
+                      highlight=False)
+    verdict = "[bold green]success[/]" if result.success else (
+        f"[bold red]failure[/] in {result.failed_primitive}: {result.failure_reason}")
+    console.print(f"{verdict}  (sim {result.sim_time:.1f} s, wall {result.wall_time:.1f} s, "
+                  f"{result.sim_time / max(result.wall_time, 1e-9):.0f}x real time)", highlight=False)
+    if video is not None:
+        console.print(f"video: {video}")
+    if not result.success:
+        raise typer.Exit(1)
+
 
 def main() -> None:  # pragma: no cover - console entry for `python -m extretarget`
     try:
