@@ -277,3 +277,15 @@ def test_collision_with_obstacle_is_avoided():
     X = wall_pose(sc, [0.45, -0.08], 0.0)
     r = ik.solve("antipodal", X)
     assert_valid(ik, r, sc, X)
+
+
+def test_joint_limit_violation_is_reported(scene, ik):
+    X = wall_pose(scene, [0.45, 0.0], 0.0)
+    r = ik.solve("antipodal", X)
+    q = r.q.copy()
+    q[3] = 0.2                       # joint 4 upper limit is 0
+    res = ik.check("antipodal", q, X)
+    assert res["joint_limits_deg"] == pytest.approx(np.degrees(0.2), abs=1e-6)
+    q = r.q.copy()
+    q[7] = 0.09                      # wider than the hand opens
+    assert ik.check("antipodal", q, X)["joint_limits_mm"] == pytest.approx(10.0, abs=1e-6)
