@@ -28,6 +28,10 @@ from .base import (Outcome, Primitive, Task, hand_down, hold, move_joints, neare
                    servo)
 
 
+def _cross2(a, b) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
 def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
     return float(pin.log3(R_goal @ R_now.T)[2])
 
@@ -81,11 +85,11 @@ class PushController:
                 contact = False
             f = faces[face]
             # Offset along the face that turns the object toward the goal yaw.
-            turn = float(np.cross(f["t"], f["n"]))
+            turn = _cross2(f["t"], f["n"])
             s = float(np.clip(-self.yaw_gain * yaw_err / turn, -0.7 * f["b"], 0.7 * f["b"]))
             if u is not None and dist > 0.5 * goal.pos_tol:
                 d = -f["n"]
-                tilt = math.atan2(float(np.cross(d, u)), float(d @ u))
+                tilt = math.atan2(_cross2(d, u), float(d @ u))
                 tilt = float(np.clip(tilt, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             else:

@@ -1,0 +1,71 @@
+"""Algorithm 1 end to end on the sim backend, and its failure paths (failed trials, not crashes)."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from extretarget import execute
+from extretarget.formats import dump_yaml, load_demo, load_scene, to_yaml_dict
+from extretarget.primitives import REGISTRY
+from extretarget.retarget.plan import build_plan
+
+ROOT = Path(__file__).resolve().parents[1]
+DEMO = ROOT / "demos" / "grasping_pivot.yaml"
+SCENE = ROOT / "scenes" / "grasping_pivot_test.yaml"
+
+
+def test_pivot_grasp_task_succeeds_end_to_end():
+    r = execute.run_trial(DEMO, SCENE, seed=0)
+    assert r.success, r.failure_reason
+    assert [s.primitive for s in r.steps] == ["pivot", "grasp"]
+    assert all(s.success for s in r.steps)
+    assert r.steps[0].final_pos_err < 0.02 and r.steps[0].final_rot_err_deg < 15
+    assert r.sim_time > 5 and r.wall_time > 0
+
+
+def test_infeasible_plan_is_a_failed_trial(tmp_path):
+    data = yaml.safe_load(SCENE.read_text())
+    data["wall"]["x"] = 1.4            # far beyond the arm's reach: no antipodal contact
+    data["initial_pose"]["xyz"][0] = 1.295
+    scene = tmp_path / "far.yaml"
+    scene.write_text(yaml.safe_dump(data))
+    r = execute.run_trial(DEMO, scene)
+    assert not r.success
+    assert r.failed_primitive == "pivot"
+    assert "infeasible" in r.failure_reason or "retarget_q" in r.failure_reason
+
+
+def test_object_knocked_off_is_a_failed_trial(monkeypatch):
+    import numpy as np
+    import pinocchio as pin
+    from dataclasses import replace
+
+    def flinging_controller():
+        def run(backend, task):
+            backend.set_object_pose(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.03])))
+            backend.step()
+        return run
+
+    monkeypatch.setitem(REGISTRY, "pivot", replace(REGISTRY["pivot"], controller=flinging_controller))
+    r = execute.run_trial(DEMO, SCENE)
+    assert not r.success and r.failed_primitive == "pivot"
+    assert "knocked off" in r.failure_reason
+
+
+def test_unreachable_goal_fails_the_primitive(tmp_path, monkeypatch):
+    demo, scene = ROOT / "demos" / "avoidance.yaml", ROOT / "scenes" / "avoidance_test.yaml"
+    plan = build_plan(load_demo(demo), load_scene(scene))
+    plan.steps[0].goal.xyz = [0.3, 1.6, 0.03]          # 1.6 m to the side: out of reach
+    path = tmp_path / "plan.yaml"
+    dump_yaml(to_yaml_dict(plan), path)
+    monkeypatch.setitem(execute.TIME_LIMITS, "push", 5.0)
+    r = execute.run_trial(demo, scene, plan=path)
+    assert not r.success and r.failed_primitive == "push"
+    assert "did not reach" in r.failure_reason
+    assert len(r.steps) == 1 and not r.steps[0].success
+
+
+def test_unknown_push_controller_is_bad_input():
+    with pytest.raises(ValueError, match="push controller"):
+        execute.run_trial(DEMO, SCENE, push="telepathic")
