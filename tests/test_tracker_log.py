@@ -190,3 +190,19 @@ def test_scripted_track_noise_is_seeded():
     assert 0.003 < np.sqrt(np.mean(err ** 2)) < 0.007           # 3 mm per axis -> ~5.2 mm RMS
     assert abs(1 - len(a[0]) / len(t)) == pytest.approx(0.1, abs=0.04)
     assert math.isclose(a[0][0], 0.0) and a[0][-1] == t[-1]
+
+
+def test_cli_import_proposes_labels_and_rejects_unknown_ones(demo, tmp_path):
+    log, out = tmp_path / "log.jsonl", tmp_path / "imported.yaml"
+    t, xyz, quat = demo.trajectory.arrays
+    log.write_text("\n".join(json.dumps({"t": a, "xyz": b.tolist(), "quat_xyzw": c.tolist()})
+                             for a, b, c in zip(t, xyz, quat)))
+    args = ["record-demo", "--from-log", str(log), "--scene", str(demo._scene_path), "-o", str(out)]
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    assert load_demo(out).primitives == ["push", "pivot", "grasp"]
+    res = CliRunner().invoke(app, args + ["--primitives", "push,pivt,grasp"])
+    assert res.exit_code == 2 and "unknown primitive 'pivt'" in res.output
+    assert len([ln for ln in res.output.splitlines() if ln.strip()]) == 1
+    res = CliRunner().invoke(app, args + ["--primitives", "push,pivot,pull,grasp"])
+    assert res.exit_code == 2 and "found 3 motion(s)" in res.output

@@ -29,6 +29,7 @@ from scipy.signal import medfilt, savgol_filter
 from scipy.spatial.transform import Rotation
 
 from .. import geometry
+from ..formats.loader import validate
 from ..formats.models import Demo, Scene
 
 
@@ -311,6 +312,6 @@ def apply(demo: Demo, result: SegmentResult) -> Demo:
     """The demo with the detected switch times and the labels of `result` (validated)."""
     data = demo.model_dump(mode="json", by_alias=True, exclude_none=True)
     data.update(primitives=result.primitives, switch_times=[round(x, 4) for x in result.switch_times])
-    out = Demo.model_validate(data)
+    out = validate(Demo, data, None, demo.name)
     out._scene_model, out._scene_path = demo._scene_model, demo._scene_path
     return out

@@ -334,7 +334,7 @@ def demo_from_track(track: Track, scene_path: str | Path, out_path: str | Path, 
     data = {"name": name, "scene": scene_rel, "primitives": list(primitives or []),
             "trajectory": {"t": track.t.tolist(), "xyz": track.xyz.tolist(), "quat_xyzw": track.quat.tolist()},
             "source": Source(kind="tracker", notes=notes).model_dump(exclude_none=True)}
-    return Demo.model_validate(data, context={"unsegmented": True})
+    return validate(Demo, data, None, out_path, context={"unsegmented": True})
 
 
 def export_log(demo: Demo, path: str | Path, X_WC: pin.SE3 | None = None) -> None:
