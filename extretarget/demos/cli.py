@@ -38,13 +38,15 @@ def _warn(lines):
 
 def _print_segments(result, title: str) -> None:
     table = Table(title=title)
-    for col in ("#", "t (s)", "label", "proposed", "why", "tilt deg", "lift cm", "moved cm"):
-        table.add_column(col)
+    for col in ("#", "t (s)", "label", "proposed", "tilt deg", "lift cm", "moved cm"):
+        table.add_column(col, no_wrap=True)
     for k, (g, label) in enumerate(zip(result.segments, result.primitives)):
         mark = "" if g.label == label else "[yellow]"
-        table.add_row(str(k + 1), f"{g.t0:.2f}-{g.t1:.2f}", label, f"{mark}{g.label}", g.reason,
-                      f"{g.tilt_deg:.0f}", f"{g.lift * 100:.1f}", f"{g.move * 100:.1f}")
+        table.add_row(str(k + 1), f"{g.t0:.2f}-{g.t1:.2f}", label, f"{mark}{g.label}", f"{g.tilt_deg:.0f}",
+                      f"{g.lift * 100:.1f}", f"{g.move * 100:.1f}")
     console.print(table)
+    for k, g in enumerate(result.segments):
+        console.print(f"{k + 1}: {g.label}: {g.reason}", highlight=False)
     console.print("switch times: " + (", ".join(f"{x:.2f}" for x in result.switch_times) or "none")
                   + " s (middles of the freestanding rests "
                   + ", ".join(f"{a:.2f}-{b:.2f}" for a, b in result.rests) + ")", highlight=False)
@@ -90,6 +92,8 @@ def record_demo(
             scene_model = load_scene(from_sim)
             rec = record.record_sim(scene_model, task)
             pos_std, rot_std = _floats(noise, 2, "--noise") if noise else (0.0, 0.0)
+            if min(pos_std, rot_std) < 0:
+                _fail(f"--noise must be non-negative, got {noise!r}")
             if not 0.0 <= drop < 1.0:
                 _fail(f"--drop must be in [0, 1), got {drop}")
             rec.t, rec.xyz, rec.quat = record.corrupt(rec.t, rec.xyz, rec.quat, (pos_std, rot_std), drop, seed)
