@@ -106,3 +106,19 @@ def test_acceptance_table():
               f"{np.max(noisy):16.3f} {ok:>6d}/{len(seeds) + 1}")
         assert ok == len(seeds) + 1
     assert worst < 0.25
+
+
+@pytest.mark.parametrize("task, scene_name", [("grasping", "grasping_test"), ("grasping_short", "grasping_short_test")],
+                         ids=["yawed wall", "short object"])
+def test_task_geometry_follows_the_scene(task, scene_name):
+    """The script takes the wall pose and object size from the scene: a wall yawed by -8.5 deg, a short
+    object (camera) that stands no taller than the wall."""
+    scene = load_scene(SCENES / f"{scene_name}.yaml")
+    rec = record.record_sim(scene, task)
+    assert max(rec.rest_drift) < 0.003
+    i = int(np.searchsorted(rec.t, rec.switch_times[1]))
+    X = record.geometry.se3(rec.xyz[i], rec.quat[i])
+    assert abs(scene.wall_clearance(X)) < 0.003                 # pivoted flush against the wall
+    res = segment.segment_track(*record.corrupt(rec.t, rec.xyz, rec.quat, (0.003, 2.0), 0.1, seed=2), scene)
+    assert res.proposed == rec.primitives
+    assert np.max(np.abs(np.subtract(res.switch_times, rec.switch_times))) < 0.25

@@ -48,7 +48,7 @@ def _print_segments(result, title: str) -> None:
     for k, g in enumerate(result.segments):
         console.print(f"{k + 1}: {g.label}: {g.reason}", highlight=False)
     console.print("switch times: " + (", ".join(f"{x:.2f}" for x in result.switch_times) or "none")
-                  + " s (middles of the freestanding rests "
+                  + " s (in the freestanding rests "
                   + ", ".join(f"{a:.2f}-{b:.2f}" for a, b in result.rests) + ")", highlight=False)
     for n in result.notes:
         console.print(f"note: {n}", highlight=False)
