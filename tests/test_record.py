@@ -122,3 +122,19 @@ def test_task_geometry_follows_the_scene(task, scene_name):
     res = segment.segment_track(*record.corrupt(rec.t, rec.xyz, rec.quat, (0.003, 2.0), 0.1, seed=2), scene)
     assert res.proposed == rec.primitives
     assert np.max(np.abs(np.subtract(res.switch_times, rec.switch_times))) < 0.25
+
+
+def test_a_switch_state_that_is_not_freestanding_is_refused():
+    """Let go of the object tilted 30 deg on one edge: it falls back during the rest."""
+    scene = load_scene(SCENES / "grasping_demo.yaml")
+    params = record.TaskParams()
+    X0 = scene.initial_pose.X
+    edge = record.Stroke("pivot", X0, X0, 2.0, (np.array([X0.translation[0] + 0.105, 0.02, 0.0]),
+                                                np.array([0.0, 1.0, 0.0]), 0.06))
+    tilt = lambda s: record.geometry.se3(*(a[0] for a in edge.poses(np.array([s]))))
+    edge.X1 = tilt(1.0 / 3.0)
+    part = record.Stroke("pivot", edge.X0, edge.X1, 2.0)
+    back = record._linear("push", edge.X1, X0, params)
+    script = record.schedule([part, back], params)
+    with pytest.raises(record.DemonstratorError, match="after pivot the object is not freestanding"):
+        record.play(scene, script, "tilt test")

@@ -372,18 +372,22 @@ class _World:
         self.pb.disconnect(physicsClientId=self.client)
 
 
-def record_sim(scene: Scene, task: str, params: TaskParams = TaskParams(), rate_hz: float = 30.0,
-               dt: float = 1.0 / 240.0, settle_s: float = 0.2, max_drift: float = 0.003) -> Recording:
-    """Play the task's script in PyBullet and record the object pose at `rate_hz`. Raises
-    DemonstratorError if the object moves more than `max_drift` during a rest (not freestanding)."""
-    script = schedule(plan_task(scene, task, params), params)
+def record_sim(scene: Scene, task: str, params: TaskParams = TaskParams(), **kw) -> Recording:
+    """Play the task's script in PyBullet and record the object pose (see `play`)."""
+    return play(scene, schedule(plan_task(scene, task, params), params), task, **kw)
+
+
+def play(scene: Scene, script: Script, what: str, rate_hz: float = 30.0, dt: float = 1.0 / 240.0,
+         max_drift: float = 0.003) -> Recording:
+    """Play a script in PyBullet and record the object pose at `rate_hz`. Raises DemonstratorError
+    if the object moves more than `max_drift` during a rest (the switch state is not freestanding)."""
     n = int(math.ceil(script.end / dt)) + 1
     ts = np.arange(n) * dt
     xyz_s, quat_s, held = script.poses(ts)
     every = max(1, round(1.0 / (rate_hz * dt)))
-    # Freestanding check windows: from `settle_s` after a release to the next take-hold.
+    # Freestanding check: the object's pose at each release and just before the next take-hold.
     ends = [t0 + s.duration for s, t0 in zip(script.strokes, script.starts)]
-    marks = {int(np.searchsorted(ts, e + settle_s)): k for k, e in enumerate(ends[:-1])}
+    marks = {int(np.searchsorted(ts, e, side="right")): k for k, e in enumerate(ends[:-1])}
     marks.update({int(np.searchsorted(ts, t0)) - 1: k - 1 for k, t0 in enumerate(script.starts) if k})
     w = _World(scene, dt)
     pb, c = w.pb, w.client
@@ -421,11 +425,11 @@ def record_sim(scene: Scene, task: str, params: TaskParams = TaskParams(), rate_
     drift = [float(np.linalg.norm(a[1] - a[0])) for _, a in sorted(at_mark.items())]
     for k, d in enumerate(drift):
         if d > max_drift:
-            raise DemonstratorError(f"{task}: after {script.strokes[k].primitive} the object is not "
+            raise DemonstratorError(f"{what}: after {script.strokes[k].primitive} the object is not "
                                     f"freestanding (it moved {d * 1e3:.1f} mm during the rest)")
     arr = np.array(rec)
-    return Recording(arr[:, 0], arr[:, 1:4], arr[:, 4:8], list(TASKS[task]), script.switch_times,
-                     err, drift)
+    return Recording(arr[:, 0], arr[:, 1:4], arr[:, 4:8], [s.primitive for s in script.strokes],
+                     script.switch_times, err, drift)
 
 
 def demo_from_recording(rec: Recording, scene_rel: str, name: str, notes: str) -> Demo:
