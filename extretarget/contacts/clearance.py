@@ -2,7 +2,7 @@
 
 Implicit in every σ^x (a freestanding object cannot overlap the environment); the paper leaves it to
 its push retargeting, we check it for every goal. Signed distances from coal: box-box for obstacles,
-box-half-space for the wall.
+box-half-space for the wall; penetration depths are horizontal.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from ..formats import ObjectSpec, Scene
 
 #: Allowed overlap (m): contact with the wall is exact only up to the solver's tolerance.
 PENETRATION_TOL = 1e-4
+_PRISM_HALF_HEIGHT = 10.0
 
 
 class Clearance:
@@ -30,7 +31,13 @@ class Clearance:
             n = scene.wall.normal_W
             self.bodies.append(("wall", coal.Halfspace(n, float(n @ scene.wall.p_WF)), pin.SE3.Identity()))
         for o in scene.obstacles:
-            self.bodies.append((o.name, coal.Box(*o.size), o.X_WB))
+            # Object and obstacles both stand on the ground, so they overlap exactly when their
+            # footprints do; an obstacle as a tall prism makes every escape direction horizontal
+            # (a short obstacle would otherwise be escaped "upward", which no resting pose can do).
+            prism = coal.Box(o.size[0], o.size[1], 2 * _PRISM_HALF_HEIGHT)
+            X = o.X_WB.copy()
+            X.translation[2] = 0.0
+            self.bodies.append((o.name, prism, X))
         self._tf = [coal.Transform3s(X.rotation, X.translation) for _, _, X in self.bodies]
         self._req = coal.DistanceRequest()
         self._req.enable_signed_distance = True

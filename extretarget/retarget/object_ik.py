@@ -35,6 +35,8 @@ from ..formats import ObjectSpec, Scene
 #: yaw would be undetermined wherever only clearance constrains the pose.
 YAW_WEIGHT = 1e-4
 MAX_RESTARTS = 3
+#: Bounds of (x, y, yaw): the object stays within the Panda's reach from its base.
+WORKSPACE = [(-1.0, 1.0), (-1.0, 1.0), (None, None)]
 MAX_ITER = 50
 _FD_STEP = 1e-7
 
@@ -144,9 +146,9 @@ class ObjectIK:
         p_goal = X_guess.translation[:2]
         rng = np.random.default_rng(seed)
         best = None
-        v_start = param.vector(X1)
+        starts = [param.vector(X1)] + self._clear_starts(param, X1, wall)
         for attempt in range(max_restarts + 1):
-            v0 = v_start if attempt == 0 else v_start + rng.normal(0.0, [0.04, 0.04, 0.15])
+            v0 = starts[attempt] if attempt < len(starts) else starts[0] + rng.normal(0.0, [0.04, 0.04, 0.15])
             v = self._slsqp(param, wall, p_goal, v0)
             X = param.pose(v)
             res = self._residuals(reqs, X)
@@ -161,6 +163,20 @@ class ObjectIK:
         return self._result(X, names, t0, attempt, residuals=res, failed=failed, worst=worst)
 
     # ------------------------------------------------------------------------------ internals
+    def _clear_starts(self, param: _OnGround, X: pin.SE3, wall: Wall | None) -> list[np.ndarray]:
+        """Starts clear of the environment next to X: the nearest clear slide along the wall (both
+        ways) or, without a wall, the push-out. SLSQP from there only has to tighten the fit."""
+        if wall is None:
+            return [param.vector(self._push_out(X))]
+        out = []
+        for sign in (1.0, -1.0):
+            for s in np.arange(0.02, 0.5, 0.02):
+                Y = pin.SE3(X.rotation, X.translation + sign * s * wall.t)
+                if np.min(self.clearance.distances(Y)[0]) >= 0.0 and np.min(wall.ineq(Y)) >= 0.0:
+                    out.append(param.vector(Y))
+                    break
+        return sorted(out, key=lambda v: np.linalg.norm(v[:2] - X.translation[:2]))
+
     def _push_out(self, X: pin.SE3, passes: int = 3) -> pin.SE3:
         """Warm start clear of the environment: slide out of the deepest overlap along its normal."""
         X = X.copy()
@@ -197,7 +213,7 @@ class ObjectIK:
         if self.clearance.bodies:
             constraints.append({"type": "ineq", "fun": lambda v: self.clearance.ineq(param.pose(v)),
                                 "jac": lambda v: self._clearance_jac(param, v)})
-        sol = minimize(cost, v0, jac=cost_jac, method="SLSQP", constraints=constraints,
+        sol = minimize(cost, v0, jac=cost_jac, method="SLSQP", constraints=constraints, bounds=WORKSPACE,
                        options={"maxiter": MAX_ITER, "ftol": 1e-12})
         return sol.x
 

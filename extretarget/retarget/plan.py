@@ -1,6 +1,6 @@
 """The plan: Algorithm 1's goals G_i and the robot contacts at every switch (paper Sec. IV-C/IV-E).
 
-    x̃_0..x̃_N = remap_x(demo, scene)
+    x̃_i       = motion_i(G_{i-1}), G_0 = x_0     (remap_x; see remap.py for why G_{i-1}, not x̃_{i-1})
     G_i       = retarget_x(σ_i^x ∪ σ_{i+1}^x, x̃_i)        i = 1..N-1   (x̃_i itself with --no-retarget-x)
     G_N       = the task goal 𝒢
     q_i       = retarget_q(σ_i^q, start of step i)
@@ -20,16 +20,17 @@ from ..formats import (Contacts, Demo, Diagnostics, GoalBall, LiftedGoal, Plan, 
                        RegionGoal, Scene)
 from ..primitives import REGISTRY
 from .object_ik import ObjectIK
-from .remap import remap_x
+from .remap import apply_motion, demo_motions
 
 
 class Infeasible(RuntimeError):
     """A step whose contact requirement cannot be met: names the primitive and the requirement."""
 
-    def __init__(self, step: int, primitive: str, requirement: str, residual: float, unit: str = "mm"):
+    def __init__(self, step: int, primitive: str, requirement: str, residual: float, unit: str = "mm",
+                 what: str = ""):
         self.step, self.primitive, self.requirement, self.residual = step, primitive, requirement, residual
-        super().__init__(f"step {step} ({primitive}): contact requirement '{requirement}' cannot be met "
-                         f"(smallest residual reached {residual:.2f} {unit})")
+        super().__init__(f"step {step} ({primitive}): contact requirement '{requirement}' cannot be met"
+                         f"{': ' + what if what else ''} (smallest residual reached {residual:.2f} {unit})")
 
 
 def _goal_ball(X: pin.SE3, primitive: str) -> GoalBall:
@@ -57,7 +58,10 @@ def task_goal(scene: Scene, last_primitive: str, X_last: pin.SE3, X_guess: pin.S
             # keep the resting face, set the yaw: rotate about z by the difference of headings
             yaw_now = math.atan2(R[1, 0], R[0, 0])
             R = pin.utils.rotate("z", math.radians(goal.yaw_deg) - yaw_now) @ R
-        return GoalBall(xyz=list(goal.xyz), quat_xyzw=geometry.xyz_quat(pin.SE3(R, np.zeros(3)))[1].tolist(),
+        # resting at the goal: the height follows the object (the file's z is for the scene's object)
+        xyz = np.array(goal.xyz, dtype=float)
+        xyz[2] = geometry.rest_height(R, scene.object.corners_O)
+        return GoalBall(xyz=xyz.tolist(), quat_xyzw=geometry.xyz_quat(pin.SE3(R, np.zeros(3)))[1].tolist(),
                         pos_tol=goal.pos_tol, rot_tol_deg=goal.rot_tol_deg)
     if isinstance(goal, RegionGoal):
         lo, hi = np.asarray(goal.min), np.asarray(goal.max)
@@ -98,7 +102,7 @@ class Retargeter:
         N = len(prims)
         scene = self.scene if x0 is None else self.scene.model_copy(
             update={"initial_pose": Pose.from_se3(x0)})
-        guesses = remap_x(demo, scene)
+        motions = demo_motions(demo, scene)
         starts = [scene.initial_pose.X]
         goals: list[GoalBall] = []
         residuals: list[dict] = []
@@ -110,17 +114,26 @@ class Retargeter:
             if i < N:
                 names += [n for n in REGISTRY[prims[i]].object_env if n not in names]
             contacts.append(names)
+            X_guess = apply_motion(starts[-1], motions[i - 1])
             if i == N:
-                # the last goal is the task goal 𝒢; a ground-bound last primitive keeps the remapped
-                # pose resting and clear (the demo's last pose may be inside the test wall)
-                X_guess = guesses[i]
+                # the last goal is the task goal 𝒢. Pose and lifted goals are the user's; otherwise the
+                # remapped last pose is kept resting and clear (it may lie inside the test wall).
                 res, ms = {}, 0.0
-                if prims[-1] != "grasp" and retarget_x:
+                if retarget_x and prims[-1] != "grasp" and not isinstance(scene.goal, (PoseGoal, LiftedGoal)):
                     r = self.object_ik.solve(names, X_guess, seed=seed)
-                    X_guess, res, ms, restarts = r.X_WO, r.residuals, r.solve_ms, restarts + r.restarts
+                    restarts += r.restarts
+                    if not r.success:
+                        raise Infeasible(N, prims[-1], r.failed or "ground", r.worst)
+                    X_guess, res, ms = r.X_WO, r.residuals, r.solve_ms
                 goal = task_goal(scene, prims[-1], starts[-1], X_guess)
+                if isinstance(scene.goal, PoseGoal):
+                    overlap = -float(np.min(self.object_ik.clearance.distances(goal.X)[0], initial=np.inf))
+                    res = {"penetration_mm": max(0.0, overlap) * 1e3}
+                    if retarget_x and overlap > 1e-3:
+                        raise Infeasible(N, prims[-1], "clearance", overlap * 1e3,
+                                         what="the task goal overlaps the environment")
             elif retarget_x:
-                r = self.object_ik.solve(names, guesses[i], seed=seed)
+                r = self.object_ik.solve(names, X_guess, seed=seed)
                 restarts += r.restarts
                 if not r.success:
                     owner = prims[i] if r.failed in REGISTRY[prims[i]].object_env else prims[i - 1]
@@ -128,7 +141,7 @@ class Retargeter:
                                      "deg" if (r.failed or "").endswith("deg") else "mm")
                 goal, res, ms = _goal_ball(r.X_WO, prims[i - 1]), r.residuals, r.solve_ms
             else:
-                goal, res, ms = _goal_ball(guesses[i], prims[i - 1]), {}, 0.0
+                goal, res, ms = _goal_ball(X_guess, prims[i - 1]), {}, 0.0
             goals.append(goal)
             residuals.append(res)
             times.append(ms)
