@@ -8,7 +8,8 @@ For each shipped demo/test pair, draws test scenes with the wall at x ∈ [0.65,
 every plan with code that shares nothing with the solvers: box-corner geometry for the object-
 environment contacts, the URDF's joint limits, and PyBullet's own collision detection for robot
 penetration of the environment and the object. A case the default solver fails is rerun with a
-much larger search (more restarts, other seeds); if that finds a plan the case is counted as
+much larger search (more restarts, other seeds) and, for a robot contact, PyBullet's own IK from
+hundreds of sampled hand poses and postures; if either finds a plan the case is counted as
 kinematically feasible and as a failure of the default solver, otherwise as not shown feasible.
 """
 
@@ -60,6 +61,34 @@ def perturb(scene: Scene, rng: np.random.Generator, max_tries: int = 50) -> Scen
         if np.min(Clearance(s, s.object).distances(X_new)[0]) >= -1e-4:
             return s
     return None
+
+
+def pybullet_ik_oracle(checker: "PyBulletChecker", ik, requirement: str, X_WO: pin.SE3,
+                       rng: np.random.Generator, tries: int = 300) -> bool:
+    """Independent search for a σ^q configuration: PyBullet's own IK toward target hand poses
+    sampled around the requirement's target (depth ±1.5 cm, tilt ±15 deg about the closing axis,
+    both hand yaws, random rest postures), each candidate judged by the requirement's residuals."""
+    req = ik.requirement(requirement, X_WO)
+    tcp = checker.joints["panda_grasptarget_hand"][0]
+    lo = [checker.joints[f"panda_joint{i}"][1] for i in range(1, 8)] + [0.0, 0.0]
+    hi = [checker.joints[f"panda_joint{i}"][2] for i in range(1, 8)] + [0.04, 0.04]
+    for k in range(tries):
+        X_T, width = req.target(flip=bool(k % 2)) if getattr(req, "flippable", False) else req.target()
+        tilt = pin.utils.rotate("y", math.radians(rng.uniform(-15, 15)))
+        R = X_T.rotation @ tilt
+        pos = X_T.translation + np.array([0.0, 0.0, rng.uniform(-0.015, 0.015)])
+        rest = list(rng.uniform(lo[:7], hi[:7])) + [width / 2, width / 2]
+        quat = pin.Quaternion(R).coeffs()                      # xyzw
+        q = p.calculateInverseKinematics(checker.robot, tcp, pos.tolist(), quat.tolist(),
+                                         lowerLimits=lo, upperLimits=hi,
+                                         jointRanges=[h - l for l, h in zip(lo, hi)], restPoses=rest,
+                                         maxNumIterations=200, residualThreshold=1e-5,
+                                         physicsClientId=checker.cid)
+        q8 = np.r_[np.clip(q[:7], lo[:7], hi[:7]), width]
+        res = ik.check(requirement, q8, X_WO)
+        if all(v <= (TOL_MM if key.endswith("_mm") else TOL_DEG) for key, v in res.items()):
+            return True
+    return False
 
 
 class PyBulletChecker:
@@ -163,7 +192,8 @@ class PairResult:
     solved: int = 0
     not_shown_feasible: int = 0
     check_failures: list[str] = field(default_factory=list)
-    solver_failures: list[str] = field(default_factory=list)   # default solver failed, oracle did not
+    solver_failures: list[str] = field(default_factory=list)   # default solver failed, an oracle did not
+    unresolved: list[str] = field(default_factory=list)        # no oracle found a plan either
     times_ms: list[float] = field(default_factory=list)
 
 
@@ -182,7 +212,7 @@ def evaluate_pair(demo: Demo, base: Scene, n: int, seed: int, checker: PyBulletC
             plan = retargeter.plan(demo)
             ok = True
         except Infeasible as e:
-            ok, why = False, str(e)
+            ok, why, failure = False, str(e), e
         res.times_ms.append((time.perf_counter() - t0) * 1e3)
         if ok:
             checker.set_scene(scene)
@@ -205,7 +235,15 @@ def evaluate_pair(demo: Demo, base: Scene, n: int, seed: int, checker: PyBulletC
             except Infeasible:
                 continue
         else:
+            X_fail = getattr(failure, "X_WO", None)
+            if X_fail is not None:
+                checker.set_scene(scene)
+                if pybullet_ik_oracle(checker, oracle.robot_ik, failure.robot_requirement, X_fail, rng):
+                    res.feasible += 1
+                    res.solver_failures.append(why + " [found by PyBullet IK]")
+                    continue
             res.not_shown_feasible += 1
+            res.unresolved.append(why)
     return res
 
 

@@ -162,7 +162,9 @@ class Retargeter:
                     q = [float(v) for v in qr.q]
                     res.update(qr.residuals)
                 elif retarget_x:
-                    raise Infeasible(i + 1, prim, qr.failed or req, qr.best_residual)
+                    err = Infeasible(i + 1, prim, qr.failed or req, qr.best_residual)
+                    err.X_WO, err.robot_requirement = starts[i], req
+                    raise err
                 # the ablation keeps going: execute re-solves from the observed pose and fails there
             steps.append(PlanStep(primitive=prim, start=Pose.from_se3(starts[i]), goal=goals[i],
                                   contacts=Contacts(object_env=contacts[i], robot_object=req or "none"),

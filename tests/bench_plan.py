@@ -1,0 +1,69 @@
+"""Benchmark: a whole push-pivot-grasp plan (remap_x, retarget_x x 2, retarget_q x 2) over 20
+perturbed initial poses (skipped by the default run).
+
+    python -m pytest tests/bench_plan.py -m benchmark -s
+
+The test scene (scenes/grasping_test.yaml: wall 77.5 cm, -8.5 deg) is built once; the object's
+initial pose moves by up to ±10 cm and turns by up to ±30 deg. A second run also perturbs the wall
+(x 0.65-0.85 m, yaw ±20 deg), building the retargeter per scene (its construction timed apart).
+For reference, the authors' Drake/SNOPT implementation takes 113 ms median per plan on this kind
+of machine and fails 4 of 20 (shared/reference/ik-speed-notes.md).
+"""
+
+import time
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from conftest import DEMOS, SCENES
+from extretarget.formats import load_demo, load_scene
+from extretarget.retarget.evaluate import perturb
+from extretarget.retarget.plan import Infeasible, Retargeter
+
+N = 20
+
+
+def _initial_poses(scene, rng):
+    X = scene.initial_pose.X
+    for _ in range(N):
+        R = pin.utils.rotate("z", np.radians(rng.uniform(-30, 30))) @ X.rotation
+        yield pin.SE3(R, X.translation + np.r_[rng.uniform(-0.1, 0.1, 2), 0.0])
+
+
+def _time_plans(cases):
+    times, ok = [], 0
+    for retargeter, demo, x0 in cases:
+        t0 = time.perf_counter()
+        try:
+            retargeter.plan(demo, x0=x0)
+            ok += 1
+        except Infeasible:
+            pass
+        times.append((time.perf_counter() - t0) * 1e3)
+    return np.array(times), ok
+
+
+@pytest.mark.benchmark
+def test_bench_push_pivot_grasp_plan():
+    demo = load_demo(DEMOS / "grasping.yaml")
+    scene = load_scene(SCENES / "grasping_test.yaml")
+    retargeter = Retargeter(scene)
+    retargeter.plan(demo)                                    # warm up: imports, first allocation
+    rng = np.random.default_rng(0)
+    times, ok = _time_plans([(retargeter, demo, x0) for x0 in _initial_poses(scene, rng)])
+    print(f"\npush-pivot-grasp plan, {N} perturbed initial poses: median {np.median(times):.2f} ms, "
+          f"p95 {np.percentile(times, 95):.2f} ms, max {times.max():.2f} ms, feasible {ok}/{N}")
+
+    rng = np.random.default_rng(1)
+    cases, build = [], []
+    for _ in range(N):
+        s = perturb(scene, rng)
+        t0 = time.perf_counter()
+        cases.append((Retargeter(s), demo, None))
+        build.append((time.perf_counter() - t0) * 1e3)
+    times2, ok2 = _time_plans(cases)
+    print(f"push-pivot-grasp plan, {N} perturbed walls and poses: median {np.median(times2):.2f} ms, "
+          f"p95 {np.percentile(times2, 95):.2f} ms, feasible {ok2}/{N}; "
+          f"retargeter construction median {np.median(build):.2f} ms")
+    assert ok == N
