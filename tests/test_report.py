@@ -377,6 +377,11 @@ def test_tables_from_synthetic_results(suite_file, tmp_path):
     pivot = next(r for r in fail.rows if r[0] == "pivot")
     # standard objects fail 14 trials (at pivot) of 30; pivot ran in all 30: 16 successes + 14 failures.
     assert pivot[1:3] == ["14/30", "46.7%"] and pivot[3] == "9.6%"
+    # the synthetic trials of an object differ only in success: no identical-replicate warning
+    # except where all of them agree (e.g. grasping/cracker 5/5, same simulated time 0)
+    assert "grasping/cracker" in report.info["replicates"]["which"]
+    assert "grasping/oat" not in report.info["replicates"]["which"]
+    assert any("ran identical trials" in n for n in tables["summary"].notes)
     info = json.loads((out / "eval_info.json").read_text())
     assert info["trials"] == {"planned": 35, "finished": 35, "missing": 0, "ignored": {}}
     assert info["comparisons"][0]["sim"]["fisher_p"] == pytest.approx(p)

@@ -29,6 +29,7 @@ from . import paper
 KEY_FORMAT = 1  # bump when the key's recipe changes, so old records are not mistaken for new ones
 Name = Annotated[str, Field(pattern=r"^[A-Za-z0-9_.-]+$")]
 NonNegative = Annotated[float, Field(ge=0)]
+Noise = Annotated[list[NonNegative], Field(min_length=2, max_length=2)]
 
 
 def _known_object(name: str) -> str:
@@ -47,8 +48,7 @@ class CellSpec(Strict):
     objects: Annotated[list[ObjectName], Field(min_length=1)]
     trials: Annotated[int, Field(ge=1)] | None = None   # per object; default: the suite's
     retarget_x: bool = True              # false: the paper's ablation (goals from remap_x only)
-    pose_noise: Annotated[list[NonNegative], Field(min_length=2, max_length=2)] = \
-        Field(default_factory=lambda: [0.0, 0.0])     # perception noise [m, deg]
+    pose_noise: Noise | None = None      # perception noise [m, deg]; default: the suite's
     push: Literal["designed", "learned"] = "designed"
     paper: str | None = None             # key of the hardware counterpart in report.paper.CELLS
 
@@ -99,6 +99,9 @@ class Suite(Strict):
     description: str | None = None
     seed: Annotated[int, Field(ge=0)] = 0
     trials: Annotated[int, Field(ge=1)] = 5
+    # Perception noise of every cell that sets none. At zero noise the simulation is deterministic
+    # and the seed varies nothing, so the trials of an object are copies of one trial.
+    pose_noise: Noise = Field(default_factory=lambda: [0.0, 0.0])
     cells: Annotated[list[CellSpec], Field(min_length=1)]
     tables: list[TableSpec] = Field(default_factory=list)
     comparisons: list[Comparison] = Field(default_factory=list)
@@ -108,6 +111,7 @@ class Suite(Strict):
     def _defaults(self):
         for c in self.cells:
             c.trials = c.trials or self.trials
+            c.pose_noise = c.pose_noise if c.pose_noise is not None else list(self.pose_noise)
             c.label = c.label or c.name
         return self
 

@@ -349,6 +349,19 @@ def _failures(res: Results, csv_rows: list[dict]) -> tuple[Table, dict]:
         {"cells": res.failure_cells, "by_class": counts, "paper": paper.FAILURE_RATES}
 
 
+def identical_replicates(res: Results) -> dict:
+    """(cell, object) groups whose trials all ran alike (outcome, reason, simulated time).
+
+    With zero perception noise the simulation is deterministic and the seed varies nothing: such
+    trials are copies of one trial, and an interval that counts them as independent is too narrow.
+    """
+    groups = {g: v for g, v in res.by.items() if len(v) >= 2}
+    same = sorted(f"{c}/{o}" for (c, o), v in groups.items()
+                  if len({(t.success, t.failure_reason, t.failed_primitive, round(t.sim_time, 6))
+                          for t in v}) == 1)
+    return {"groups": len(groups), "identical": len(same), "which": same}
+
+
 def build_report(res: Results) -> Report:
     csv_rows: list[dict] = []
     tables = [_matrix(res, spec, csv_rows) for spec in res.tables]
@@ -360,6 +373,12 @@ def build_report(res: Results) -> Report:
     summary, cells_info = _summary(res, csv_rows)
     failures, failures_info = _failures(res, csv_rows)
     tables += [summary, failures]
+    replicates = identical_replicates(res)
+    if replicates["identical"]:
+        summary.notes.append(
+            f"{replicates['identical']} of {replicates['groups']} (cell, object) groups ran identical "
+            f"trials (same outcome and simulated time): their seeds varied nothing (no perception "
+            f"noise?), so n counts copies and the intervals are too narrow; set pose_noise in the suite")
     planned = sum(sum(c.planned.values()) for c in res.cells.values())
     finished = len(res.records)
     if res.issues:
@@ -370,6 +389,7 @@ def build_report(res: Results) -> Report:
         "trials": {"planned": planned, "finished": finished,
                    "missing": max(planned - finished, 0), "ignored": res.issues},
         "cells": cells_info,
+        "replicates": replicates,
         "comparisons": comparisons,
         "failures": failures_info,
         "timing": {"trial_wall_time_s": {"total": round(sum(wall), 3),

@@ -6,6 +6,11 @@ name: paper
 description: Tables I and II, the retarget_x ablation and the failure analysis of Sec. VI
 seed: 0
 trials: 5                       # per object and cell
+# Perception noise [m, deg] of every cell (the sim backend's Gaussian pose-estimate noise). At zero
+# the simulation is deterministic and the 5 trials of an object are copies of one (`report show`
+# says so); a nonzero value makes them differ, as the paper's real perception did. Its hardware
+# noise level is not reported, so none is assumed here.
+pose_noise: [0.0, 0.0]
 
 cells:
   # ---- Table I: 7 standard objects x 5 trials per task (all demos on cracker)
