@@ -28,8 +28,8 @@ from . import geometry
 from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
                       load_plan, load_scene)
 from .primitives import REGISTRY
-from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
-                              retreat)
+from .primitives.base import (APPROACH_DISTANCE, PrimitiveFailed, Task, hold, ik_posture, move_joints,
+                              move_robot_to, retreat)
 
 log = logging.getLogger(__name__)
 
@@ -114,7 +114,7 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
             if not r.success:
                 raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
                                               f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-            pre = ik.approach(r.q, X_obs, seed=seed)
+            pre = ik.approach(r.q, X_obs, distance=APPROACH_DISTANCE, seed=seed)
             if not pre.success:
                 raise _Failed(step.primitive, f"move_robot_to: no collision-free pre-contact "
                                               f"waypoint for '{prim.robot_object}'")

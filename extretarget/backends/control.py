@@ -23,6 +23,8 @@ ARM_DOF = 7
 TCP_FRAME = "panda_grasptarget"
 #: Franka joint torque limits (Nm), as in the URDF.
 TORQUE_LIMIT = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
+_EYE7 = np.eye(ARM_DOF)
+_LOWER = np.tril_indices(ARM_DOF, -1)
 
 
 def panda_urdf() -> str:
@@ -33,7 +35,8 @@ def panda_urdf() -> str:
 class ArmDynamics:
     """Pinocchio dynamics of the Panda (9 q: 7 arm + 2 fingers), built once per backend."""
 
-    def __init__(self) -> None:
+    def __init__(self, dt: float = 1.0 / 240.0) -> None:
+        self.dt = dt                # period of the torque updates (the discrete-time law's step)
         self.model = pin.buildModelFromUrdf(panda_urdf())
         self.data = self.model.createData()
         self.tcp = self.model.getFrameId(TCP_FRAME)
@@ -49,8 +52,9 @@ class ArmDynamics:
     def update_inertia(self, q9: np.ndarray) -> None:
         """Per control tick (configuration-dependent terms change slowly): M and the TCP Jacobian."""
         pin.crba(self.model, self.data, q9)
-        M = self.data.M[:ARM_DOF, :ARM_DOF]
-        self.M = np.triu(M) + np.triu(M, 1).T     # CRBA fills only the upper triangle
+        M = self.data.M[:ARM_DOF, :ARM_DOF].copy()
+        M[_LOWER] = M.T[_LOWER]                   # CRBA fills only the upper triangle
+        self.M = M
         pin.computeJointJacobians(self.model, self.data, q9)
         self.J = pin.getFrameJacobian(self.model, self.data, self.tcp,
                                       pin.LOCAL_WORLD_ALIGNED)[:, :ARM_DOF].copy()
@@ -74,7 +78,8 @@ class JointImpedance:
     stiffness: np.ndarray = field(default_factory=lambda: np.array([600.0] * 4 + [250.0, 150.0, 150.0]))
 
     def prepare(self, dyn: ArmDynamics) -> None:
-        self._damping = 2.0 * np.sqrt(self.stiffness * np.diag(dyn.M))
+        d = 2.0 * np.sqrt(self.stiffness * np.diag(dyn.M))
+        self._damping = d * damping_scale(dyn, np.diag(d))
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         return self.stiffness * (self.q_target - q) - self._damping * dq + dyn.nle
@@ -102,10 +107,14 @@ class CartesianImpedance:
         Minv_Jt = np.linalg.solve(dyn.M, J.T)
         Lam = np.linalg.inv(J @ Minv_Jt)
         self._J, self._Jt = J, J.T.copy()
-        self._damping = 2.0 * np.sqrt(self.stiffness * np.clip(np.diag(Lam), 1e-3, None))
+        self._damping = 2.0 * np.sqrt(self.stiffness * np.maximum(np.diag(Lam), 1e-3))
         # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
-        self._Nt = np.eye(ARM_DOF) - self._Jt @ Lam @ Minv_Jt.T
+        self._Nt = _EYE7 - self._Jt @ Lam @ Minv_Jt.T
         self._null_damping = 2.0 * np.sqrt(self.null_stiffness * np.diag(dyn.M))
+        B = self._Jt @ (self._damping[:, None] * J) + self._Nt @ np.diag(self._null_damping)
+        scale = damping_scale(dyn, B)
+        self._damping *= scale
+        self._null_damping *= scale
         self._p_t = self.X_target.translation
         self._R_t = self.X_target.rotation
 
@@ -116,6 +125,18 @@ class CartesianImpedance:
         if self.q_null is not None:
             tau += self._Nt @ (self.null_stiffness * (self.q_null - q) - self._null_damping * dq)
         return tau
+
+
+def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
+    """Factor (<= 1) keeping a damping matrix B stable under an explicit torque update every dt.
+
+    The velocity error decays by (I - dt M^-1 B) per update; where the arm is light in some
+    direction (the wrist) the largest eigenvalue of dt M^-1 B exceeds 2 and the damping itself
+    makes the joints chatter at the update rate. Scaling B so that eigenvalue stays below `limit`
+    keeps every mode damped monotonically.
+    """
+    lam = float(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(dyn.M, B))))) * dyn.dt
+    return min(1.0, limit / lam) if lam > 0 else 1.0
 
 
 _FK: ArmDynamics | None = None

@@ -6,7 +6,9 @@ Physics settings (chosen from the pivot/grasp feasibility probe, shared/referenc
 - finger contact stiffness / damping 3e4 / 1e3 (pybullet_data's Panda URDF values; softer finger
   or object contacts lost pivots), rigid contacts everywhere else;
 - arm in torque control: PyBullet's default velocity motors are switched off and the torque laws of
-  `backends.control` run every physics step; the fingers are force-limited position motors.
+  `backends.control` are updated at `torque_hz` (120 Hz, held over 2 physics steps: the links'
+  inertias keep this far inside the stability limit, and it halves the Python cost per simulated
+  second); the fingers are force-limited position motors.
 
 Friction. PyBullet combines the lateral friction of two touching bodies by MULTIPLYING their
 coefficients (MuJoCo takes the maximum, Drake a harmonic mean, so values do not carry over). Each
@@ -26,6 +28,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from time import perf_counter
 
 import numpy as np
 import pinocchio as pin
@@ -49,7 +52,8 @@ MAX_WIDTH = 0.08
 class Physics:
     dt: float = 1.0 / 240.0
     solver_iterations: int = 50
-    control_hz: float = 60.0           # primitive ticks; the torque laws run every physics step
+    control_hz: float = 60.0           # primitive ticks (setpoint updates)
+    torque_hz: float = 240.0           # torque-law updates, held between (a digital controller)
     finger_stiffness: float = 3e4
     finger_damping: float = 1e3
     finger_friction: float = 1.0
@@ -57,6 +61,11 @@ class Physics:
     @property
     def substeps(self) -> int:
         return max(1, round(1.0 / (self.control_hz * self.dt)))
+
+    @property
+    def torque_hold(self) -> int:
+        """Physics steps per torque update."""
+        return max(1, min(self.substeps, round(1.0 / (self.torque_hz * self.dt))))
 
 
 class ObjectKnockedOff(RuntimeError):
@@ -77,7 +86,7 @@ class SimBackend:
         self.perception_dt = 1.0 / perception_hz
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
         self.observers: list = []           # called after every control step (video recording)
-        self.dyn = ArmDynamics()
+        self.dyn = ArmDynamics(dt=physics.dt * physics.torque_hold)
         self._build()
         self.reset(seed=seed)
 
@@ -171,6 +180,8 @@ class SimBackend:
         for j in FINGER_JOINTS:
             pb.resetJointState(self.robot, j, 0.5 * width, 0.0, physicsClientId=c)
         self.steps = 0
+        self.physics_seconds = 0.0           # wall time inside stepSimulation (profiling)
+        self._inertia_at = -1
         self._law = JointImpedance(q.copy())
         self.command_gripper(width)
         self._read_state()
@@ -201,7 +212,11 @@ class SimBackend:
     def object_pose(self) -> pin.SE3:
         """Ground-truth X_WO (for judging success; controllers use `observe_object`)."""
         p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
-        return geometry.se3(p, q) * pin.SE3(np.eye(3), -self._p_OI)
+        # pin.XYZQUATToSE3 takes xyz + quaternion in xyzw order, and is ~50x cheaper than scipy.
+        X = pin.XYZQUATToSE3(np.array(p + q))
+        if self._p_OI.any():
+            X = X * pin.SE3(np.eye(3), -self._p_OI)
+        return X
 
     def object_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         v, w = pb.getBaseVelocity(self.object, physicsClientId=self.client)
@@ -225,6 +240,12 @@ class SimBackend:
         self._last_obs = (t, X)
         return X
 
+    def _inertia(self) -> None:
+        """M and J once per control tick (they change slowly), however often they are asked for."""
+        if self._inertia_at != self.steps:
+            self.dyn.update_inertia(self._q9)
+            self._inertia_at = self.steps
+
     def _read_state(self) -> None:
         states = pb.getJointStates(self.robot, ALL_JOINTS, physicsClientId=self.client)
         self._q9 = np.array([s[0] for s in states])
@@ -232,7 +253,7 @@ class SimBackend:
         self.dyn.update(self._q9, self._dq9)
 
     def robot_state(self) -> RobotState:
-        self.dyn.update_inertia(self._q9)
+        self._inertia()
         J = self.dyn.J
         return RobotState(q=self._q9[:ARM_DOF].copy(), dq=self._dq9[:ARM_DOF].copy(),
                           width=float(self._q9[7] + self._q9[8]), X_WE=self.dyn.tcp_pose().copy(),
@@ -276,16 +297,24 @@ class SimBackend:
     def step(self) -> None:
         c = self.client
         robot, arm, law = self.robot, ARM_JOINTS, self._law
-        self.dyn.update_inertia(self._q9)
+        self._inertia()
         law.prepare(self.dyn)
-        for _ in range(self.physics.substeps):
-            tau = law.torque(self.dyn, self._q9[:ARM_DOF], self._dq9[:ARM_DOF])
-            np.clip(tau, -TORQUE_LIMIT, TORQUE_LIMIT, out=tau)
-            pb.setJointMotorControlArray(robot, arm, pb.TORQUE_CONTROL, forces=tau.tolist(),
+        hold = self.physics.torque_hold
+        for k in range(self.physics.substeps):
+            if k % hold == 0:
+                if k:
+                    self._read_state()
+                tau = law.torque(self.dyn, self._q9[:ARM_DOF], self._dq9[:ARM_DOF])
+                np.clip(tau, -TORQUE_LIMIT, TORQUE_LIMIT, out=tau)
+                forces = tau.tolist()
+            # PyBullet applies a TORQUE_CONTROL command for one stepSimulation only: resend it.
+            pb.setJointMotorControlArray(robot, arm, pb.TORQUE_CONTROL, forces=forces,
                                          physicsClientId=c)
+            t = perf_counter()
             pb.stepSimulation(physicsClientId=c)
+            self.physics_seconds += perf_counter() - t
             self.steps += 1
-            self._read_state()
+        self._read_state()
         self._record_object()
         for observer in self.observers:
             observer(self)

@@ -169,14 +169,20 @@ def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max
             return False
 
 
+#: How far the pre-contact waypoint backs off from the contact along the approach normal, m (the
+#: authors' vicinity ray).
+APPROACH_DISTANCE = 0.07
+
+
 def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
     """Collision-free relocation to a contact configuration (the paper's move_robot_to).
 
     Joint impedance along joint-space lines, as the authors do, to the home configuration and to
-    the pre-contact waypoint `q_pre` (retarget_q's configuration backed off a few cm along the
-    approach normal, collision-free); then in to `q_goal` (7 arm joints + gripper width) along the
-    straight Cartesian line of the approach normal, slowly, with the posture held at q_goal, so the
-    fingers never sweep sideways into the object. Returns whether every waypoint was reached.
+    the pre-contact waypoint `q_pre` (retarget_q's configuration backed off along the approach
+    normal by `APPROACH_DISTANCE`, collision-free); then in to `q_goal` (7 arm joints + gripper
+    width) along the straight Cartesian line of the approach normal with the posture held at
+    q_goal, slowly, so the fingers never sweep sideways into the object.
+    Returns whether every waypoint was reached.
     """
     from ..backends.control import tcp_pose
 
@@ -184,6 +190,6 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
     backend.command_gripper(float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH)
     ok = move_joints(backend, home_q)
     ok &= move_joints(backend, q_pre)
-    ok &= servo(backend, tcp_pose(q_goal[:7]), tol=0.004, speed=0.05, max_time=1.0,
+    ok &= servo(backend, tcp_pose(q_goal[:7]), tol=0.004, speed=0.08, max_time=1.0,
                 q_null=q_goal[:7])
     return ok

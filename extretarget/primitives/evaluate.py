@@ -30,7 +30,8 @@ import pinocchio as pin
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene, Wall, catalogue_entry
 from . import REGISTRY
-from .base import MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to
+from .base import (APPROACH_DISTANCE, MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture,
+                   move_robot_to)
 from .pivot import PivotGeometry
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
@@ -169,7 +170,7 @@ def relocate(backend, scene: Scene, requirement: str, seed: int) -> np.ndarray:
     if not r.success:
         raise PrimitiveFailed(f"retarget_q found no '{requirement}' configuration "
                               f"({r.failed}: {r.best_residual:.1f})")
-    pre = ik.approach(r.q, X_WO, seed=seed)
+    pre = ik.approach(r.q, X_WO, distance=APPROACH_DISTANCE, seed=seed)
     if not pre.success:
         raise PrimitiveFailed(f"no collision-free pre-contact waypoint for '{requirement}'")
     move_robot_to(backend, r.q, q_pre=pre.q, home_q=scene.robot.home_q)
