@@ -238,6 +238,23 @@ class RunSummary:
     elapsed_s: float = 0.0
 
 
+def code_version() -> str | None:
+    """The git commit of the package checkout (+"-dirty" with local changes), if it is one.
+
+    Not part of the trial keys (every commit would rerun everything); recorded per run so results
+    from different code can be told apart."""
+    import subprocess
+    root = Path(__file__).resolve().parents[2]
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=12", "HEAD"],
+                              capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head + ("-dirty" if dirty else "")
+
+
 def _lock(out: Path):
     f = open(out / ".lock", "w")
     try:
@@ -295,6 +312,7 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
             return summary
         backend = _ray if use_ray else (_pool if workers > 1 else _serial)
         t0 = time.perf_counter()
+        code = code_version()
         columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
                    TextColumn("success {task.fields[ok]}/{task.completed:.0f}"),
                    TextColumn("errors {task.fields[err]}"), TimeElapsedColumn(),
@@ -319,7 +337,8 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
                 append_line(out / RUNS_FILE, {
                     "suite": plan.suite.name, "started": time.time() - summary.elapsed_s,
                     "elapsed_s": round(summary.elapsed_s, 3), "workers": workers,
-                    "ray": (ray_address or "local") if use_ray else None, "ran": summary.ran,
+                    "ray": (ray_address or "local") if use_ray else None, "code": code,
+                    "ran": summary.ran,
                     "errors": len(summary.errors), "complete": summary.ran + len(summary.errors) == len(todo)})
         return summary
     finally:

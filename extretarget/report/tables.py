@@ -373,6 +373,10 @@ def build_report(res: Results) -> Report:
     summary, cells_info = _summary(res, csv_rows)
     failures, failures_info = _failures(res, csv_rows)
     tables += [summary, failures]
+    codes = list(dict.fromkeys(r.get("code") for r in res.runs if r.get("ran")))
+    if len(codes) > 1:
+        summary.notes.append(f"trials come from runs of {len(codes)} code versions "
+                             f"({', '.join(str(c) for c in codes)}): use a fresh --out to compare like with like")
     replicates = identical_replicates(res)
     if replicates["identical"]:
         summary.notes.append(
