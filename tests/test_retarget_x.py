@@ -191,3 +191,28 @@ def test_retarget_cli_writes_plan_and_exits_3_when_infeasible(tmp_path):
     res = runner.invoke(app, ["retarget", str(DEMOS / "grasping.yaml"), str(far), "-o", str(out2)])
     assert res.exit_code == 3, res.output
     assert "Traceback" not in res.output and "pivot" in res.output and not out2.exists()
+
+
+def test_shipped_plans_pass_the_independent_check():
+    """Every shipped pair's plan, checked by code that shares nothing with the solvers: box-corner
+    geometry for the goals, the URDF joint limits and PyBullet's collision detection."""
+    from extretarget.retarget.evaluate import PyBulletChecker, check_plan
+    checker = PyBulletChecker()
+    for demo_name, scene_name in PAIRS:
+        s = load_scene(SCENES / f"{scene_name}.yaml")
+        checker.set_scene(s)
+        plan = build_plan(load_demo(DEMOS / f"{demo_name}.yaml"), s)
+        assert check_plan(plan, s, checker) == [], demo_name
+
+
+def test_independent_check_catches_penetration():
+    from extretarget.retarget.evaluate import PyBulletChecker, check_plan
+    s = load_scene(SCENES / "grasping_test.yaml")
+    plan = build_plan(load_demo(DEMOS / "grasping.yaml"), s)
+    checker = PyBulletChecker()
+    checker.set_scene(s)
+    step = plan.steps[1]
+    q = list(step.robot_q)
+    q[1] += 0.6                                   # shoulder forward: the hand dives into the ground
+    bad = plan.model_copy(update={"steps": [plan.steps[0], step.model_copy(update={"robot_q": q}), plan.steps[2]]})
+    assert any("penetration" in b for b in check_plan(bad, s, checker))
