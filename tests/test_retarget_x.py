@@ -79,7 +79,9 @@ def test_clearance_against_obstacle_and_wall():
 # ------------------------------------------------------------------------------------ remap_x
 def test_remap_same_scene_reproduces_demo():
     d = load_demo(DEMOS / "grasping.yaml")
-    xs = remap_x(d, d.scene_model)
+    # the recorded demo starts where its scene puts the object, up to the recorder's settling
+    same = d.scene_model.model_copy(update={"initial_pose": d.switch_poses()[0]})
+    xs = remap_x(d, same)
     for X, P in zip(xs, d.switch_poses()):
         assert np.allclose(X.translation, P.xyz, atol=1e-12)
         assert geometry.rotation_angle(X.rotation, P.X.rotation) < 1e-9
