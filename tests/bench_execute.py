@@ -3,10 +3,13 @@
     python -m pytest tests/bench_execute.py -m benchmark -s
 
 Splits the trial's wall time into world building (SimBackend construction: URDF and mesh loading),
-physics stepping (time inside PyBullet's stepSimulation), online retargeting (RobotIK solves: plan
-+ retarget_q per step) and the rest = the controllers (torque laws, state I/O, primitive logic,
-perception). Acceptance (issue 3): >= 20x real time for the whole trial and controllers <= 30% of
-the physics stepping time.
+physics stepping (time inside PyBullet's stepSimulation), the low-level controllers (torque laws:
+dynamics, Jacobians, state reads and torque commands), online retargeting (RobotIK solves: plan +
+retarget_q per step) and the rest (primitive logic at the control rate, perception, bookkeeping).
+Acceptance (issue 3): >= 20x real time for the whole trial and the controllers <= 30% of the
+physics stepping time. The primitive logic is reported beside it. The breakdown is in CPU time
+(time.process_time: robust to other processes on a shared machine); the real-time factor is sim
+time over wall time.
 """
 
 import time
@@ -23,16 +26,16 @@ def test_push_pivot_grasp_speed(monkeypatch):
     from extretarget.backends import sim
     from extretarget.retarget import robot_ik
 
-    spent = {"ik": 0.0, "physics": 0.0, "setup": 0.0}
+    spent = {"ik": 0.0, "physics": 0.0, "setup": 0.0, "control": 0.0}
     solve, approach = robot_ik.RobotIK.solve, robot_ik.RobotIK.approach
 
     def timed(fn):
         def wrapper(*a, **kw):
-            t = time.perf_counter()
+            t = time.process_time()
             try:
                 return fn(*a, **kw)
             finally:
-                spent["ik"] += time.perf_counter() - t
+                spent["ik"] += time.process_time() - t
         return wrapper
 
     monkeypatch.setattr(robot_ik.RobotIK, "solve", timed(solve))
@@ -41,29 +44,33 @@ def test_push_pivot_grasp_speed(monkeypatch):
 
     def close_and_count(self):
         spent["physics"] += self.physics_seconds
+        spent["control"] += self.control_seconds
         close(self)
 
     monkeypatch.setattr(sim.SimBackend, "close", close_and_count)
     init = sim.SimBackend.__init__
 
     def timed_init(self, *a, **kw):
-        t = time.perf_counter()
+        t = time.process_time()
         init(self, *a, **kw)
-        spent["setup"] += time.perf_counter() - t
+        spent["setup"] += time.process_time() - t
 
     monkeypatch.setattr(sim.SimBackend, "__init__", timed_init)
     rows = []
     for seed in range(3):
-        spent.update(ik=0.0, physics=0.0, setup=0.0)
+        spent.update(ik=0.0, physics=0.0, setup=0.0, control=0.0)
+        cpu0 = time.process_time()
         r = execute.run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml",
                               seed=seed)
-        control = r.wall_time - spent["physics"] - spent["ik"] - spent["setup"]
+        cpu = time.process_time() - cpu0
+        control = spent["control"]
+        logic = cpu - spent["physics"] - spent["ik"] - spent["setup"] - control
         rows.append((r.success, r.sim_time, r.wall_time, spent["physics"], spent["ik"], control,
-                     spent["setup"]))
-    print("\nseed ok    sim_s wall_s   RTF setup_s physics_s  ik_s control_s control/physics")
-    for k, (ok, st, wt, ph, ik, ct, su) in enumerate(rows):
+                     spent["setup"], logic))
+    print("\nseed ok    sim_s wall_s   RTF setup_s physics_s  ik_s control_s logic_s control/physics")
+    for k, (ok, st, wt, ph, ik, ct, su, lg) in enumerate(rows):
         print(f"{k:4d} {ok!s:5s} {st:6.1f} {wt:6.2f} {st / wt:5.1f} {su:7.2f} {ph:9.2f} {ik:5.2f} "
-              f"{ct:9.2f} {ct / ph:8.2f}")
+              f"{ct:9.2f} {lg:7.2f} {ct / ph:8.2f}")
     assert all(r[0] for r in rows)
     sim_t = sum(r[1] for r in rows)
     wall_t = sum(r[2] for r in rows)

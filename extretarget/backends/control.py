@@ -70,8 +70,27 @@ class ArmDynamics:
         return self.data.oMf[self.tcp].copy()
 
 
+class _Law:
+    """What the laws share: the configuration-dependent terms (M, J, Λ, the stable damping) are
+    refreshed by `prepare` at a lower rate than the torque (the backend calls it every few control
+    ticks; they change slowly), the eigenvalue check of the damping every `SCALE_EVERY` prepares."""
+
+    SCALE_EVERY = 4
+
+    def _scaled(self, dyn: ArmDynamics, B: np.ndarray) -> float:
+        n = getattr(self, "_prepares", 0)
+        if n % self.SCALE_EVERY == 0:
+            self._scale = damping_scale(dyn, B)
+        self._prepares = n + 1
+        return self._scale
+
+    def restiffen(self) -> None:
+        """Stiffness changed: recompute the damping scale at the next prepare."""
+        self._prepares = 0
+
+
 @dataclass
-class JointImpedance:
+class JointImpedance(_Law):
     """tau = K (q_d - q) - D dq + nle; D critically damped against the arm's own inertia."""
 
     q_target: np.ndarray
@@ -79,52 +98,62 @@ class JointImpedance:
 
     def prepare(self, dyn: ArmDynamics) -> None:
         d = 2.0 * np.sqrt(self.stiffness * np.diag(dyn.M))
-        self._damping = d * damping_scale(dyn, np.diag(d))
+        self._damping = d * self._scaled(dyn, np.diag(d))
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         return self.stiffness * (self.q_target - q) - self._damping * dq + dyn.nle
 
 
-@dataclass
-class CartesianImpedance:
+class CartesianImpedance(_Law):
     """Operational-space impedance of the TCP.
 
     F = K e - D v (e: position error and rotation-vector error in W), D = 2 sqrt(K Λ_ii) (critically
     damped per axis against the operational-space inertia Λ), tau = J^T F + nle plus a posture
     term in the dynamically consistent null space. K is a real stiffness (N/m, Nm/rad): the force a
     primitive presses with is K times the offset it commands, whatever the arm configuration.
-    J, Λ and the null-space projector are refreshed once per control tick (`prepare`); the error,
-    velocity and nle every physics step.
     """
 
-    X_target: pin.SE3
-    stiffness: np.ndarray = field(default_factory=lambda: np.array([1500.0] * 3 + [60.0] * 3))
-    q_null: np.ndarray | None = None
-    null_stiffness: float = 10.0
+    def __init__(self, X_target: pin.SE3, stiffness=None, q_null=None, null_stiffness: float = 10.0):
+        self.X_target = X_target
+        self.stiffness = np.array([1500.0] * 3 + [60.0] * 3) if stiffness is None else np.asarray(stiffness)
+        self.q_null = q_null
+        self.null_stiffness = null_stiffness
 
     def prepare(self, dyn: ArmDynamics) -> None:
         J = dyn.J
-        Minv_Jt = np.linalg.solve(dyn.M, J.T)
+        Jt = J.T
+        Minv_Jt = np.linalg.solve(dyn.M, Jt)
         Lam = np.linalg.inv(J @ Minv_Jt)
-        self._J, self._Jt = J, J.T.copy()
-        self._damping = 2.0 * np.sqrt(self.stiffness * np.maximum(np.diag(Lam), 1e-3))
+        damping = 2.0 * np.sqrt(self.stiffness * np.maximum(np.diag(Lam), 1e-3))
         # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
-        self._Nt = _EYE7 - self._Jt @ Lam @ Minv_Jt.T
-        self._null_damping = 2.0 * np.sqrt(self.null_stiffness * np.diag(dyn.M))
-        B = self._Jt @ (self._damping[:, None] * J) + self._Nt @ np.diag(self._null_damping)
-        scale = damping_scale(dyn, B)
-        self._damping *= scale
-        self._null_damping *= scale
-        self._p_t = self.X_target.translation
-        self._R_t = self.X_target.rotation
+        Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
+        null_damping = 2.0 * np.sqrt(self.null_stiffness * np.diag(dyn.M))
+        B_task = Jt @ (damping[:, None] * J)
+        B_null = Nt * null_damping
+        scale = self._scaled(dyn, B_task + B_null)
+        # Per-step law folded into three matrices: tau = A e - B dq + N (q_null - q) + nle.
+        self._A = Jt * self.stiffness
+        self._B = scale * (B_task + (B_null if self.q_null is not None else 0.0))
+        self._N = Nt * self.null_stiffness
+        self._e = np.empty(6)
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         X = dyn.data.oMf[dyn.tcp]
-        e = np.concatenate((self._p_t - X.translation, pin.log3(self._R_t @ X.rotation.T)))
-        tau = self._Jt @ (self.stiffness * e - self._damping * (self._J @ dq)) + dyn.nle
+        e = self._e
+        e[:3] = self._p_t - X.translation
+        e[3:] = pin.log3(self._R_t @ X.rotation.T)
+        tau = self._A @ e - self._B @ dq + dyn.nle
         if self.q_null is not None:
-            tau += self._Nt @ (self.null_stiffness * (self.q_null - q) - self._null_damping * dq)
+            tau += self._N @ (self.q_null - q)
         return tau
+
+    @property
+    def X_target(self) -> pin.SE3:
+        return pin.SE3(self._R_t, self._p_t)
+
+    @X_target.setter
+    def X_target(self, X: pin.SE3) -> None:
+        self._p_t, self._R_t = X.translation.copy(), X.rotation.copy()
 
 
 def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:

@@ -6,9 +6,11 @@ Physics settings (chosen from the pivot/grasp feasibility probe, shared/referenc
 - finger contact stiffness / damping 3e4 / 1e3 (pybullet_data's Panda URDF values; softer finger
   or object contacts lost pivots), rigid contacts everywhere else;
 - arm in torque control: PyBullet's default velocity motors are switched off and the torque laws of
-  `backends.control` are updated at `torque_hz` (120 Hz, held over 2 physics steps: the links'
-  inertias keep this far inside the stability limit, and it halves the Python cost per simulated
-  second); the fingers are force-limited position motors.
+  `backends.control` run as a digital controller at `torque_hz` = 60 Hz (the authors' rate): one
+  stepSimulation call per update, split by PyBullet into 4 internal 1/240 s steps that all apply
+  the same torques (so no Python runs per physics step); the damping is scaled to stay stable
+  under that explicit update (`control.damping_scale`), and M, J, Λ are refreshed every
+  `prepare_every` ticks; the fingers are force-limited position motors.
 
 Friction. PyBullet combines the lateral friction of two touching bodies by MULTIPLYING their
 coefficients (MuJoCo takes the maximum, Drake a harmonic mean, so values do not carry over). Each
@@ -28,7 +30,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from time import perf_counter
+from time import process_time as perf_counter  # CPU time: robust to a shared machine
 
 import numpy as np
 import pinocchio as pin
@@ -53,7 +55,8 @@ class Physics:
     dt: float = 1.0 / 240.0
     solver_iterations: int = 50
     control_hz: float = 60.0           # primitive ticks (setpoint updates)
-    torque_hz: float = 240.0           # torque-law updates, held between (a digital controller)
+    torque_hz: float = 60.0            # torque-law updates, held between (a digital controller)
+    prepare_every: int = 4             # control ticks between refreshes of M, J, Λ (slowly varying)
     finger_stiffness: float = 3e4
     finger_damping: float = 1e3
     finger_friction: float = 1.0
@@ -64,8 +67,11 @@ class Physics:
 
     @property
     def torque_hold(self) -> int:
-        """Physics steps per torque update."""
-        return max(1, min(self.substeps, round(1.0 / (self.torque_hz * self.dt))))
+        """Physics steps per torque update (a divisor of the physics steps per control tick)."""
+        hold = max(1, min(self.substeps, round(1.0 / (self.torque_hz * self.dt))))
+        while self.substeps % hold:
+            hold -= 1
+        return hold
 
 
 class ObjectKnockedOff(RuntimeError):
@@ -97,7 +103,10 @@ class SimBackend:
     def _build(self) -> None:
         c = self.client
         pb.resetSimulation(physicsClientId=c)
-        pb.setPhysicsEngineParameter(fixedTimeStep=self.physics.dt,
+        # One stepSimulation call per torque update, split internally into `torque_hold` physics
+        # steps of dt that all apply the same torques (a held digital command, no Python per step).
+        hold = self.physics.torque_hold
+        pb.setPhysicsEngineParameter(fixedTimeStep=self.physics.dt * hold, numSubSteps=hold,
                                      numSolverIterations=self.physics.solver_iterations,
                                      physicsClientId=c)
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
@@ -181,8 +190,10 @@ class SimBackend:
             pb.resetJointState(self.robot, j, 0.5 * width, 0.0, physicsClientId=c)
         self.steps = 0
         self.physics_seconds = 0.0           # wall time inside stepSimulation (profiling)
+        self.control_seconds = 0.0           # wall time in the low-level control laws and state I/O
         self._inertia_at = -1
         self._law = JointImpedance(q.copy())
+        self._prepared, self._ticks = False, 0
         self.command_gripper(width)
         self._read_state()
         self._tracks: deque = deque()
@@ -275,18 +286,29 @@ class SimBackend:
 
     # ------------------------------------------------------------------------------ commands
     def command_joint(self, q_target, stiffness=None) -> None:
-        law = JointImpedance(np.asarray(q_target, dtype=float))
+        law = self._law
+        if not isinstance(law, JointImpedance):
+            law = self._law = JointImpedance(np.asarray(q_target, dtype=float))
+            self._prepared = False
+        law.q_target = np.asarray(q_target, dtype=float)
         if stiffness is not None:
             law.stiffness = np.asarray(stiffness, dtype=float)
-        self._law = law
+            law.restiffen()
+            self._prepared = False
 
     def command_cartesian(self, X_WE_target: pin.SE3, stiffness=None, q_null=None) -> None:
-        law = self._law if isinstance(self._law, CartesianImpedance) else CartesianImpedance(X_WE_target)
+        law = self._law
+        if not isinstance(law, CartesianImpedance):
+            law = self._law = CartesianImpedance(X_WE_target)
+            self._prepared = False
         law.X_target = X_WE_target
-        if stiffness is not None:
+        if stiffness is not None and not np.array_equal(stiffness, law.stiffness):
             law.stiffness = np.asarray(stiffness, dtype=float)
+            law.restiffen()
+            self._prepared = False
+        if (q_null is None) != (law.q_null is None):
+            self._prepared = False              # the damping includes the posture term's
         law.q_null = None if q_null is None else np.asarray(q_null, dtype=float)
-        self._law = law
 
     def command_gripper(self, width: float, force: float = 40.0) -> None:
         half = 0.5 * float(np.clip(width, 0.0, MAX_WIDTH))
@@ -297,24 +319,28 @@ class SimBackend:
     def step(self) -> None:
         c = self.client
         robot, arm, law = self.robot, ARM_JOINTS, self._law
-        self._inertia()
-        law.prepare(self.dyn)
+        t0 = perf_counter()
+        self._ticks += 1
+        if not self._prepared or self._ticks % self.physics.prepare_every == 0:
+            self._inertia()
+            law.prepare(self.dyn)
+            self._prepared = True
         hold = self.physics.torque_hold
-        for k in range(self.physics.substeps):
-            if k % hold == 0:
-                if k:
-                    self._read_state()
-                tau = law.torque(self.dyn, self._q9[:ARM_DOF], self._dq9[:ARM_DOF])
-                np.clip(tau, -TORQUE_LIMIT, TORQUE_LIMIT, out=tau)
-                forces = tau.tolist()
-            # PyBullet applies a TORQUE_CONTROL command for one stepSimulation only: resend it.
-            pb.setJointMotorControlArray(robot, arm, pb.TORQUE_CONTROL, forces=forces,
+        physics = 0.0
+        for k in range(self.physics.substeps // hold):
+            if k:
+                self._read_state()
+            tau = law.torque(self.dyn, self._q9[:ARM_DOF], self._dq9[:ARM_DOF])
+            np.clip(tau, -TORQUE_LIMIT, TORQUE_LIMIT, out=tau)
+            pb.setJointMotorControlArray(robot, arm, pb.TORQUE_CONTROL, forces=tau.tolist(),
                                          physicsClientId=c)
             t = perf_counter()
             pb.stepSimulation(physicsClientId=c)
-            self.physics_seconds += perf_counter() - t
-            self.steps += 1
+            physics += perf_counter() - t
+            self.steps += hold
         self._read_state()
+        self.physics_seconds += physics
+        self.control_seconds += perf_counter() - t0 - physics
         self._record_object()
         for observer in self.observers:
             observer(self)
