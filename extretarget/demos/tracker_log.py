@@ -40,7 +40,7 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from ..formats import FormatError, Pose
-from ..formats.loader import read_yaml, validate
+from ..formats.loader import read_text, read_yaml, validate
 from ..formats.models import QUAT_NORM_TOL, Demo, Source
 
 TIME_KEYS = {"t": 1.0, "time": 1.0, "timestamp": 1.0, "stamp": 1.0,
@@ -86,12 +86,7 @@ def _is_json(path: Path, first: str) -> bool:
 
 
 def _data_lines(path: Path) -> list[tuple[int, str]]:
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise FormatError(path, "", None, "no such file") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as e:
-        raise FormatError(path, "", None, f"cannot read: {e.__class__.__name__}") from None
+    text = read_text(path)
     out = [(i + 1, ln) for i, ln in enumerate(text.splitlines())
            if ln.strip() and not ln.lstrip().startswith("#")]
     if not out:

@@ -66,15 +66,21 @@ def _check_duplicate_keys(node: yaml.Node, file: Path, path: tuple = ()) -> None
             _check_duplicate_keys(v, file, path + (i,))
 
 
-def read_yaml(path: str | Path) -> tuple[Any, yaml.Node | None]:
-    """Parse a YAML file safely: (data, node tree for line lookup)."""
+def read_text(path: str | Path) -> str:
+    """A text file's contents; an unreadable file is a FormatError naming it."""
     path = Path(path)
     try:
-        text = path.read_text()
+        return path.read_text()
     except FileNotFoundError:
         raise FormatError(path, "", None, "no such file") from None
     except (IsADirectoryError, PermissionError, UnicodeDecodeError) as e:
         raise FormatError(path, "", None, f"cannot read: {e.__class__.__name__}") from None
+
+
+def read_yaml(path: str | Path) -> tuple[Any, yaml.Node | None]:
+    """Parse a YAML file safely: (data, node tree for line lookup)."""
+    path = Path(path)
+    text = read_text(path)
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
         data = yaml.safe_load(text)
