@@ -208,6 +208,7 @@ def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tup
                      runtime_env={"env_vars": THREAD_ENV})
         else:
             ray.init(address=address, log_to_driver=False)
+    pending: dict = {}
     try:
         task = ray.remote(num_cpus=1)(_ray_task)
         fn_ref = ray.put(trial_fn)
@@ -225,6 +226,9 @@ def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tup
     finally:
         if started:
             ray.shutdown()
+        else:  # someone else's instance or cluster: take back what this run queued
+            for ref in pending:
+                ray.cancel(ref, force=True)
 
 
 # ----------------------------------------------------------------------------------- the run

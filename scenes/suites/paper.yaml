@@ -27,7 +27,7 @@ cells:
     objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer]
     paper: storage
   - name: grasping_pivot
-    label: Grasping (pivot-grasp)
+    label: Grasping, by the wall
     demo: ../../demos/grasping_pivot.yaml
     scene: ../grasping_pivot_test.yaml
     objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer]
@@ -46,7 +46,7 @@ cells:
     paper: retrieval
   # ---- Table I, last column: the same grasping trials with goals straight from remap_x
   - name: grasping_ablation
-    label: Grasping (no retarget_x)
+    label: Grasping, no retarget_x
     demo: ../../demos/grasping.yaml
     scene: ../grasping_test.yaml
     objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer]

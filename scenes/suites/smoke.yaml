@@ -13,7 +13,7 @@ cells:
     objects: [cracker, oat]
     paper: grasping
   - name: grasping_ablation
-    label: Grasping (no retarget_x)
+    label: Grasping, no retarget_x
     demo: ../../demos/grasping.yaml
     scene: ../grasping_test.yaml
     objects: [cracker]
