@@ -38,16 +38,16 @@ def success_chart(cells: dict[str, dict], path: str | Path, title: str) -> Path:
     ax.bar(x[has_hw] + width / 2, hw[has_hw], width, yerr=hw_err[:, has_hw], capsize=3,
            color="tab:gray", hatch="//", edgecolor="white", label="hardware (paper)")
     for i, c in enumerate(names):
-        for side, e in ((-1, cells[c]["sim"]), (1, cells[c]["paper"])):
-            if e:
-                ax.text(x[i] + side * width / 2, 0.02, f"{e['k']}/{e['n']}", ha="center",
-                        va="bottom", fontsize=7, rotation=90)
+        for side, e, rates, errs in ((-1, cells[c]["sim"], sim, sim_err), (1, cells[c]["paper"], hw, hw_err)):
+            if e and e["n"]:  # k/n just above the interval
+                ax.text(x[i] + side * width / 2, rates[i] + errs[1, i] + 0.01, f"{e['k']}/{e['n']}",
+                        ha="center", va="bottom", fontsize=6)
     ax.set_xticks(x, [cells[c]["label"] for c in names], rotation=30, ha="right")
-    ax.set_ylim(0, 1.2)  # the band above 1 holds the legend
+    ax.set_ylim(0, 1.25)  # the band above 1 holds the k/n labels and the legend
     ax.set_yticks(np.linspace(0, 1, 6))
     ax.set_ylabel("success rate (Wilson 95% CI)")
     ax.set_title(title, fontsize=10)
-    ax.legend(loc="upper center", ncols=2, fontsize=8, frameon=False)
+    ax.legend(loc="upper center", ncols=2, fontsize=8, frameon=False, bbox_to_anchor=(0.5, 1.0))
     ax.grid(axis="y", alpha=0.3)
     path = Path(path)
     fig.savefig(path, dpi=120)
