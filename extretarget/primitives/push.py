@@ -38,7 +38,7 @@ def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
 
 @dataclass
 class PushController:
-    margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
+    margin: float = 0.7             # stop when the error is this fraction of the G_i tolerances
     hysteresis: float = 0.35        # alignment gain a new face needs over the current one
     lead: float = 0.012             # m the TCP target runs ahead of the contact point
     max_tilt_deg: float = 20.0      # push direction off the face normal (friction cone 26 deg)
@@ -52,7 +52,7 @@ class PushController:
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
         t0 = backend.time()
         face = None
-        self._posture = task.posture
+        self._posture, self._first = task.posture, True
         backend.command_gripper(0.0)
         while True:
             X = backend.observe_object()
@@ -105,7 +105,9 @@ class PushController:
             if contact or far:
                 self._recontact(backend, task, X, f, p_c, z, R)
                 continue
-            step = min(self.lead, max(dist, f["b"] * abs(yaw_err)) + 0.004)
+            # Near the goal, small steps (the object coasts); the turning term only while far.
+            turn_need = f["b"] * abs(yaw_err) if dist > 2 * goal.pos_tol else 0.0
+            step = min(self.lead, max(dist, turn_need) + 0.003)
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
             backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=self._posture)
             backend.step()
@@ -140,23 +142,27 @@ class PushController:
         """Over the top of the object to a point 4 cm out from the face, then down beside it."""
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = backend.robot_state().X_WE
-        high = max(top + 0.06, tcp.translation[2])
+        high = top + 0.04
         pre = np.append(p_c + 0.04 * f["n"], z)
-        servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
-              speed=0.3, max_time=0.5, q_null=self._posture)
-        # Joint-space to a posture hovering over the object: Cartesian moves from far away can
-        # stretch the arm into its joint limits.
-        if task.posture_at is not None:
+        if tcp.translation[2] < high:
+            servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
+                  speed=0.3, max_time=0.3, q_null=self._posture)
+        # From far away (the first contact, or the arm far from the new face), joint space to a
+        # posture hovering over the object: long Cartesian moves can stretch the arm into its joint
+        # limits.
+        far = np.linalg.norm(pre[:2] - tcp.translation[:2]) > 0.15 or self._first
+        self._first = False
+        if far and task.posture_at is not None:
             q = task.posture_at(X)
             if q is not None:
                 self._posture = q
-                move_joints(backend, q)
-                high = max(high, backend.robot_state().X_WE.translation[2])
-        servo(backend, pin.SE3(R, np.append(pre[:2], high)), tol=0.015, speed=0.3, max_time=0.5,
+                move_joints(backend, q, speed=2.0)
+        high = max(high, backend.robot_state().X_WE.translation[2] if far else high)
+        servo(backend, pin.SE3(R, np.append(pre[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
               q_null=self._posture)
-        servo(backend, pin.SE3(R, pre), tol=0.006, speed=0.2, max_time=0.5, q_null=self._posture)
-        servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.08,
-              max_time=0.3, q_null=self._posture)
+        servo(backend, pin.SE3(R, pre), tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
+        servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
+              max_time=0.2, q_null=self._posture)
 
 
 PUSH = Primitive(
