@@ -97,8 +97,7 @@ class PushController:
             p_c = f["c"] + s * f["t"]
             z = max(0.5 * f["h"], 0.02)
             tcp = backend.robot_state().X_WE
-            # Thin side of the closed fingers (1.05 cm half thickness) toward the face.
-            R = nearest_hand_yaw(hand_down(np.append(f["n"], 0.0)), tcp.rotation)
+            R = self._hand(f, p_c, tcp.rotation, task.scene.wall)
             off = np.append(p_c - tcp.translation[:2], 0.0)
             far = np.linalg.norm(off[:2] - (off[:2] @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
@@ -120,6 +119,18 @@ class PushController:
         if not goal.contains(X):
             return Outcome(False, f"push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
         return Outcome(True, None, detail)
+
+    @staticmethod
+    def _hand(f: dict, p_c, R_now, wall) -> np.ndarray:
+        """Hand orientation for pushing face f: the thin side of the closed fingers (1.05 cm half
+        thickness) toward the face, unless the hand's long axis (+-11 cm along the closing axis)
+        would then reach over the wall; then the hand turned 90 deg."""
+        R = hand_down(np.append(f["n"], 0.0))
+        if wall is not None:
+            ends = p_c + np.outer((-0.11, 0.11), R[:2, 1])
+            if np.min((ends - wall.p_WF[:2]) @ wall.normal_W[:2]) < 0.02:
+                R = hand_down(np.append(f["t"], 0.0))
+        return nearest_hand_yaw(R, R_now)
 
     @staticmethod
     def _faces(X: pin.SE3, ext: np.ndarray, center_O) -> list[dict]:
