@@ -99,3 +99,21 @@ def test_perception_noise_is_seeded_and_latency_delays():
         for _ in range(15):
             b.step()
         assert b.observe_object().translation[0] > 0.54
+
+
+def test_render_png_and_gif(tmp_path, backend):
+    import imageio.v2 as imageio
+
+    from extretarget.render import Recorder, render_png
+
+    backend.reset(seed=0)
+    png = render_png(backend, tmp_path / "still.png", width=160, height=120)
+    img = imageio.imread(png)
+    assert img.shape == (120, 160, 3) and img.std() > 5      # a picture, not a blank frame
+    rec = Recorder(backend, fps=20, width=80, height=60)
+    backend.command_joint(np.array(backend.scene.robot.home_q) + 0.3)   # something to watch
+    for _ in range(12):
+        backend.step()
+    backend.observers.remove(rec)
+    gif = rec.save(tmp_path / "run.gif")
+    assert len(rec.frames) >= 3 and len(imageio.mimread(gif)) >= 2

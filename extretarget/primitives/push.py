@@ -42,7 +42,8 @@ class PushController:
     hysteresis: float = 0.35        # alignment gain a new face needs over the current one
     lead: float = 0.012             # m the TCP target runs ahead of the contact point
     max_tilt_deg: float = 20.0      # push direction off the face normal (friction cone 26 deg)
-    yaw_gain: float = 0.25          # m of contact offset per rad of yaw error
+    max_offset: float = 0.85        # contact offset limit, fraction of the face half-length
+    yaw_gain: float = 0.5           # m of contact offset per rad of yaw error
     stiffness: float = 1500.0
 
     def __call__(self, backend, task: Task) -> Outcome:
@@ -86,7 +87,8 @@ class PushController:
             f = faces[face]
             # Offset along the face that turns the object toward the goal yaw.
             turn = _cross2(f["t"], f["n"])
-            s = float(np.clip(-self.yaw_gain * yaw_err / turn, -0.7 * f["b"], 0.7 * f["b"]))
+            s = float(np.clip(-self.yaw_gain * yaw_err / turn, -self.max_offset * f["b"],
+                              self.max_offset * f["b"]))
             if u is not None and dist > 0.5 * goal.pos_tol:
                 d = -f["n"]
                 tilt = math.atan2(_cross2(d, u), float(d @ u))
@@ -105,7 +107,8 @@ class PushController:
                 self._recontact(backend, task, X, f, p_c, z, R)
                 continue
             # Near the goal, small steps (the object coasts); the turning term only while far.
-            turn_need = f["b"] * abs(yaw_err) if dist > 2 * goal.pos_tol else 0.0
+            turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
+            turn_need = f["b"] * abs(yaw_err) if dist > 2 * goal.pos_tol or turning else 0.0
             step = min(self.lead, max(dist, turn_need) + 0.003)
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
             backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=self._posture)
