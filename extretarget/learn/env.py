@@ -1,0 +1,307 @@
+"""Training env of the learned push: a floating fingertip pushes a box to a goal on the ground.
+
+The world is the sim backend's (`SimBackend` builds ground, wall and object from a `formats.Scene`);
+the Panda it loads is removed and a fingertip takes its place: a cylinder on two velocity-controlled
+sliding joints at a fixed height, the end effector the policy later drives on the Panda through
+Cartesian control (`push_controller.py`). Physics as the push probe found (shared/reference/
+push-notes.md): 120 Hz, 12 substeps per 10 Hz control step done inside one `stepSimulation` call,
+one motor command per control step.
+
+Tasks: goals 5-30 cm from the start with a yaw change up to +-45 deg; 40% flush (0-1 cm) against
+the wall with a face parallel to it. Domain randomisation: a standard catalogue object with every
+extent scaled by 0.8-1.2, mass 0.12-0.6 kg, friction 0.35-0.65, tracker noise and 0-1 control step
+of latency. The observation (`Observer`) holds no object identity: poses in the goal frame, the
+object's size, the wall, the last action.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import pybullet as pb
+
+from .. import geometry
+from ..backends.sim import Physics, SimBackend
+from ..formats import ObjectSpec, Pose, Scene, Wall
+from ..formats.catalogue import catalogue_entry, objects_of_class
+
+CONTROL_HZ = 10.0
+CONTROL_DT = 1.0 / CONTROL_HZ
+PHYSICS = Physics(dt=1.0 / 120.0, solver_iterations=50, control_hz=CONTROL_HZ)
+EPISODE_STEPS = 100                  # 10 s
+MAX_SPEED = 0.15                     # m/s of the fingertip at |action| = 1
+FINGER_RADIUS = 0.011                # the closed Panda fingers' thin side (1.05 cm half thickness)
+FINGER_FORCE = 30.0                  # N, the sliding joints' motor limit (Cartesian impedance pushes ~this)
+POS_TOL, ROT_TOL = 0.02, 0.25        # success: the authors' sim tolerance (m, rad)
+WALL_RANGE = 0.4                     # m; a wall farther from the goal is reported as absent
+OBS_DIM, ACT_DIM = 21, 2
+STANDARD = tuple(objects_of_class("standard"))
+
+OBS_NAMES = ("box_x_G", "box_y_G", "sin_dyaw", "cos_dyaw", "tip_x_G", "tip_y_G", "tip_x_O", "tip_y_O",
+             "box_vx_G", "box_vy_G", "box_wz", "half_x", "half_y", "tip_surface_dist",
+             "wall_near", "wall_dist_G", "wall_nx_G", "wall_ny_G", "prev_ax", "prev_ay", "box_dist")
+
+
+def training_scene() -> Scene:
+    """The world of the training tasks: the paper's wall 75 cm in front of the robot."""
+    return Scene(name="push-training", wall=Wall(x=0.75), object="cracker",
+                 initial_pose=Pose(xyz=[0.45, 0.0, 0.03], rpy_deg=[0, 0, 0]))
+
+
+def planar(X: pin.SE3) -> tuple[np.ndarray, float]:
+    """(xy, yaw) of a pose whose z axis is (about) vertical."""
+    R = X.rotation
+    return X.translation[:2].copy(), math.atan2(R[1, 0], R[0, 0])
+
+
+def wrap(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def rot2(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+def tip_height(obj: ObjectSpec) -> float:
+    """Fingertip (TCP) height while pushing: mid-height of the object, at least 2 cm."""
+    return max(0.5 * float(obj.extents[2]), 0.02)
+
+
+def surface_distance(p_O: np.ndarray, half: np.ndarray) -> float:
+    """Signed distance of a point (box frame, 2-D) to the box's rectangle outline."""
+    q = np.abs(p_O) - half
+    return float(np.linalg.norm(np.maximum(q, 0.0)) + min(max(q[0], q[1]), 0.0))
+
+
+# ----------------------------------------------------------------------------------- tasks
+@dataclass(frozen=True)
+class PushTask:
+    obj: ObjectSpec
+    X_start: pin.SE3
+    X_goal: pin.SE3
+    at_wall: bool                    # the goal is flush against the wall
+    p_tip: np.ndarray                # fingertip start (world xy; the floating fingertip only)
+    pose_noise: tuple[float, float] = (0.0, 0.0)   # tracker noise std (m, rad)
+    latency_steps: int = 0           # control steps the observed pose lags
+
+
+def _rest(obj: ObjectSpec, xy, yaw: float) -> pin.SE3:
+    R = geometry.yaw_rotation(yaw)
+    return pin.SE3(R, np.array([xy[0], xy[1], geometry.rest_height(R, obj.corners_O)]))
+
+
+def sample_object(rng: np.random.Generator, name: str | None = None, randomise: bool = True) -> ObjectSpec:
+    base = catalogue_entry(name if name is not None else str(rng.choice(STANDARD)))
+    if not randomise:
+        return base
+    return ObjectSpec(name=f"{base.name}-dr", box=(base.extents * rng.uniform(0.8, 1.2, 3)).tolist(),
+                      mass=float(rng.uniform(0.12, 0.6)), friction=float(rng.uniform(0.35, 0.65)))
+
+
+def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_wall: bool | None = None,
+                noise: bool = True) -> PushTask:
+    """A start and goal for `obj` in `scene` within the Panda's reach (x 0.28-0.72 m, |y| < 0.35 m)."""
+    wall = scene.wall
+    if at_wall is None:
+        at_wall = wall is not None and rng.random() < 0.4
+    if at_wall and wall is None:
+        raise ValueError("a goal against the wall needs a scene with a wall")
+    for _ in range(1000):
+        if at_wall:
+            yaw_g = wall.yaw + math.pi + 0.5 * math.pi * int(rng.integers(4))
+            X_g = _rest(obj, wall.p_WF[:2] + rng.uniform(-0.25, 0.25) * wall.tangent_W[:2], yaw_g)
+            X_g.translation += (rng.uniform(0.0, 0.01) - scene.wall_clearance(X_g, obj)) * wall.normal_W
+            away = math.atan2(wall.normal_W[1], wall.normal_W[0]) + rng.uniform(-1.2, 1.2)
+        else:
+            X_g = _rest(obj, (rng.uniform(0.35, 0.52), rng.uniform(-0.22, 0.22)), rng.uniform(-math.pi, math.pi))
+            away = rng.uniform(-math.pi, math.pi)
+        p_g, yaw_g = planar(X_g)
+        p_s = p_g + rng.uniform(0.05, 0.30) * np.array([math.cos(away), math.sin(away)])
+        X_s = _rest(obj, p_s, yaw_g + rng.uniform(-math.pi / 4, math.pi / 4))
+        clear_s = scene.wall_clearance(X_s, obj)
+        clear_g = scene.wall_clearance(X_g, obj)
+        if clear_s is not None and (clear_s < 0.01 or (not at_wall and clear_g < 0.08)):
+            continue
+        corners = np.vstack([geometry.transform_points(X, obj.corners_O) for X in (X_s, X_g)])
+        if corners[:, 0].min() < 0.2 or np.abs(corners[:, 1]).max() > 0.45 or \
+                max(p_s[0], p_g[0]) > 0.72 or min(p_s[0], p_g[0]) < 0.28:
+            continue
+        p_tip = _tip_start(rng, X_s, obj, wall)
+        if p_tip is None:
+            continue
+        pose_noise = (float(rng.uniform(0, 0.003)), float(rng.uniform(0, 0.02))) if noise else (0.0, 0.0)
+        latency = int(rng.random() < 0.3) if noise else 0
+        return PushTask(obj, X_s, X_g, bool(at_wall), p_tip, pose_noise, latency)
+    raise ValueError("no push task fits the scene")
+
+
+def _tip_start(rng, X_s: pin.SE3, obj: ObjectSpec, wall: Wall | None):
+    p, yaw = planar(X_s)
+    half = 0.5 * obj.extents[:2]
+    for _ in range(20):
+        d = rot2(rng.uniform(-math.pi, math.pi))[:, 0]
+        # Along the ray from the centre: out of the outline, then 2-10 cm beyond it.
+        t = float(np.min(half / np.maximum(np.abs(d), 1e-9)))
+        p_O = (t + FINGER_RADIUS + rng.uniform(0.02, 0.10)) * d
+        p_W = p + rot2(yaw) @ p_O
+        if wall is None or (p_W - wall.p_WF[:2]) @ wall.normal_W[:2] > FINGER_RADIUS + 0.01:
+            return p_W
+    return None
+
+
+def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None) -> list[PushTask]:
+    """The fixed held-out fingertip tasks: randomised objects, no tracker noise (as the probe)."""
+    rng = np.random.default_rng(seed)
+    scene = training_scene() if scene is None else scene
+    return [sample_task(rng, scene, sample_object(rng), noise=False) for _ in range(n)]
+
+
+# ----------------------------------------------------------------------------------- observation
+class Observer:
+    """The policy's observation from an observed object pose and the fingertip position (world).
+    The same code runs in training and on the Panda (`push_controller.py`)."""
+
+    def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT):
+        self.p_g, self.yaw_g = planar(X_WG)
+        self.R_g = rot2(self.yaw_g)
+        self.half = 0.5 * np.asarray(obj.extents[:2], dtype=float)
+        self.dt = dt
+        if wall is None:
+            self.wall = np.array([0.0, WALL_RANGE, 0.0, 0.0])
+        else:
+            n = wall.normal_W[:2]
+            dist = float((self.p_g - wall.p_WF[:2]) @ n)
+            near = dist < WALL_RANGE
+            self.wall = np.array([float(near), min(dist, WALL_RANGE), *(self.R_g.T @ n if near else (0.0, 0.0))])
+        self.prev = None
+
+    def errors(self, X_WO: pin.SE3) -> tuple[np.ndarray, float]:
+        """Object position (goal frame, 2-D) and yaw error."""
+        p, yaw = planar(X_WO)
+        return self.R_g.T @ (p - self.p_g), wrap(yaw - self.yaw_g)
+
+    def __call__(self, X_WO: pin.SE3, p_tip_W: np.ndarray, prev_action: np.ndarray) -> np.ndarray:
+        e, dyaw = self.errors(X_WO)
+        p, yaw = planar(X_WO)
+        tip_O = rot2(yaw).T @ (p_tip_W - p)
+        if self.prev is None:
+            vel = np.zeros(3)
+        else:
+            vel = np.array([*(e - self.prev[0]), wrap(dyaw - self.prev[1])]) / self.dt
+        self.prev = (e, dyaw)
+        return np.concatenate([e, (math.sin(dyaw), math.cos(dyaw)), self.R_g.T @ (p_tip_W - self.p_g), tip_O,
+                               vel, self.half, (surface_distance(tip_O, self.half) - FINGER_RADIUS,),
+                               self.wall, prev_action, (np.linalg.norm(e),)]).astype(np.float32)
+
+
+# ----------------------------------------------------------------------------------- env
+class PushEnv:
+    """Fingertip pushing in the sim backend's world. `reset(task)` / `step(action)` (gym-like)."""
+
+    def __init__(self, seed: int = 0, scene: Scene | None = None):
+        self.scene = training_scene() if scene is None else scene
+        self.rng = np.random.default_rng(seed)
+        self.sim = SimBackend(self.scene, physics=PHYSICS, seed=seed)
+        self.client = c = self.sim.client
+        pb.removeBody(self.sim.robot, physicsClientId=c)
+        # One stepSimulation call per control step (no per-substep Python).
+        pb.setPhysicsEngineParameter(fixedTimeStep=CONTROL_DT, numSubSteps=PHYSICS.substeps, physicsClientId=c)
+        col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, height=0.03, physicsClientId=c)
+        vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, length=0.03,
+                                   rgbaColor=(0.2, 0.2, 0.2, 1), physicsClientId=c)
+        self.tip = pb.createMultiBody(
+            0.0, -1, -1, [0, 0, 0.02], linkMasses=[0.05, 0.1], linkCollisionShapeIndices=[-1, col],
+            linkVisualShapeIndices=[-1, vis], linkPositions=[[0, 0, 0]] * 2,
+            linkOrientations=[[0, 0, 0, 1]] * 2, linkInertialFramePositions=[[0, 0, 0]] * 2,
+            linkInertialFrameOrientations=[[0, 0, 0, 1]] * 2, linkParentIndices=[0, 1],
+            linkJointTypes=[pb.JOINT_PRISMATIC] * 2, linkJointAxis=[[1, 0, 0], [0, 1, 0]], physicsClientId=c)
+        pb.changeDynamics(self.tip, 1, lateralFriction=PHYSICS.finger_friction, restitution=0.0,
+                          physicsClientId=c)
+        for j in (0, 1):
+            pb.changeDynamics(self.tip, j, jointDamping=0.0, linearDamping=0.0, physicsClientId=c)
+        self._obj_spec = self.scene.object
+        self.task: PushTask | None = None
+
+    def close(self) -> None:
+        self.sim.close()
+
+    def sample(self) -> PushTask:
+        return sample_task(self.rng, self.scene, sample_object(self.rng))
+
+    def _set_object(self, obj: ObjectSpec) -> None:
+        if obj is not self._obj_spec:
+            pb.removeBody(self.sim.object, physicsClientId=self.client)
+            self.sim.object = self.sim._make_object(obj)
+            self._obj_spec = obj
+
+    def tip_xy(self) -> np.ndarray:
+        s = pb.getJointStates(self.tip, (0, 1), physicsClientId=self.client)
+        return np.array([s[0][0], s[1][0]])
+
+    def reset(self, task: PushTask | None = None) -> np.ndarray:
+        task = self.sample() if task is None else task
+        self.task = task
+        c = self.client
+        self._set_object(task.obj)
+        self.sim.set_object_pose(task.X_start)
+        pb.resetBasePositionAndOrientation(self.tip, [0, 0, tip_height(task.obj)], [0, 0, 0, 1], physicsClientId=c)
+        for j in (0, 1):
+            pb.resetJointState(self.tip, j, float(task.p_tip[j]), 0.0, physicsClientId=c)
+        self.observer = Observer(task.X_goal, task.obj, self.scene.wall)
+        self._R_g = self.observer.R_g
+        self._seen = deque([task.X_start] * (task.latency_steps + 1), maxlen=task.latency_steps + 1)
+        self.t = 0
+        self.action = np.zeros(2)
+        self._progress = self._potential(task.X_start, task.p_tip)
+        return self.observer(self._observe(), task.p_tip, self.action)
+
+    def _observe(self) -> pin.SE3:
+        X = self._seen[0]
+        sp, sr = self.task.pose_noise
+        if sp > 0 or sr > 0:
+            X = pin.SE3(pin.exp3(np.array([0.0, 0.0, self.rng.normal(0.0, sr)])) @ X.rotation,
+                        X.translation + np.append(self.rng.normal(0.0, sp, 2), 0.0))
+        return X
+
+    def _potential(self, X: pin.SE3, p_tip: np.ndarray) -> tuple[float, float]:
+        e, dyaw = self.observer.errors(X)
+        p, yaw = planar(X)
+        sd = surface_distance(rot2(yaw).T @ (p_tip - p), self.observer.half) - FINGER_RADIUS
+        return float(np.linalg.norm(e)) / 0.1 + abs(dyaw) / 0.4, min(max(sd, 0.0), 0.3) / 0.1
+
+    def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:
+        """One 10 Hz control step: (observation, reward, terminated, truncated, info)."""
+        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        v_W = self._R_g @ (MAX_SPEED * a)
+        c = self.client
+        pb.setJointMotorControlArray(self.tip, (0, 1), pb.VELOCITY_CONTROL, targetVelocities=v_W.tolist(),
+                                     forces=[FINGER_FORCE] * 2, physicsClientId=c)
+        pb.stepSimulation(physicsClientId=c)
+        self.t += 1
+        X = self.sim.object_pose()
+        p_tip = self.tip_xy()
+        self._seen.append(X)
+        self.action = a
+        obs = self.observer(self._observe(), p_tip, a)
+        goal_err, approach = self._potential(X, p_tip)
+        reward = (self._progress[0] - goal_err) + 0.5 * (self._progress[1] - approach) - 0.01
+        self._progress = (goal_err, approach)
+        e, dyaw = self.observer.errors(X)
+        success = bool(np.linalg.norm(e) < POS_TOL and abs(dyaw) < ROT_TOL)
+        failed = bool(np.linalg.norm(e) > 0.5 or X.rotation[2, 2] < 0.9 or (approach >= 3.0 and self.t > 30))
+        if success:
+            reward += 10.0
+        elif failed:
+            reward -= 5.0
+        truncated = not (success or failed) and self.t >= EPISODE_STEPS
+        info = {"success": success, "pos_err": float(np.linalg.norm(e)), "rot_err": abs(dyaw)}
+        return obs, float(reward), success or failed, truncated, info
+
+
+__all__ = ["PushEnv", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",
+           "training_scene", "OBS_DIM", "ACT_DIM", "OBS_NAMES", "MAX_SPEED", "CONTROL_DT"]

@@ -1,0 +1,192 @@
+"""Held-out success of a push policy: on the floating fingertip (the training env, fixed tasks) and
+on the simulated Panda (7 standard objects x 20 goals, half against the wall), learned vs designed.
+
+Success is the authors' sim tolerance, 2 cm and 0.25 rad, on the true object pose.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import geometry
+from ..formats import GoalBall, Pose, Scene
+from .env import (POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, sample_object, sample_task,
+                  training_scene)
+from .policy import Policy
+
+
+@dataclass
+class EpisodeResult:
+    success: bool
+    at_wall: bool
+    pos_err: float
+    rot_err: float
+    steps: int
+    distance: float                  # start-goal distance, m
+
+
+def run_episode(env: PushEnv, policy, task: PushTask) -> EpisodeResult:
+    obs = env.reset(task)
+    info = {}
+    while True:
+        obs, _, term, trunc, info = env.step(policy(obs))
+        if term or trunc:
+            break
+    dist = float(np.linalg.norm(task.X_goal.translation[:2] - task.X_start.translation[:2]))
+    return EpisodeResult(bool(info["success"]), task.at_wall, info["pos_err"], info["rot_err"], env.t, dist)
+
+
+def fingertip_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None) -> list[EpisodeResult]:
+    """The policy on the fingertip tasks (default: the 200 fixed held-out tasks), in this process."""
+    tasks = heldout_tasks() if tasks is None else tasks
+    own = env is None
+    env = PushEnv(seed=0) if own else env
+    try:
+        return [run_episode(env, policy, t) for t in tasks]
+    finally:
+        if own:
+            env.close()
+
+
+def summarise(results: list[EpisodeResult]) -> dict:
+    def rate(rs):
+        return round(100.0 * sum(r.success for r in rs) / len(rs), 1) if rs else None
+
+    return {"n": len(results), "success": rate(results),
+            "wall": rate([r for r in results if r.at_wall]),
+            "no_wall": rate([r for r in results if not r.at_wall]),
+            "short_5_15cm": rate([r for r in results if r.distance < 0.15]),
+            "long_15_30cm": rate([r for r in results if r.distance >= 0.15])}
+
+
+# ----------------------------------------------------------------------------------- Panda
+def panda_tasks(per_object: int = 20, seed: int = 30_000, objects=STANDARD) -> list[tuple[str, PushTask]]:
+    """Held-out Panda goals: per standard object (catalogue size and mass), half flush against the
+    wall, from seeds the training never draws."""
+    scene = training_scene()
+    out = []
+    for i, name in enumerate(objects):
+        rng = np.random.default_rng(seed + i)
+        obj = sample_object(rng, name, randomise=False)
+        out += [(name, sample_task(rng, scene, obj, at_wall=k < per_object // 2, noise=False))
+                for k in range(per_object)]
+    return out
+
+
+@dataclass
+class PandaResult:
+    object: str
+    controller: str
+    index: int
+    at_wall: bool
+    success: bool
+    reason: str | None
+    pos_err: float
+    rot_err_deg: float
+    sim_time: float
+    wall_time: float
+
+
+def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed: int = 0,
+                pose_noise=(0.0, 0.0), policy=None) -> PandaResult:
+    """One push on the simulated Panda with the learned or the designed controller; success on the
+    true object pose (2 cm, 0.25 rad)."""
+    from ..backends.sim import ObjectKnockedOff, SimBackend
+    from ..primitives.base import PrimitiveFailed, Task, ik_posture
+    from ..primitives.push import PushController
+    from .push_controller import LearnedPushController
+
+    scene = Scene(name="push-eval", wall=training_scene().wall, object=name,
+                  initial_pose=Pose.from_se3(task.X_start))
+    goal = GoalBall(**Pose.from_se3(task.X_goal).model_dump(), pos_tol=POS_TOL, rot_tol_deg=math.degrees(ROT_TOL))
+    ctrl = LearnedPushController(policy) if controller == "learned" else PushController()
+    t0 = time.perf_counter()
+    with SimBackend(scene, seed=seed, pose_noise=pose_noise) as backend:
+        try:
+            out = ctrl(backend, Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(scene, seed)))
+            ok, reason = out.success, out.reason
+        except (ObjectKnockedOff, PrimitiveFailed) as e:
+            ok, reason = False, str(e)
+        X = backend.object_pose()
+        pos = float(np.linalg.norm(X.translation - goal.X.translation))
+        rot = math.degrees(geometry.rotation_angle(X.rotation, goal.X.rotation))
+        if ok and not goal.contains(X):
+            ok, reason = False, f"true pose outside G_i ({pos * 100:.1f} cm, {rot:.0f} deg)"
+        return PandaResult(name, controller, index, task.at_wall, ok, reason, pos, rot, backend.time(),
+                           time.perf_counter() - t0)
+
+
+def _panda_job(args) -> PandaResult:
+    name, task, controller, index, policy = args
+    return panda_trial(name, task, controller, index, policy=policy)
+
+
+def panda_table(results: list[PandaResult]) -> str:
+    """Markdown: rows objects, columns controllers x (wall, no wall, all)."""
+    ctrls = list(dict.fromkeys(r.controller for r in results))
+    objs = list(dict.fromkeys(r.object for r in results))
+
+    def cell(rs):
+        return f"{sum(r.success for r in rs)}/{len(rs)}" if rs else "-"
+
+    head = "| object | " + " | ".join(f"{c} wall | {c} no wall | {c} all" for c in ctrls) + " |"
+    lines = [head, "|---" * (1 + 3 * len(ctrls)) + "|"]
+    for o in objs + [None]:
+        row = []
+        for c in ctrls:
+            rs = [r for r in results if r.controller == c and (o is None or r.object == o)]
+            row += [cell([r for r in rs if r.at_wall]), cell([r for r in rs if not r.at_wall]), cell(rs)]
+        label = "**all**" if o is None else o
+        if o is None:
+            row = [f"{x} ({100 * int(x.split('/')[0]) / max(int(x.split('/')[1]), 1):.1f}%)" for x in row]
+        lines.append(f"| {label} | " + " | ".join(row) + " |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> None:
+    import argparse
+    import json
+    import multiprocessing as mp
+
+    from rich.console import Console
+
+    ap = argparse.ArgumentParser(description="Learned push: held-out success on the fingertip and the Panda.")
+    ap.add_argument("what", choices=["fingertip", "panda"])
+    ap.add_argument("--policy", type=Path, default=None, help="policy npz (default: policies/push.npz)")
+    ap.add_argument("--controllers", nargs="*", default=["learned", "designed"], choices=["learned", "designed"])
+    ap.add_argument("--per-object", type=int, default=20)
+    ap.add_argument("--objects", nargs="*", default=list(STANDARD))
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--json", type=Path, default=None)
+    a = ap.parse_args(argv)
+    console = Console()
+    from .push_controller import DEFAULT_POLICY
+    policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "fingertip" else None
+    if a.what == "fingertip":
+        res = summarise(fingertip_success(policy))
+        console.print(res)
+        if a.json:
+            a.json.write_text(json.dumps(res, indent=1))
+        return
+    jobs = [(n, t, c, i, policy) for c in a.controllers
+            for i, (n, t) in enumerate(panda_tasks(a.per_object, objects=a.objects))]
+    results = []
+    with mp.get_context("spawn").Pool(a.workers) as pool:
+        for r in pool.imap(_panda_job, jobs):
+            results.append(r)
+            mark = "[green]ok[/]" if r.success else f"[red]FAIL[/] {r.reason}"
+            console.print(f"{r.controller:8s} {r.object:10s} #{r.index:3d} {'wall' if r.at_wall else '    '} "
+                          f"{mark} (err {r.pos_err * 100:.1f} cm {r.rot_err_deg:.0f} deg, sim {r.sim_time:.1f} s, "
+                          f"wall {r.wall_time:.1f} s)", highlight=False)
+            if a.json:
+                a.json.write_text(json.dumps([x.__dict__ for x in results], indent=1))
+    console.print(panda_table(results), highlight=False)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,131 @@
+"""The learned push behind the push primitive's interface: `LearnedPushController()(backend, task)`.
+
+The policy was trained on a floating fingertip (`env.py`); on the arm the same 10 Hz planar
+velocity commands move the TCP through the backend's Cartesian impedance: the TCP target advances
+by v * dt every backend tick, leashed to 2 cm ahead of the TCP (at the push stiffness of 1500 N/m
+that caps the pushing force at ~30 N, the training fingertip's motor limit), at the fingertip's
+height with the closed fingers' thin side (1.1 cm half thickness, the training fingertip's radius)
+toward the object. The observation is built by the same `Observer` from the tracker's pose and the
+TCP position. The controller first brings the TCP down 4 cm behind the object (over the top, as the
+designed push re-contacts); the policy then chooses its own contacts.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .. import geometry
+from ..primitives.base import Outcome, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
+from .env import CONTROL_DT, MAX_SPEED, Observer, planar, tip_height
+from .policy import Policy
+
+#: The shipped policy (trained by `extretarget train-push`).
+DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "push.npz"
+
+
+@dataclass
+class LearnedPushController:
+    policy: Policy | str | Path | None = None
+    stiffness: float = 1500.0
+    leash: float = 0.02             # m the TCP target may run ahead of the TCP
+    start_gap: float = 0.04         # m from the object's outline where the policy takes over
+
+    def __post_init__(self):
+        if not isinstance(self.policy, Policy):
+            self.policy = Policy.load(DEFAULT_POLICY if self.policy is None else self.policy)
+
+    def __call__(self, backend, task: Task) -> Outcome:
+        obj, goal = task.scene.object, task.goal
+        K = np.array([self.stiffness] * 3 + [60.0] * 3)
+        z = tip_height(obj)
+        posture = task.posture
+        backend.command_gripper(0.0)
+        X = backend.observe_object()
+        R, posture = self._approach(backend, task, X, z, posture)
+        obs_fn = Observer(goal.X, obj, task.scene.wall, dt=CONTROL_DT)
+        _, yaw_g = planar(goal.X)
+        c, s = math.cos(yaw_g), math.sin(yaw_g)
+        R_g = np.array([[c, -s], [s, c]])
+        ticks = max(1, round(CONTROL_DT / backend.control_dt))
+        target = backend.robot_state().X_WE.translation.copy()
+        target[2] = z
+        action = np.zeros(2)
+        t0 = backend.time()
+        while True:
+            X = backend.observe_object()
+            tcp = backend.robot_state().X_WE.translation
+            obs = obs_fn(X, tcp[:2], action)
+            if goal.contains(X):
+                # Hold still: done only if the object stays inside once it stops.
+                backend.command_cartesian(pin.SE3(R, np.append(tcp[:2], z)), stiffness=K, q_null=posture)
+                hold(backend, 0.25)
+                if goal.contains(backend.observe_object()):
+                    break
+                obs_fn.prev = None
+                continue
+            if backend.time() - t0 > task.time_limit:
+                e, dyaw = obs_fn.errors(X)
+                return Outcome(False, f"learned push did not reach G_i in {task.time_limit:.0f} s "
+                                      f"({np.linalg.norm(e) * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left)",
+                               {"pos_err": float(np.linalg.norm(e)), "rot_err_deg": math.degrees(abs(dyaw))})
+            action = self.policy(obs)
+            v = R_g @ (MAX_SPEED * action)
+            for _ in range(ticks):
+                tcp = backend.robot_state().X_WE.translation
+                target[:2] += v * backend.control_dt
+                ahead = target[:2] - tcp[:2]
+                n = float(np.linalg.norm(ahead))
+                if n > self.leash:
+                    target[:2] = tcp[:2] + ahead * (self.leash / n)
+                backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=posture)
+                backend.step()
+        p_obj, _ = planar(backend.observe_object())
+        away = backend.robot_state().X_WE.translation[:2] - p_obj
+        away = 0.03 * away / max(float(np.linalg.norm(away)), 1e-6)
+        retreat(backend, up=0.06, back_W=np.append(away, 0.0), q_null=posture)
+        hold(backend, 0.3)
+        X = backend.observe_object()
+        pos = float(np.linalg.norm(X.translation - goal.X.translation))
+        rot = math.degrees(float(np.linalg.norm(pin.log3(goal.X.rotation.T @ X.rotation))))
+        detail = {"pos_err": pos, "rot_err_deg": rot}
+        if not goal.contains(X):
+            return Outcome(False, f"learned push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
+        return Outcome(True, None, detail)
+
+    def _approach(self, backend, task: Task, X: pin.SE3, z: float, posture):
+        """TCP down beside the object, on the side away from the goal (clear of the wall)."""
+        p, yaw = planar(X)
+        half = 0.5 * np.asarray(task.scene.object.extents[:2], dtype=float)
+        to_goal = task.goal.X.translation[:2] - p
+        base = math.atan2(to_goal[1], to_goal[0]) + math.pi if np.linalg.norm(to_goal) > 1e-3 else yaw
+        wall = task.scene.wall
+        c, s = math.cos(yaw), math.sin(yaw)
+        R_O = np.array([[c, -s], [s, c]])
+        for k in range(12):
+            ang = base + (k + 1) // 2 * (math.pi / 6) * (1 if k % 2 else -1)
+            d = np.array([math.cos(ang), math.sin(ang)])
+            d_O = R_O.T @ d
+            reach = float(np.min(half / np.maximum(np.abs(d_O), 1e-9)))
+            pre = p + (reach + self.start_gap) * d
+            if wall is None or (pre - wall.p_WF[:2]) @ wall.normal_W[:2] > 0.03:
+                break
+        R = nearest_hand_yaw(hand_down(np.append(-d, 0.0)), backend.robot_state().X_WE.rotation)
+        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        tcp = backend.robot_state().X_WE
+        high = max(top + 0.06, tcp.translation[2])
+        servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02, speed=0.3,
+              max_time=0.5, q_null=posture)
+        if task.posture_at is not None:
+            q = task.posture_at(X)
+            if q is not None:
+                posture = q
+                move_joints(backend, q)
+                high = max(high, backend.robot_state().X_WE.translation[2])
+        servo(backend, pin.SE3(R, np.append(pre, high)), tol=0.015, speed=0.3, max_time=0.5, q_null=posture)
+        servo(backend, pin.SE3(R, np.append(pre, z)), tol=0.006, speed=0.2, max_time=0.5, q_null=posture)
+        return R, posture

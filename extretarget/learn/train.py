@@ -1,0 +1,319 @@
+"""Train the push policy: PPO over fingertip envs in worker processes, for a wall-clock budget.
+
+    python -m extretarget.learn.train --minutes 60 --seed 0 --workers 2 -o policies/push.npz
+    (or `extretarget train-push ...`)
+
+Each worker process steps `envs_per_worker` envs; the main process batches the policy (torch, one
+thread per process: more threads starved the workers in the probe) and runs the PPO updates.
+Every `eval_every` minutes of training the deterministic policy runs on 100 validation tasks (which
+pick the shipped checkpoint) and on the 200 fixed held-out tasks (the learning curve; never used
+for selection); evaluation time is not counted as training time. Outputs, next to `-o`:
+    push.npz / push.json          the best-on-validation policy and its metadata
+    push_train/progress.csv       one row per PPO update
+    push_train/curve.csv          held-out success vs minutes of training
+    push_train/checkpoint.pt      the latest model, optimiser and statistics (weights only)
+    push_curve.png                the learning curve
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import multiprocessing as mp
+import os
+import platform
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .env import ACT_DIM, CONTROL_HZ, EPISODE_STEPS, MAX_SPEED, OBS_DIM, OBS_NAMES, POS_TOL, ROT_TOL, PushEnv, heldout_tasks
+from .evaluate import run_episode, summarise
+
+VALIDATION_SEED = 20_000
+HELDOUT_SEED = 10_000
+
+
+# ----------------------------------------------------------------------------------- workers
+def _worker(conn, seed: int, n_envs: int) -> None:
+    os.environ["OMP_NUM_THREADS"] = "1"
+    envs = [PushEnv(seed=seed * 1000 + i) for i in range(n_envs)]
+    eval_env = PushEnv(seed=seed)
+    tasks = {}
+    try:
+        while True:
+            cmd, arg = conn.recv()
+            if cmd == "reset":
+                conn.send(np.stack([e.reset() for e in envs]))
+            elif cmd == "step":
+                out = []
+                for e, a in zip(envs, arg):
+                    o, r, term, trunc, info = e.step(a)
+                    final = o if trunc else None
+                    done = term or trunc
+                    if done:
+                        o = e.reset()
+                    out.append((o, r, term, trunc, final, info["success"] if done else None))
+                conn.send(out)
+            elif cmd == "eval":
+                from .policy import Policy
+                weights, mean, var, seed_, n, part, parts = arg
+                key = (seed_, n)
+                if key not in tasks:
+                    tasks[key] = heldout_tasks(n, seed_)[part::parts]
+                policy = Policy(weights, mean, var)
+                conn.send([run_episode(eval_env, policy, t) for t in tasks[key]])
+            elif cmd == "close":
+                break
+    finally:
+        for e in envs + [eval_env]:
+            e.close()
+        conn.close()
+
+
+class VecEnv:
+    def __init__(self, workers: int, envs_per_worker: int, seed: int):
+        ctx = mp.get_context("spawn")
+        self.pipes, self.procs = [], []
+        for w in range(workers):
+            a, b = ctx.Pipe()
+            p = ctx.Process(target=_worker, args=(b, seed * 100 + w, envs_per_worker), daemon=True)
+            p.start()
+            self.pipes.append(a)
+            self.procs.append(p)
+        self.k = envs_per_worker
+        self.n = workers * envs_per_worker
+
+    def reset(self) -> np.ndarray:
+        for p in self.pipes:
+            p.send(("reset", None))
+        return np.concatenate([p.recv() for p in self.pipes])
+
+    def step(self, actions: np.ndarray):
+        for i, p in enumerate(self.pipes):
+            p.send(("step", actions[i * self.k:(i + 1) * self.k]))
+        return [x for p in self.pipes for x in p.recv()]
+
+    def evaluate(self, weights, mean, var, seed: int, n: int) -> list:
+        parts = len(self.pipes)
+        for i, p in enumerate(self.pipes):
+            p.send(("eval", (weights, mean, var, seed, n, i, parts)))
+        return [r for p in self.pipes for r in p.recv()]
+
+    def close(self) -> None:
+        for p in self.pipes:
+            try:
+                p.send(("close", None))
+            except (BrokenPipeError, OSError):
+                pass
+        for p in self.procs:
+            p.join(timeout=10)
+            if p.is_alive():
+                p.terminate()
+
+
+# ----------------------------------------------------------------------------------- training
+@dataclass(frozen=True)
+class TrainConfig:
+    minutes: float = 60.0
+    seed: int = 0
+    workers: int = 2
+    eval_every: float = 2.5          # minutes of training between evaluations
+    n_validation: int = 100
+    n_heldout: int = 200
+
+
+def export(path: Path, model, obs_rms, meta: dict) -> None:
+    arrays = model.actor_arrays()
+    np.savez(path, obs_mean=obs_rms.mean, obs_var=obs_rms.var, **arrays)
+    path.with_suffix(".json").write_text(json.dumps(meta, indent=2) + "\n")
+
+
+def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=None) -> dict:
+    import torch
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from . import ppo
+
+    torch.set_num_threads(1)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    ppo_cfg = ppo.PPOConfig() if ppo_cfg is None else ppo_cfg
+    console = Console() if console is None else console
+    output = Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    run_dir = output.parent / f"{output.stem}_train"
+    run_dir.mkdir(exist_ok=True)
+
+    model = ppo.ActorCritic(OBS_DIM, ACT_DIM, ppo_cfg)
+    opt = torch.optim.Adam(model.parameters(), lr=ppo_cfg.lr, eps=1e-5)
+    obs_rms, ret_rms = ppo.RunningMeanStd((OBS_DIM,)), ppo.RunningMeanStd()
+    venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed)
+    N, T = venv.n, ppo_cfg.horizon
+    meta = {
+        "kind": "extretarget push policy", "format": "npz: W0,b0,W1,b1,W2,b2 (x @ W + b, tanh hidden), "
+        "obs_mean, obs_var (x = clip((obs - mean) / sqrt(var + 1e-8), -10, 10))",
+        "observation": {"dim": OBS_DIM, "names": list(OBS_NAMES), "frames": "G: goal frame (planar), "
+                        "O: object frame; poses from the tracker, velocities by differencing it"},
+        "action": {"dim": ACT_DIM, "meaning": "planar fingertip (TCP) velocity in the goal frame",
+                   "scale_m_s": MAX_SPEED, "range": [-1, 1], "control_hz": CONTROL_HZ},
+        "success": {"pos_tol_m": POS_TOL, "rot_tol_rad": ROT_TOL, "episode_steps": EPISODE_STEPS},
+        "training": {"config": cfg.__dict__, "ppo": ppo_cfg.dict(), "envs": N, "torch": torch.__version__,
+                     "machine": f"{platform.machine()} {os.cpu_count()} cpus"},
+    }
+    progress_f = (run_dir / "progress.csv").open("w", newline="")
+    curve_f = (run_dir / "curve.csv").open("w", newline="")
+    plog = csv.writer(progress_f)
+    plog.writerow(["minutes", "env_steps", "episodes", "train_success", "mean_reward", "pi_loss", "v_loss",
+                   "kl", "std", "lr", "steps_per_s"])
+    clog = csv.writer(curve_f)
+    clog.writerow(["minutes", "env_steps", "heldout_success", "heldout_wall", "heldout_no_wall",
+                   "validation_success", "eval_seconds"])
+    curve, best = [], (-1.0, None)
+    budget = 60.0 * cfg.minutes
+    train_time, next_eval, steps, episodes = 0.0, 60.0 * cfg.eval_every, 0, 0
+    obs = venv.reset()
+    ret_acc = np.zeros(N)
+    recent: list[bool] = []
+
+    def evaluate() -> None:
+        nonlocal best
+        t = time.perf_counter()
+        w = model.actor_arrays()
+        val = summarise(venv.evaluate(w, obs_rms.mean, obs_rms.var, VALIDATION_SEED, cfg.n_validation))
+        held = summarise(venv.evaluate(w, obs_rms.mean, obs_rms.var, HELDOUT_SEED, cfg.n_heldout))
+        secs = time.perf_counter() - t
+        point = {"minutes": round(train_time / 60.0, 2), "env_steps": steps, "heldout": held, "validation": val}
+        curve.append(point)
+        clog.writerow([point["minutes"], steps, held["success"], held["wall"], held["no_wall"], val["success"],
+                       round(secs, 1)])
+        curve_f.flush()
+        console.print(f"[bold]{point['minutes']:6.1f} min[/] {steps:>9,} steps  held-out {held['success']:5.1f}% "
+                      f"(wall {held['wall']}, no wall {held['no_wall']})  validation {val['success']:5.1f}%",
+                      highlight=False)
+        if val["success"] >= best[0]:
+            best = (val["success"], point)
+            export(output, model, obs_rms, meta | {"evaluation": {"fingertip_heldout": held, "validation": val,
+                                                                  "minutes": point["minutes"], "env_steps": steps},
+                                                   "curve": curve})
+        torch.save({"model": model.state_dict(), "opt": opt.state_dict(),
+                    "obs_mean": torch.as_tensor(obs_rms.mean), "obs_var": torch.as_tensor(obs_rms.var),
+                    "ret_var": torch.as_tensor(ret_rms.var), "minutes": train_time / 60.0, "steps": steps},
+                   run_dir / "checkpoint.pt")
+
+    buf = {k: np.zeros((T, N) + s, dtype=np.float32) for k, s in
+           (("obs", (OBS_DIM,)), ("act", (ACT_DIM,)), ("logp", ()), ("val", ()), ("rew", ()), ("done", ()))}
+    columns = [TextColumn("[progress.description]{task.description}"), BarColumn(), TimeRemainingColumn()]
+    try:
+        with Progress(*columns, console=console, transient=False) as bar:
+            job = bar.add_task("training", total=budget)
+            while train_time < budget:
+                t0 = time.perf_counter()
+                frac = min(train_time / budget, 1.0)
+                lr = ppo_cfg.lr + frac * (ppo_cfg.lr_final - ppo_cfg.lr)
+                for g in opt.param_groups:
+                    g["lr"] = lr
+                obs_rms.update(obs)
+                for t in range(T):
+                    o = obs_rms.normalise(obs)
+                    a, logp, v = model.act(o)
+                    out = venv.step(a)
+                    nxt = np.stack([x[0] for x in out])
+                    rew = np.array([x[1] for x in out])
+                    term = np.array([x[2] for x in out])
+                    trunc = np.array([x[3] for x in out])
+                    ret_acc = ret_acc * ppo_cfg.gamma + rew
+                    ret_rms.update(ret_acc)
+                    ret_acc[term | trunc] = 0.0
+                    r = rew / np.sqrt(ret_rms.var + 1e-8)
+                    finals = [i for i, x in enumerate(out) if x[4] is not None]
+                    if finals:
+                        with torch.no_grad():
+                            fo = obs_rms.normalise(np.stack([out[i][4] for i in finals]))
+                            r[finals] += ppo_cfg.gamma * model.value(torch.as_tensor(fo)).numpy()
+                    for x in out:
+                        if x[5] is not None:
+                            recent.append(bool(x[5]))
+                            episodes += 1
+                    buf["obs"][t], buf["act"][t], buf["logp"][t], buf["val"][t] = o, a, logp, v
+                    buf["rew"][t], buf["done"][t] = r, term | trunc
+                    obs = nxt
+                    if t % 16 == 15:
+                        obs_rms.update(obs)
+                with torch.no_grad():
+                    last_v = model.value(torch.as_tensor(obs_rms.normalise(obs))).numpy()
+                adv, ret = ppo.gae(buf["rew"], buf["val"], buf["done"], last_v, ppo_cfg.gamma, ppo_cfg.lam)
+                batch = {"obs": buf["obs"].reshape(T * N, -1), "act": buf["act"].reshape(T * N, -1),
+                         "logp": buf["logp"].reshape(-1), "adv": adv.reshape(-1).astype(np.float32),
+                         "ret": ret.reshape(-1).astype(np.float32)}
+                stats = ppo.update(model, opt, batch, ppo_cfg, rng)
+                steps += T * N
+                dt = time.perf_counter() - t0
+                train_time += dt
+                recent = recent[-200:]
+                sr = 100.0 * np.mean(recent) if recent else 0.0
+                plog.writerow([round(train_time / 60.0, 3), steps, episodes, round(sr, 1),
+                               round(float(buf["rew"].mean()), 4), round(stats["pi_loss"], 4),
+                               round(stats["v_loss"], 4), round(stats["kl"], 5),
+                               round(float(model.log_std.detach().exp().mean()), 4), f"{lr:.2e}", round(T * N / dt)])
+                progress_f.flush()
+                last = curve[-1]["heldout"]["success"] if curve else float("nan")
+                bar.update(job, completed=min(train_time, budget),
+                           description=f"training {steps:,} steps, {T * N / dt:,.0f}/s, train success "
+                                       f"{sr:4.1f}%, held-out {last:.1f}%")
+                if train_time >= next_eval or train_time >= budget:
+                    evaluate()
+                    next_eval += 60.0 * cfg.eval_every
+    finally:
+        venv.close()
+        progress_f.close()
+        curve_f.close()
+    # The shipped metadata's curve covers the whole run, whichever checkpoint was picked.
+    meta_path = output.with_suffix(".json")
+    shipped = json.loads(meta_path.read_text())
+    shipped["curve"] = curve
+    shipped["training"]["minutes_trained"] = round(train_time / 60.0, 2)
+    shipped["training"]["env_steps"] = steps
+    meta_path.write_text(json.dumps(shipped, indent=2) + "\n")
+    plot_curve(curve, output.parent / f"{output.stem}_curve.png")
+    return shipped
+
+
+def plot_curve(curve: list[dict], path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=120)
+    m = [c["minutes"] for c in curve]
+    ax.plot(m, [c["heldout"]["success"] for c in curve], "o-", label="held-out (200 tasks)")
+    ax.plot(m, [c["heldout"]["wall"] for c in curve], ":", label="held-out, goal at the wall")
+    ax.plot(m, [c["validation"]["success"] for c in curve], "--", alpha=0.6, label="validation (100, selection)")
+    ax.axhline(90, color="grey", lw=0.8)
+    ax.set_xlabel("minutes of training (2 cores)")
+    ax.set_ylabel("success %  (2 cm, 0.25 rad)")
+    ax.set_ylim(0, 100)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title("Learned push, floating fingertip")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv=None) -> None:
+    import argparse
+    p = argparse.ArgumentParser(description="Train the push policy (PPO, floating fingertip).")
+    p.add_argument("--minutes", type=float, default=60.0)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--eval-every", type=float, default=2.5)
+    p.add_argument("-o", "--output", type=Path, default=Path("policies/push.npz"))
+    a = p.parse_args(argv)
+    train(a.output, TrainConfig(minutes=a.minutes, seed=a.seed, workers=a.workers, eval_every=a.eval_every))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,56 @@
+"""Benchmarks of the learned push (run with `python -m pytest tests/bench_learn.py -m benchmark -s`):
+env throughput, the shipped policy on the 200 held-out fingertip tasks (reproducing its metadata),
+and the Panda acceptance (7 standard objects x 20 goals, learned vs designed)."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from extretarget.learn.env import PushEnv
+from extretarget.learn.evaluate import fingertip_success, panda_table, panda_trial, panda_tasks, summarise
+from extretarget.learn.policy import Policy
+
+SHIPPED = Path(__file__).resolve().parents[1] / "policies" / "push.npz"
+pytestmark = pytest.mark.benchmark
+
+
+def test_env_throughput():
+    env = PushEnv(seed=0)
+    rng = np.random.default_rng(0)
+    env.reset()
+    n, t = 2000, time.perf_counter()
+    for _ in range(n):
+        *_, term, trunc, _ = env.step(rng.uniform(-1, 1, 2))
+        if term or trunc:
+            env.reset()
+    rate = n / (time.perf_counter() - t)
+    env.close()
+    print(f"\nfingertip env: {rate:,.0f} control steps/s on one core")
+    assert rate > 500
+
+
+@pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
+def test_shipped_policy_heldout_fingertip():
+    pol = Policy.load(SHIPPED)
+    res = summarise(fingertip_success(pol))
+    print("\nheld-out fingertip:", res)
+    recorded = pol.meta["evaluation"]["fingertip_heldout"]["success"]
+    # Deterministic policy and tasks; PyBullet's contact warm starts differ with the episode order.
+    assert abs(res["success"] - recorded) <= 2.5
+
+
+@pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
+def test_panda_acceptance_learned_vs_designed():
+    pol = Policy.load(SHIPPED)
+    tasks = panda_tasks(20)
+    results = [panda_trial(n, t, c, i, policy=pol) for c in ("learned", "designed")
+               for i, (n, t) in enumerate(tasks)]
+    print("\n" + panda_table(results))
+    rate = {c: np.mean([r.success for r in results if r.controller == c]) for c in ("learned", "designed")}
+    print(json.dumps(rate))
+    assert rate["learned"] >= 0.95 and rate["learned"] > rate["designed"]

@@ -1,0 +1,170 @@
+"""Learned push (issue 6): training env, tasks, PPO pieces, numpy inference, shipped policy, Panda."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from extretarget.learn.env import (OBS_DIM, OBS_NAMES, Observer, PushEnv, heldout_tasks, planar,
+                                   sample_object, sample_task, training_scene, wrap)
+from extretarget.learn.policy import Policy, PolicyError
+
+ROOT = Path(__file__).resolve().parents[1]
+SHIPPED = ROOT / "policies" / "push.npz"
+
+
+@pytest.fixture(scope="module")
+def env():
+    e = PushEnv(seed=3)
+    yield e
+    e.close()
+
+
+def test_heldout_tasks_are_fixed_and_within_spec():
+    a, b = heldout_tasks(60), heldout_tasks(60)
+    scene = training_scene()
+    assert all(np.allclose(x.X_goal.homogeneous, y.X_goal.homogeneous) for x, y in zip(a, b))
+    for t in a:
+        (ps, ys), (pg, yg) = planar(t.X_start), planar(t.X_goal)
+        assert 0.05 - 1e-9 <= np.linalg.norm(pg - ps) <= 0.30 + 1e-9
+        assert abs(wrap(yg - ys)) <= math.pi / 4 + 1e-9
+        clear = scene.wall_clearance(t.X_goal, t.obj)
+        if t.at_wall:
+            assert -1e-9 <= clear <= 0.01 + 1e-9
+        else:
+            assert clear >= 0.08
+        assert scene.wall_clearance(t.X_start, t.obj) >= 0.01
+    frac = np.mean([t.at_wall for t in heldout_tasks()])
+    assert 0.3 <= frac <= 0.5
+    # Training draws other tasks than the held-out set.
+    train = sample_task(np.random.default_rng(0), scene, sample_object(np.random.default_rng(0)))
+    assert not any(np.allclose(train.X_goal.homogeneous, t.X_goal.homogeneous) for t in a)
+
+
+def test_domain_randomisation_ranges():
+    rng = np.random.default_rng(1)
+    objs = [sample_object(rng) for _ in range(200)]
+    masses = [o.mass for o in objs]
+    assert 0.12 <= min(masses) and max(masses) <= 0.6
+    assert all(0.35 <= o.friction <= 0.65 for o in objs)
+    tasks = [sample_task(rng, training_scene(), o) for o in objs[:50]]
+    assert any(t.latency_steps for t in tasks) and any(t.pose_noise[0] > 0 for t in tasks)
+
+
+def test_observation_has_no_object_identity():
+    # Two different catalogue objects of the same size at the same pose observe identically.
+    a, b = sample_object(None, "cracker", randomise=False), sample_object(None, "cracker", randomise=False)
+    b = b.model_copy(update={"name": "other", "mass": 0.2, "friction": 0.4})
+    X = pin.SE3(np.eye(3), np.array([0.45, 0.0, 0.03]))
+    G = pin.SE3(np.eye(3), np.array([0.6, 0.0, 0.03]))
+    oa = Observer(G, a, None)(X, np.array([0.3, 0.0]), np.zeros(2))
+    ob = Observer(G, b, None)(X, np.array([0.3, 0.0]), np.zeros(2))
+    assert oa.shape == (OBS_DIM,) == (len(OBS_NAMES),)
+    assert np.array_equal(oa, ob)
+
+
+def test_fingertip_pushes_the_box_to_a_goal_straight_ahead(env):
+    task = env.sample()
+    h = task.obj.extents
+    X = pin.SE3(np.eye(3), np.array([0.45, 0.0, 0.5 * h[2]]))
+    G = pin.SE3(np.eye(3), np.array([0.58, 0.0, 0.5 * h[2]]))
+    t = replace(task, X_start=X, X_goal=G, p_tip=np.array([0.45 - 0.5 * h[0] - 0.03, 0.0]),
+                pose_noise=(0.0, 0.0), latency_steps=0)
+    obs = env.reset(t)
+    assert np.all(np.isfinite(obs))
+    total = 0.0
+    for _ in range(40):
+        obs, r, term, trunc, info = env.step(np.array([1.0, 0.0]))
+        total += r
+        if term:
+            break
+    assert info["success"] and term and not trunc
+    assert total > 10.0          # progress + success bonus
+    # Only the commanded direction moved the box: it stayed on its line and did not turn.
+    Xo = env.sim.object_pose()
+    assert abs(Xo.translation[1]) < 0.01 and abs(planar(Xo)[1]) < 0.1
+
+
+def test_episode_is_truncated_at_the_time_limit(env):
+    env.reset(heldout_tasks(1)[0])
+    for k in range(100):
+        _, _, term, trunc, _ = env.step(np.zeros(2))
+        assert not term
+    assert trunc
+
+
+def test_running_mean_std_and_gae():
+    torch = pytest.importorskip("torch")  # noqa: F841
+    from extretarget.learn import ppo
+
+    rms = ppo.RunningMeanStd((3,))
+    x = np.random.default_rng(0).normal(2.0, 3.0, (500, 3))
+    for chunk in np.split(x, 5):
+        rms.update(chunk)
+    assert np.allclose(rms.mean, x.mean(0), atol=1e-6) and np.allclose(rms.var, x.var(0), rtol=1e-3)
+    # One env, rewards 1, no value: advantages are the discounted sums, cut at the episode end.
+    r = np.ones((3, 1), np.float32)
+    adv, ret = ppo.gae(r, np.zeros((3, 1), np.float32), np.array([[0], [1], [0]], np.float32),
+                       np.zeros(1, np.float32), 0.9, 1.0)
+    assert np.allclose(adv[:, 0], [1.9, 1.0, 1.0])
+
+
+def test_numpy_policy_matches_torch_actor(tmp_path):
+    pytest.importorskip("torch")
+    import torch
+
+    from extretarget.learn import ppo
+    from extretarget.learn.train import export
+
+    torch.manual_seed(0)
+    model = ppo.ActorCritic(OBS_DIM, 2, ppo.PPOConfig())
+    for p in model.actor.parameters():          # non-trivial output layer
+        torch.nn.init.normal_(p, std=0.2)
+    rms = ppo.RunningMeanStd((OBS_DIM,))
+    rms.update(np.random.default_rng(0).normal(0.5, 2.0, (100, OBS_DIM)))
+    export(tmp_path / "p.npz", model, rms, {"kind": "test"})
+    pol = Policy.load(tmp_path / "p.npz")
+    assert pol.meta == {"kind": "test"}
+    obs = np.random.default_rng(1).normal(0.5, 2.0, (16, OBS_DIM))
+    with torch.no_grad():
+        ref = model.actor(torch.as_tensor(rms.normalise(obs))).numpy().clip(-1, 1)
+    assert np.allclose(pol(obs), ref, atol=1e-5)
+    assert np.allclose(pol(obs[0]), ref[0], atol=1e-5)
+    # Loaded without pickle: an object array is refused.
+    np.savez(tmp_path / "bad.npz", obs_mean=np.array([object()], dtype=object))
+    with pytest.raises(PolicyError):
+        Policy.load(tmp_path / "bad.npz")
+    with pytest.raises(PolicyError):
+        Policy.load(tmp_path / "missing.npz")
+
+
+def test_training_smoke_writes_policy_log_and_curve(tmp_path):
+    pytest.importorskip("torch")
+    from extretarget.learn import ppo
+    from extretarget.learn.train import TrainConfig, train
+
+    cfg = TrainConfig(minutes=0.04, seed=1, workers=1, eval_every=0.02, n_validation=2, n_heldout=2)
+    meta = train(tmp_path / "push.npz", cfg, ppo.PPOConfig(horizon=8, envs_per_worker=2, minibatch=8))
+    assert (tmp_path / "push.npz").is_file() and (tmp_path / "push_curve.png").is_file()
+    rows = (tmp_path / "push_train" / "progress.csv").read_text().splitlines()
+    assert len(rows) >= 2 and rows[0].startswith("minutes,env_steps")
+    assert len(meta["curve"]) >= 1 and meta["training"]["env_steps"] > 0
+    assert Policy.load(tmp_path / "push.npz").obs_dim == OBS_DIM
+    assert json.loads((tmp_path / "push.json").read_text())["observation"]["dim"] == OBS_DIM
+
+
+@pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
+def test_shipped_policy_metadata_and_inference():
+    pol = Policy.load(SHIPPED)
+    meta = json.loads(SHIPPED.with_suffix(".json").read_text())
+    assert pol.obs_dim == meta["observation"]["dim"] == OBS_DIM
+    assert meta["observation"]["names"] == list(OBS_NAMES)
+    assert SHIPPED.stat().st_size < 1_000_000
+    a = pol(np.zeros((4, OBS_DIM)))
+    assert a.shape == (4, 2) and np.all(np.abs(a) <= 1.0)
