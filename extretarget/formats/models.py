@@ -289,7 +289,7 @@ class Scene(Strict):
         X.translation[2] = geometry.rest_height(X.rotation, obj.corners_O)
         before = self.wall_clearance(self.initial_pose.X)
         if before is not None and before < 0.01:
-            X.translation += (self.wall_clearance(X, obj) - before) * self.wall.normal_W
+            X.translation -= (self.wall_clearance(X, obj) - before) * self.wall.normal_W
         return self.model_copy(update={"object": obj, "initial_pose": Pose.from_se3(X)})
 
 
