@@ -105,6 +105,11 @@ from .report.cli import app as _report_app  # noqa: E402
 
 app.add_typer(_report_app, name="report")
 
+# ----------------------------------------------------------------------------- train-push (issue 6)
+from .learn.cli import train_push as _train_push  # noqa: E402
+
+app.command("train-push")(_train_push)
+
 # ----------------------------------------------------------------------------- execute (issue 3)
 @app.command()
 def execute(
