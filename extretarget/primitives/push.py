@@ -32,6 +32,30 @@ def _cross2(a, b) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
 
 
+#: Closed fingers around the TCP (half extents along hand x, hand y) and how far they reach below it.
+_FINGERS, _FINGER_BOTTOM = np.array([0.011, 0.022]), -0.012
+
+
+def _fingers_blocked(c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
+    """Would the closed fingers, TCP at (c, z) with hand rotation R, land on the wall or an
+    obstacle?"""
+    g = np.array([(x, y) for x in (-1.0, 0.0, 1.0) for y in (-1.0, 0.0, 1.0)]) * _FINGERS
+    pts = c + g @ R[:2, :2].T
+    bottom = z + _FINGER_BOTTOM
+    wall = scene.wall
+    if wall is not None and bottom < wall.height + margin and \
+            np.min((pts - wall.p_WF[:2]) @ wall.normal_W[:2]) < margin:
+        return True
+    for ob in scene.obstacles:
+        if bottom >= ob.size[2] + margin:
+            continue
+        X = ob.X_WB
+        local = (pts - X.translation[:2]) @ X.rotation[:2, :2]
+        if np.any(np.all(np.abs(local) < 0.5 * np.asarray(ob.size[:2]) + margin, axis=1)):
+            return True
+    return False
+
+
 def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
     return float(pin.log3(R_goal @ R_now.T)[2])
 
@@ -53,6 +77,8 @@ class PushController:
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
         t0 = backend.time()
         face = None
+        blocked: set[int] = set()
+        blocked_at = np.zeros(2)
         self._posture, self._first = task.posture, True
         backend.command_gripper(0.0)
         while True:
@@ -76,10 +102,16 @@ class PushController:
             faces = self._faces(X, ext, obj.center_O)
             u = e / dist if dist > 1e-3 else None
             score = [(-f["n"]) @ u if u is not None else 0.0 for f in faces]
+            # A face the fingers could not get down beside stays out until the object has moved.
+            if blocked and np.linalg.norm(X.translation[:2] - blocked_at) > 0.02:
+                blocked = set()
+            for k in blocked:
+                score[k] -= 10.0
             best = int(np.argmax(score))
             # Faces change only for translation: in the turning regime near the goal u is noise.
             translating = u is not None and dist > 0.75 * goal.pos_tol
-            if face is None or (translating and score[best] > score[face] + self.hysteresis):
+            if face is None or (face in blocked and best != face) or \
+                    (translating and score[best] > score[face] + self.hysteresis):
                 face = best
                 contact = True
             else:
@@ -104,7 +136,12 @@ class PushController:
             far = np.linalg.norm(off[:2] - (off[:2] @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
             if contact or far:
-                self._recontact(backend, task, X, f, p_c, z, R)
+                if not self._recontact(backend, task, X, f, p_c, z, R):
+                    if goal.contains(X):
+                        break           # in G_i already, and no room to push any closer
+                    blocked.add(face)
+                    blocked_at = X.translation[:2].copy()
+                    face = None
                 continue
             # Near the goal, small steps (the object coasts); the turning term only while far.
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
@@ -152,12 +189,16 @@ class PushController:
                               "b": 0.5 * ext[j], "h": ext[up]})
         return faces
 
-    def _recontact(self, backend, task: Task, X: pin.SE3, f: dict, p_c, z, R) -> None:
-        """Over the top of the object to a point 4 cm out from the face, then down beside it."""
+    def _recontact(self, backend, task: Task, X: pin.SE3, f: dict, p_c, z, R) -> bool:
+        """Over the top of the object to a point a few cm out from the face, then down beside it.
+        Returns whether the fingers got down there."""
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = backend.robot_state().X_WE
         high = top + 0.04
-        pre = np.append(p_c + 0.04 * f["n"], z)
+        # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is closer.
+        standoff = next((d for d in (0.04, 0.03, 0.024, 0.018)
+                         if not _fingers_blocked(p_c + d * f["n"], R, z, task.scene)), 0.018)
+        pre = np.append(p_c + standoff * f["n"], z)
         if tcp.translation[2] < high:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
                   speed=0.3, max_time=0.3, q_null=self._posture)
@@ -177,6 +218,9 @@ class PushController:
         servo(backend, pin.SE3(R, pre), tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
               max_time=0.2, q_null=self._posture)
+        # Blocked: the fingers came to rest on the wall or an obstacle instead of beside the face.
+        return not (backend.contact_force("env") > 1.0 and
+                    backend.robot_state().X_WE.translation[2] > z + 0.015)
 
 
 PUSH = Primitive(
