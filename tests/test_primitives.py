@@ -6,7 +6,7 @@ import pinocchio as pin
 import pytest
 
 from extretarget.backends.sim import SimBackend
-from extretarget.formats import GoalBall, Pose, Scene
+from extretarget.formats import GoalBall, Scene
 from extretarget.primitives import REGISTRY
 from extretarget.primitives.base import Task
 from extretarget.primitives.evaluate import run_one, table

@@ -193,3 +193,27 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
     ok &= servo(backend, tcp_pose(q_goal[:7]), tol=0.004, speed=0.08, max_time=1.0,
                 q_null=q_goal[:7])
     return ok
+
+
+def observe_mean(backend, seconds: float = 0.3) -> pin.SE3:
+    """The object pose averaged over the tracker frames of the next `seconds` (commands held):
+    a still object's estimate with the tracker's frame-to-frame noise averaged out."""
+    from scipy.spatial.transform import Rotation
+
+    frames = [backend.observe_object()]
+    for _ in range(max(1, round(seconds / backend.control_dt))):
+        backend.step()
+        X = backend.observe_object()
+        if X is not frames[-1]:
+            frames.append(X)
+    p = np.mean([X.translation for X in frames], axis=0)
+    R = Rotation.from_matrix(np.stack([X.rotation for X in frames])).mean().as_matrix()
+    return pin.SE3(R, p)
+
+
+def within(goal: GoalBall, X: pin.SE3, fraction: float = 1.0) -> bool:
+    """X inside the goal ball shrunk to `fraction` of its tolerances (a margin for noise)."""
+    from ..geometry import rotation_angle
+
+    return (float(np.linalg.norm(X.translation - goal.X.translation)) <= fraction * goal.pos_tol and
+            np.degrees(rotation_angle(X.rotation, goal.X.rotation)) <= fraction * goal.rot_tol_deg)

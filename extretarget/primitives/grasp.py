@@ -18,7 +18,7 @@ import pinocchio as pin
 
 from .. import geometry
 from .base import (MAX_WIDTH, Outcome, Primitive, Task, gripper_to, hand_down, hold,
-                   nearest_hand_yaw, servo)
+                   nearest_hand_yaw, observe_mean, servo)
 
 #: Fingertip below the TCP (`panda_grasptarget`), m: the pads end ~1.2 cm lower.
 TIP_BELOW_TCP = 0.012
@@ -83,7 +83,7 @@ class GraspController:
 
     def __call__(self, backend, task: Task) -> Outcome:
         obj, wall = task.scene.object, task.scene.wall
-        X_WO = backend.observe_object()
+        X_WO = observe_mean(backend)
         try:
             g = grasp_pose(X_WO, obj, wall, backend.robot_state().X_WE.rotation, self.depth)
         except ValueError as e:
@@ -94,14 +94,14 @@ class GraspController:
             return Outcome(False, "grasp: could not reach above the object")
         # Descend, re-centring on the observed top face (closed loop on x).
         for z_off in (0.04, 0.0):
-            X_WO = backend.observe_object()
+            X_WO = observe_mean(backend)
             try:
                 g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth)
             except ValueError as e:
                 return Outcome(False, str(e))
             servo(backend, pin.SE3(g.X_WE.rotation, g.X_WE.translation + [0.0, 0.0, z_off]),
                   tol=0.004, speed=0.08, max_time=1.0, q_null=task.posture)
-        z0 = backend.observe_object().translation[2]
+        z0 = observe_mean(backend, 0.15).translation[2]
         width = gripper_to(backend, 0.0, self.force)
         detail = {"width_m": width, "extent_m": g.extent}
         if width < 0.005 or abs(width - g.extent) > 0.02:
@@ -111,7 +111,7 @@ class GraspController:
         servo(backend, pin.SE3(X.rotation, X.translation + [0.0, 0.0, self.lift]), tol=0.01,
               speed=self.lift_speed, max_time=1.0, q_null=task.posture)
         hold(backend, 0.5)
-        rise = backend.observe_object().translation[2] - z0
+        rise = observe_mean(backend).translation[2] - z0
         width = backend.robot_state().width
         detail.update(rise_m=rise, width_m=width)
         if rise < self.min_lift or width < 0.005:

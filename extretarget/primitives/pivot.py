@@ -25,8 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import (MAX_WIDTH, Outcome, Primitive, Task, gripper_to, hand_down, hold, retreat,
-                   servo)
+from .base import (Outcome, Primitive, Task, hand_down, hold, observe_mean, retreat, servo)
 
 
 @dataclass(frozen=True)
@@ -91,7 +90,7 @@ class PivotController:
         if scene.wall is None:
             return Outcome(False, "pivot needs a wall (contact requirement 'wall')")
         n = scene.wall.normal_W
-        X_WO = backend.observe_object()
+        X_WO = observe_mean(backend)
         geo = PivotGeometry.of(X_WO, scene.object.extents, scene.object.center_O, n)
         R_hand = hand_down(-n)
         backend.command_gripper(0.0, 40.0)
@@ -128,7 +127,7 @@ class PivotController:
         return self.judge(backend, task, geo)
 
     def judge(self, backend, task: Task, geo: PivotGeometry) -> Outcome:
-        X_WO = backend.observe_object()
+        X_WO = observe_mean(backend)
         tilt = math.degrees(geo.tilt(X_WO))
         wall = task.scene.wall
         corners = geometry.transform_points(X_WO, task.scene.object.corners_O)

@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import Outcome, Primitive, Task, hold, retreat, servo
+from .base import Outcome, Primitive, Task, hold, observe_mean, retreat, servo, within
 
 
 @dataclass
@@ -51,7 +51,11 @@ class PullController:
             dist = float(np.linalg.norm(e))
             yaw_err = float(pin.log3(X_G.rotation @ X.rotation.T)[2])
             if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
-                break
+                # Confirm on an averaged estimate, holding the hand (and the object) still.
+                backend.command_cartesian(target, stiffness=K, q_null=task.posture)
+                if within(goal, observe_mean(backend, 0.25), 0.85):
+                    break
+                continue
             if backend.time() - t0 > task.time_limit:
                 return Outcome(False, f"pull did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)")
@@ -77,8 +81,7 @@ class PullController:
                                   stiffness=K, q_null=task.posture)
         hold(backend, 0.2)
         retreat(backend, up=0.06, q_null=task.posture)
-        hold(backend, 0.3)
-        X = backend.observe_object()
+        X = observe_mean(backend, 0.3)
         pos = float(np.linalg.norm(X.translation - X_G.translation))
         rot = math.degrees(geometry.rotation_angle(X.rotation, X_G.rotation))
         if not goal.contains(X):

@@ -24,8 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import (Outcome, Primitive, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat,
-                   servo)
+from .base import (Outcome, Primitive, Task, hand_down, move_joints, nearest_hand_yaw, observe_mean,
+                   retreat, servo, within)
 
 
 def _cross2(a, b) -> float:
@@ -90,9 +90,7 @@ class PushController:
                 # Hold still a moment: done only if the object stays inside once it stops.
                 tcp = backend.robot_state().X_WE
                 backend.command_cartesian(tcp, stiffness=K, q_null=self._posture)
-                hold(backend, 0.25)
-                X = backend.observe_object()
-                if goal.contains(X):
+                if within(goal, observe_mean(backend, 0.25), 0.85):
                     break
                 continue
             if backend.time() - t0 > task.time_limit:
@@ -151,8 +149,7 @@ class PushController:
             backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=self._posture)
             backend.step()
         retreat(backend, up=0.06, back_W=np.append(0.03 * faces[face]["n"], 0.0), q_null=self._posture)
-        hold(backend, 0.3)
-        X = backend.observe_object()
+        X = observe_mean(backend, 0.3)
         pos = float(np.linalg.norm(X.translation[:2] - X_G.translation[:2]))
         rot = math.degrees(abs(_yaw_error(X.rotation, X_G.rotation)))
         detail = {"pos_err": pos, "rot_err_deg": rot}
