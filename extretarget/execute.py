@@ -29,7 +29,7 @@ from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, Trial
                       load_plan, load_scene)
 from .primitives import REGISTRY
 from .primitives.base import (APPROACH_DISTANCE, PrimitiveFailed, Task, hold, ik_posture, move_joints,
-                              move_robot_to, retreat)
+                              move_robot_to, observe_mean, retreat)
 
 log = logging.getLogger(__name__)
 
@@ -106,7 +106,7 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
         prim = REGISTRY[step.primitive]
         log.info("step %d/%d: %s", i + 1, len(plan.steps), step.primitive)
         t0, n0 = backend.time(), backend.steps
-        X_obs = backend.observe_object()
+        X_obs = observe_mean(backend)          # the robot is still: average the tracker frames
         q = None
         if prim.robot_object is not None:
             q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
