@@ -148,7 +148,9 @@ class PushController:
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
             backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=self._posture)
             backend.step()
-        retreat(backend, up=0.06, back_W=np.append(0.03 * faces[face]["n"], 0.0), q_null=self._posture)
+        # Back off the face last pushed (if any) while lifting.
+        back = np.append(0.03 * faces[face]["n"], 0.0) if face is not None else None
+        retreat(backend, up=0.06, back_W=back, q_null=self._posture)
         X = observe_mean(backend, 0.3)
         pos = float(np.linalg.norm(X.translation[:2] - X_G.translation[:2]))
         rot = math.degrees(abs(_yaw_error(X.rotation, X_G.rotation)))
