@@ -43,6 +43,7 @@ from ..formats import ObjectSpec, Scene
 from .base import RobotState
 from .control import ARM_DOF, TORQUE_LIMIT, ArmDynamics, CartesianImpedance, JointImpedance, panda_urdf
 
+_TAU_LO = -TORQUE_LIMIT
 FINGER_JOINTS = (9, 10)
 ARM_JOINTS = tuple(range(ARM_DOF))
 ALL_JOINTS = ARM_JOINTS + FINGER_JOINTS
@@ -87,6 +88,8 @@ class SimBackend:
         self.scene = scene
         self.physics = physics
         self.control_dt = physics.substeps * physics.dt
+        self._hold = physics.torque_hold                  # physics steps per torque update
+        self._updates = physics.substeps // self._hold    # torque updates per control tick
         self.pose_noise = (float(pose_noise[0]), math.radians(float(pose_noise[1])))
         self.latency = float(latency)
         self.perception_dt = 1.0 / perception_hz
@@ -318,26 +321,25 @@ class SimBackend:
 
     def step(self) -> None:
         c = self.client
-        robot, arm, law = self.robot, ARM_JOINTS, self._law
+        law = self._law
         t0 = perf_counter()
         self._ticks += 1
         if not self._prepared or self._ticks % self.physics.prepare_every == 0:
             self._inertia()
             law.prepare(self.dyn)
             self._prepared = True
-        hold = self.physics.torque_hold
         physics = 0.0
-        for k in range(self.physics.substeps // hold):
+        for k in range(self._updates):
             if k:
                 self._read_state()
             tau = law.torque(self.dyn, self._q9[:ARM_DOF], self._dq9[:ARM_DOF])
-            np.clip(tau, -TORQUE_LIMIT, TORQUE_LIMIT, out=tau)
-            pb.setJointMotorControlArray(robot, arm, pb.TORQUE_CONTROL, forces=tau.tolist(),
-                                         physicsClientId=c)
+            np.clip(tau, _TAU_LO, TORQUE_LIMIT, out=tau)
+            pb.setJointMotorControlArray(self.robot, ARM_JOINTS, pb.TORQUE_CONTROL,
+                                         forces=tau.tolist(), physicsClientId=c)
             t = perf_counter()
             pb.stepSimulation(physicsClientId=c)
             physics += perf_counter() - t
-            self.steps += hold
+            self.steps += self._hold
         self._read_state()
         self.physics_seconds += physics
         self.control_seconds += perf_counter() - t0 - physics
