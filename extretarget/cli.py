@@ -1,8 +1,4 @@
-"""The `extretarget` command line: parses, calls library functions, prints.
-
-Bad input exits 2 with one line (file:line: field: message); an infeasible retargeting problem exits 3
-naming the primitive and the contact requirement that could not be met.
-"""
+"""The `extretarget` command line: parses, calls library functions, prints (exit codes in console.py)."""
 
 from __future__ import annotations
 
@@ -11,22 +7,12 @@ from pathlib import Path
 from typing import Optional
 
 import typer
-from rich.console import Console
 
+from .console import EXIT_BAD_INPUT, EXIT_INFEASIBLE, console, err_console, fail
 from .formats import FormatError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="One-shot transfer of long-horizon extrinsic manipulation through contact retargeting.")
-console = Console()
-err_console = Console(stderr=True)
-
-EXIT_BAD_INPUT = 2
-EXIT_INFEASIBLE = 3
-
-
-def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
-    raise typer.Exit(code)
 
 
 @app.command()

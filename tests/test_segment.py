@@ -76,8 +76,22 @@ def test_too_few_rests_for_the_labels():
         segment.segment_track(*track, scene, labels=["push", "pivot", "pull", "grasp"])
 
 
-def test_keyframe_demo_is_refused():
-    demo = load_demo(DEMOS / "grasping.yaml")
+def _keyframe_demo(name: str, tmp_path):
+    """A keyframe-only copy of a shipped demo: samples at t = 0, at every switch and at the end."""
+    import yaml
+    demo = load_demo(DEMOS / f"{name}.yaml")
+    poses = demo.switch_poses()
+    data = yaml.safe_load((DEMOS / f"{name}.yaml").read_text())
+    data["scene"] = str((DEMOS / data["scene"]).resolve())
+    data["trajectory"] = {"t": [0.0, *demo.switch_times, demo.trajectory.t[-1]],
+                          "xyz": [p.xyz for p in poses], "quat_xyzw": [p.quat_xyzw for p in poses]}
+    path = tmp_path / f"{name}_keyframes.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_keyframe_demo_is_refused(tmp_path):
+    demo = load_demo(_keyframe_demo("grasping", tmp_path))
     with pytest.raises(segment.SegmentationError, match="full pose track"):
         segment.segment_demo(demo, demo.scene_model)
 
@@ -112,7 +126,7 @@ def test_segment_cli_fills_an_unsegmented_demo(tmp_path):
     wrong.write_text(yaml.safe_dump(data))
     res = CliRunner().invoke(app, ["segment", str(wrong), "--strict"])
     assert res.exit_code == 1 and "disagreement" in res.output
-    res = CliRunner().invoke(app, ["segment", str(DEMOS / "storage.yaml")])
+    res = CliRunner().invoke(app, ["segment", str(_keyframe_demo("storage", tmp_path))])
     assert res.exit_code == 2 and "full pose track" in res.output
 
 

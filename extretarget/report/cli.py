@@ -7,23 +7,15 @@ from pathlib import Path
 from typing import Optional
 
 import typer
-from rich.console import Console
 from typer.core import TyperCommand
 
+from ..console import EXIT_FAILED, EXIT_INTERRUPTED, console, err_console
+from ..console import fail as _fail
 from ..formats import FormatError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Experiments at scale: run suites of trials, tables and plots (paper Sec. VI).")
-console = Console()
-err_console = Console(stderr=True)
-EXIT_BAD_INPUT = 2
-EXIT_RUN_FAILED = 1
-EXIT_INTERRUPTED = 130
-
-
-def _fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
-    raise typer.Exit(code)
+EXIT_RUN_FAILED = EXIT_FAILED
 
 
 class _OptionalRayAddress(TyperCommand):

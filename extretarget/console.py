@@ -1,0 +1,24 @@
+"""What every command prints through: stdout for results, stderr for errors, and the exit codes.
+
+Bad input exits 2 with one line (file:line: field: message); an infeasible retargeting problem
+exits 3; a failed trial or run exits 1; an interrupted run 130.
+"""
+
+from __future__ import annotations
+
+import typer
+from rich.console import Console
+
+console = Console()
+err_console = Console(stderr=True)
+
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INFEASIBLE = 3
+EXIT_INTERRUPTED = 130
+
+
+def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
+    """Print one error line (no traceback) and exit with `code`."""
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
