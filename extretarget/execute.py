@@ -23,13 +23,14 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 
 from . import geometry
 from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
                       load_plan, load_scene)
 from .primitives import REGISTRY
-from .primitives.base import (APPROACH_DISTANCE, PrimitiveFailed, Task, hold, ik_posture, move_joints,
-                              move_robot_to, observe_mean, retreat)
+from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
+                              observe_mean, pre_contact, retreat)
 
 log = logging.getLogger(__name__)
 
@@ -106,19 +107,23 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
         prim = REGISTRY[step.primitive]
         log.info("step %d/%d: %s", i + 1, len(plan.steps), step.primitive)
         t0, n0 = backend.time(), backend.steps
-        X_obs = observe_mean(backend)          # the robot is still: average the tracker frames
+        X_obs = _on_ground(observe_mean(backend), scene)   # robot still: averaged tracker frames
         q = None
         if prim.robot_object is not None:
             q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
-            r = ik.solve(prim.robot_object, X_obs, seed=seed, q_seed=q_seed)
+            # A contact configuration with a collision-free way in; other seeds if the first has none.
+            for k in range(3):
+                r = ik.solve(prim.robot_object, X_obs, seed=seed + k, q_seed=q_seed if k == 0 else None)
+                q_pre = pre_contact(ik, r.q, X_obs, seed=seed) if r.success else None
+                if q_pre is not None:
+                    break
             if not r.success:
                 raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
                                               f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-            pre = ik.approach(r.q, X_obs, distance=APPROACH_DISTANCE, seed=seed)
-            if not pre.success:
+            if q_pre is None:
                 raise _Failed(step.primitive, f"move_robot_to: no collision-free pre-contact "
                                               f"waypoint for '{prim.robot_object}'")
-            move_robot_to(backend, r.q, q_pre=pre.q, home_q=home)
+            move_robot_to(backend, r.q, q_pre=q_pre, home_q=home)
             q = r.q
         else:
             move_joints(backend, home)
@@ -143,6 +148,26 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
             raise _Failed(step.primitive, reason or "primitive failed")
         if step.primitive != "grasp":
             retreat(backend, up=0.05)
+
+
+def _on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
+    """A tracked pose of an object resting on a face, refined onto the ground (as the authors
+    refine every tracker pose "on table"): the face exactly down, the box touching the ground.
+    Tracker noise otherwise tilts the contact configurations retarget_q computes (an approach
+    ray into the ground). Poses farther than `max_tilt_deg` from resting are left alone."""
+    from scipy.spatial.transform import Rotation
+
+    R = X.rotation
+    i = int(np.argmax(np.abs(R[2, :])))
+    axis = R[:, i] * np.sign(R[2, i])
+    if math.degrees(math.acos(min(1.0, axis[2]))) > max_tilt_deg:
+        return X
+    R_fix, _ = Rotation.align_vectors([[0.0, 0.0, 1.0]], [axis])
+    R_new = R_fix.as_matrix() @ R
+    c = X.act(np.asarray(scene.object.center_O, dtype=float))
+    X_new = pin.SE3(R_new, c - R_new @ np.asarray(scene.object.center_O, dtype=float))
+    X_new.translation[2] = geometry.rest_height(R_new, scene.object.corners_O)
+    return X_new
 
 
 def _task_success(backend, scene: Scene, plan) -> tuple[bool, str | None]:

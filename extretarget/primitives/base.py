@@ -170,8 +170,18 @@ def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max
 
 
 #: How far the pre-contact waypoint backs off from the contact along the approach normal, m (the
-#: authors' vicinity ray).
-APPROACH_DISTANCE = 0.07
+#: authors' vicinity ray first; closer where that is not collision-free, e.g. an obstacle behind).
+APPROACH_DISTANCES = (0.07, 0.05, 0.035)
+
+
+def pre_contact(ik, q, X_WO: pin.SE3, seed: int = 0):
+    """retarget_q's configuration q backed off along the approach normal (RobotIK.approach), at the
+    largest of APPROACH_DISTANCES that is collision-free; None if none is."""
+    for d in APPROACH_DISTANCES:
+        r = ik.approach(q, X_WO, distance=d, seed=seed)
+        if r.success:
+            return r.q
+    return None
 
 
 def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
@@ -179,7 +189,7 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
 
     Joint impedance along joint-space lines, as the authors do, to the home configuration and to
     the pre-contact waypoint `q_pre` (retarget_q's configuration backed off along the approach
-    normal by `APPROACH_DISTANCE`, collision-free); then in to `q_goal` (7 arm joints + gripper
+    normal, collision-free: `pre_contact`); then in to `q_goal` (7 arm joints + gripper
     width) along the straight Cartesian line of the approach normal with the posture held at
     q_goal, slowly, so the fingers never sweep sideways into the object.
     Returns whether every waypoint was reached.

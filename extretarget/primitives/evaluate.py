@@ -30,8 +30,8 @@ import pinocchio as pin
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene, Wall, catalogue_entry
 from . import REGISTRY
-from .base import (APPROACH_DISTANCE, MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture,
-                   move_robot_to)
+from .base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
+                   pre_contact)
 from .pivot import PivotGeometry
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
@@ -170,10 +170,10 @@ def relocate(backend, scene: Scene, requirement: str, seed: int) -> np.ndarray:
     if not r.success:
         raise PrimitiveFailed(f"retarget_q found no '{requirement}' configuration "
                               f"({r.failed}: {r.best_residual:.1f})")
-    pre = ik.approach(r.q, X_WO, distance=APPROACH_DISTANCE, seed=seed)
-    if not pre.success:
+    q_pre = pre_contact(ik, r.q, X_WO, seed=seed)
+    if q_pre is None:
         raise PrimitiveFailed(f"no collision-free pre-contact waypoint for '{requirement}'")
-    move_robot_to(backend, r.q, q_pre=pre.q, home_q=scene.robot.home_q)
+    move_robot_to(backend, r.q, q_pre=q_pre, home_q=scene.robot.home_q)
     return r.q
 
 
