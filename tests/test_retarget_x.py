@@ -218,3 +218,15 @@ def test_independent_check_catches_penetration():
     q[1] += 0.6                                   # shoulder forward: the hand dives into the ground
     bad = plan.model_copy(update={"steps": [plan.steps[0], step.model_copy(update={"robot_q": q}), plan.steps[2]]})
     assert any("penetration" in b for b in check_plan(bad, s, checker))
+
+
+def test_moved_start_rests_and_keeps_a_wall_flush_start_flush():
+    s = load_scene(SCENES / "grasping_pivot_test.yaml")
+    assert abs(s.wall_clearance(s.initial_pose.X)) < 1e-9
+    m = s.with_moved_start([0.03, -0.02], math.radians(7))
+    X = m.initial_pose.X
+    assert abs(m.wall_clearance(X)) < 1e-9                       # still flush
+    assert geometry.rotation_angle(X.rotation, s.initial_pose.X.rotation) == pytest.approx(math.radians(7))
+    assert np.min(geometry.transform_points(X, m.object.corners_O)[:, 2]) == pytest.approx(0.0, abs=1e-12)
+    free = load_scene(SCENES / "grasping_test.yaml").with_moved_start([0.03, -0.02], 0.0)
+    assert free.initial_pose.xyz[:2] == pytest.approx([0.48, -0.12])

@@ -279,6 +279,18 @@ class Scene(Strict):
         corners = geometry.transform_points(X_WO, (obj or self.object).corners_O)
         return float(np.min((corners - self.wall.p_WF) @ self.wall.normal_W))
 
+    def with_moved_start(self, dxy, dyaw: float) -> "Scene":
+        """The same scene with the object's initial pose moved by dxy (m) and turned by dyaw (rad)
+        about world z, still resting; a start flush against the wall (within 1 cm) stays flush."""
+        X = self.initial_pose.X
+        R = geometry.yaw_rotation(dyaw) @ X.rotation
+        X_new = pin.SE3(R, X.translation + np.array([dxy[0], dxy[1], 0.0]))
+        X_new.translation[2] = geometry.rest_height(R, self.object.corners_O)
+        before = self.wall_clearance(X)
+        if before is not None and before < 0.01:
+            X_new.translation -= (self.wall_clearance(X_new) - before) * self.wall.normal_W
+        return self.model_copy(update={"initial_pose": Pose.from_se3(X_new)})
+
     def with_object(self, obj: ObjectSpec | str) -> "Scene":
         """The same scene with another object at the same place: resting on the ground, and flush
         against the wall if the scene's object was (within 1 cm), so a task starting at the wall

@@ -48,17 +48,17 @@ def perturb(scene: Scene, rng: np.random.Generator, max_tries: int = 50) -> Scen
     for _ in range(max_tries):
         wall = scene.wall.model_copy(update={"x": float(rng.uniform(*WALL_X)),
                                              "yaw_deg": float(rng.uniform(*WALL_YAW_DEG))})
-        X = scene.initial_pose.X
-        dyaw = math.radians(rng.uniform(-OBJECT_DYAW_DEG, OBJECT_DYAW_DEG))
-        R = pin.utils.rotate("z", dyaw) @ X.rotation
-        t = X.translation + np.r_[rng.uniform(-OBJECT_DXY, OBJECT_DXY, 2), 0.0]
-        start_at_wall = scene.wall_clearance(X) < 0.01
-        X_new = pin.SE3(R, t)
-        s = scene.model_copy(update={"wall": wall, "initial_pose": Pose.from_se3(X_new)})
-        if start_at_wall:   # a task that starts at the wall keeps starting there
-            X_new.translation -= s.wall_clearance(X_new) * wall.normal_W
-            s = s.model_copy(update={"initial_pose": Pose.from_se3(X_new)})
-        if np.min(Clearance(s, s.object).distances(X_new)[0]) >= -1e-4:
+        # move the start first (against the scene's own wall, so a wall-flush start stays flush),
+        # then the wall, carrying a flush start along with it
+        s = scene.with_moved_start(rng.uniform(-OBJECT_DXY, OBJECT_DXY, 2),
+                                   math.radians(rng.uniform(-OBJECT_DYAW_DEG, OBJECT_DYAW_DEG)))
+        flush = s.wall_clearance(s.initial_pose.X) < 0.01
+        s = s.model_copy(update={"wall": wall})
+        if flush:
+            X = s.initial_pose.X
+            X.translation -= s.wall_clearance(X) * wall.normal_W
+            s = s.model_copy(update={"initial_pose": Pose.from_se3(X)})
+        if np.min(Clearance(s, s.object).distances(s.initial_pose.X)[0]) >= -1e-4:
             return s
     return None
 
