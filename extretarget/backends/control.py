@@ -45,7 +45,7 @@ class ArmDynamics:
 
     def update(self, q9: np.ndarray, dq9: np.ndarray) -> None:
         """Per physics step: kinematics, TCP placement and nle (gravity + Coriolis) at (q, dq)."""
-        pin.forwardKinematics(self.model, self.data, q9, dq9)
+        pin.forwardKinematics(self.model, self.data, q9)
         pin.updateFramePlacement(self.model, self.data, self.tcp)
         self.nle = pin.nonLinearEffects(self.model, self.data, q9, dq9)[:ARM_DOF]
 

@@ -57,7 +57,7 @@ class Physics:
     solver_iterations: int = 50
     control_hz: float = 60.0           # primitive ticks (setpoint updates)
     torque_hz: float = 60.0            # torque-law updates, held between (a digital controller)
-    prepare_every: int = 4             # control ticks between refreshes of M, J, Λ (slowly varying)
+    prepare_every: int = 6             # control ticks between refreshes of M, J, Λ (slowly varying)
     finger_stiffness: float = 3e4
     finger_damping: float = 1e3
     finger_friction: float = 1.0

@@ -135,7 +135,7 @@ class PushController:
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
             if contact or far:
                 if not self._recontact(backend, task, X, f, p_c, z, R):
-                    if goal.contains(X):
+                    if within(goal, observe_mean(backend, 0.2), 0.85):
                         break           # in G_i already, and no room to push any closer
                     blocked.add(face)
                     blocked_at = X.translation[:2].copy()
@@ -148,9 +148,11 @@ class PushController:
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
             backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=self._posture)
             backend.step()
-        # Back off the face last pushed (if any) while lifting.
-        back = np.append(0.03 * faces[face]["n"], 0.0) if face is not None else None
-        retreat(backend, up=0.06, back_W=back, q_null=self._posture)
+        # Off the face last pushed (if any) horizontally first, so lifting cannot drag the object.
+        if face is not None:
+            retreat(backend, up=0.0, back_W=np.append(0.02 * faces[face]["n"], 0.0), speed=0.05,
+                    q_null=self._posture)
+        retreat(backend, up=0.06, q_null=self._posture)
         X = observe_mean(backend, 0.3)
         pos = float(np.linalg.norm(X.translation[:2] - X_G.translation[:2]))
         rot = math.degrees(abs(_yaw_error(X.rotation, X_G.rotation)))
