@@ -108,6 +108,8 @@ def execute(
     pose_noise: str = typer.Option("0,0", "--pose-noise", metavar="POS_M,ROT_DEG",
                                    help="Gaussian tracker noise, e.g. 0.005,2."),
     no_retarget_x: bool = typer.Option(False, "--no-retarget-x", help="Paper ablation: goals from remap_x."),
+    start_jitter: str = typer.Option("0,0", "--start-jitter", metavar="POS_M,YAW_DEG",
+                                     help="Place the object up to this far / turned from the scene's pose, from --seed."),
     push: str = typer.Option("designed", "--push", help="Push controller."),
     video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
     gui: bool = typer.Option(False, "--gui", help="Show the PyBullet GUI."),
@@ -122,18 +124,15 @@ def execute(
 
     if backend != "sim":
         fail(f"unknown backend {backend!r} (available: sim)")
-    try:
-        noise = tuple(float(v) for v in pose_noise.split(","))
-        if len(noise) != 2 or min(noise) < 0:
-            raise ValueError
-    except ValueError:
-        fail(f"--pose-noise must be POS_M,ROT_DEG with two non-negative numbers, got {pose_noise!r}")
+    noise = _pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
+    jitter = _pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
     logging.basicConfig(level=logging.INFO, format="%(message)s", handlers=[
         RichHandler(console=err_console, show_path=False, show_level=False)])
     try:
         with err_console.status("executing..."):
             result = run_trial(demo, scene, object=object_name, seed=seed, retarget_x=not no_retarget_x,
-                               pose_noise=noise, push=push, plan=plan, video=video, gui=gui)
+                               pose_noise=noise, push=push, plan=plan, video=video, gui=gui,
+                               start_jitter=jitter)
     except (FormatError, ValueError) as e:
         fail(str(e))
     if output is not None:
@@ -151,6 +150,16 @@ def execute(
         console.print(f"video: {video}")
     if not result.success:
         raise typer.Exit(1)
+
+
+def _pair(text: str, option: str, metavar: str) -> tuple[float, float]:
+    try:
+        values = tuple(float(v) for v in text.split(","))
+        if len(values) != 2 or min(values) < 0:
+            raise ValueError
+    except ValueError:
+        fail(f"{option} must be {metavar} with two non-negative numbers, got {text!r}")
+    return values
 
 
 def main() -> None:  # pragma: no cover - console entry for `python -m extretarget`

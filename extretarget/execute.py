@@ -48,8 +48,12 @@ class _Failed(Exception):
 def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int = 0,
               retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
-              gui: bool = False) -> TrialResult:
-    """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring)."""
+              gui: bool = False, start_jitter: tuple[float, float] = (0.0, 0.0)) -> TrialResult:
+    """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring).
+
+    start_jitter (m, deg): the object is placed up to this far (uniformly, in x and y) and turned up
+    to this much from the scene's initial pose, drawn from `seed` (like a person putting the object
+    down for each hardware trial); 0 keeps the scene's pose exactly."""
     from .backends.sim import ObjectKnockedOff, SimBackend
     from .retarget.plan import Infeasible, build_plan
 
@@ -61,9 +65,14 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     scene_m = load_scene(scene)
     if object is not None:
         scene_m = scene_m.with_object(object)
+    if any(start_jitter):
+        rng = np.random.default_rng([seed, 1])       # a stream apart from the perception noise's
+        scene_m = scene_m.with_moved_start(rng.uniform(-start_jitter[0], start_jitter[0], 2),
+                                           np.radians(rng.uniform(-start_jitter[1], start_jitter[1])))
     result = TrialResult(scene=str(scene), demo=str(demo), object=scene_m.object.name,
                          task=demo_m.name, retarget_x=retarget_x, seed=seed,
                          pose_noise=[float(pose_noise[0]), float(pose_noise[1])], push=push,
+                         start_jitter=[float(start_jitter[0]), float(start_jitter[1])],
                          success=False)
     try:
         plan_m = load_plan(plan) if plan is not None else build_plan(

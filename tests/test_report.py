@@ -434,3 +434,25 @@ def test_failure_counts_attribute_primitive():
     assert c["failures"] == {"push": 0, "grasp": 1, "pivot": 1}
     assert c["ended"] == {"grasp": 1, "pivot": 1}
     assert c["unattributed"] == {"retarget_x infeasible": 1}
+
+
+def test_start_jitter_and_noise_override_enter_trials_and_keys():
+    suite = load_suite(TESTS.parent / "scenes" / "suites" / "paper.yaml")
+    plan = plan_trials(suite)
+    assert all(t.start_jitter == (0.02, 10.0) for t in plan.trials)
+    noisy = plan_trials(suite.with_pose_noise([0.005, 2.0]))
+    assert all(t.pose_noise == (0.005, 2.0) for t in noisy.trials)
+    # other noise, other trials: nothing of the zero-noise run is taken for them
+    assert not {t.key for t in plan.trials} & {t.key for t in noisy.trials}
+
+
+def test_start_jitter_places_the_object_per_seed():
+    """A seeded start: different seeds, different placements; the same seed, the same one."""
+    from extretarget.execute import run_trial
+    demo, scene = TESTS.parent / "demos" / "grasping.yaml", TESTS.parent / "scenes" / "grasping_test.yaml"
+    kw = dict(start_jitter=(0.02, 10.0), plan=None)
+    a = run_trial(demo, scene, seed=1, **kw)
+    b = run_trial(demo, scene, seed=1, **kw)
+    c = run_trial(demo, scene, seed=2, **kw)
+    assert a.start_jitter == [0.02, 10.0] and a.success and c.success
+    assert a.sim_time == b.sim_time and a.sim_time != c.sim_time

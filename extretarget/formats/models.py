@@ -466,6 +466,7 @@ class TrialResult(Strict):
     retarget_x: bool = True
     seed: int = 0
     pose_noise: Vec2 = Field(default_factory=lambda: [0.0, 0.0])  # [m, deg]
+    start_jitter: Vec2 = Field(default_factory=lambda: [0.0, 0.0])  # [m, deg] seeded start placement
     push: str | None = None              # push controller: learned | designed
     success: bool
     failure_reason: str | None = None

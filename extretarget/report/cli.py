@@ -45,6 +45,8 @@ def run(
                                       help="Run as Ray tasks: bare for a new local instance, or the "
                                            "address of a running cluster (e.g. auto, ray://host:10001)."),
     only: Optional[list[str]] = typer.Option(None, "--only", help="Run only this cell (repeatable)."),
+    pose_noise: Optional[str] = typer.Option(None, "--pose-noise", metavar="POS_M,ROT_DEG",
+                                             help="Perception noise of every cell, overriding the suite."),
     trial_fn: str = typer.Option("extretarget.execute:run_trial", "--trial-fn", metavar="MODULE:FUNC",
                                  help="The function that runs one trial."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Show the progress bar."),
@@ -56,6 +58,8 @@ def run(
 
     try:
         suite_model = load_suite(suite)
+        if pose_noise is not None:
+            suite_model = suite_model.with_pose_noise(_pair(pose_noise, "--pose-noise"))
         plan = plan_trials(suite_model)
         resolve_trial_fn(trial_fn)  # fail here, once, rather than in every worker
     except (FormatError, ValueError) as e:
@@ -81,6 +85,16 @@ def run(
             err_console.print(f"[bold red]trial error:[/] {msg}", highlight=False, soft_wrap=True)
         _fail(f"{len(summary.errors)} trials raised (tracebacks in {out / 'errors.jsonl'}); "
               f"they are not recorded, a rerun tries them again", EXIT_RUN_FAILED)
+
+
+def _pair(text: str, option: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",")]
+        if len(values) != 2 or min(values) < 0:
+            raise ValueError
+    except ValueError:
+        _fail(f"{option} must be two non-negative numbers separated by a comma, got {text!r}")
+    return values
 
 
 @app.command()

@@ -123,7 +123,8 @@ def execute_trial(fn: TrialFn, spec: TrialSpec | dict) -> dict:
     t0 = time.perf_counter()
     try:
         result = fn(Path(spec.demo), Path(spec.scene), object=spec.object, seed=spec.seed,
-                    retarget_x=spec.retarget_x, pose_noise=tuple(spec.pose_noise), push=spec.push)
+                    retarget_x=spec.retarget_x, pose_noise=tuple(spec.pose_noise), push=spec.push,
+                    **({"start_jitter": tuple(spec.start_jitter)} if any(spec.start_jitter) else {}))
         result = result if isinstance(result, TrialResult) else TrialResult.model_validate(result)
     except Exception as e:  # any bug in a trial must not take the other trials down
         return {"key": spec.key, "error": f"{type(e).__name__}: {e}".splitlines()[0],
@@ -291,7 +292,8 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
     workers: parallel processes (1 = in this process). use_ray: run as Ray tasks, on a new local
     instance with `workers` CPUs (ray_address None or "local") or on the cluster at ray_address.
     only: restrict to these cells. The trial function is called as
-    fn(demo, scene, object=, seed=, retarget_x=, pose_noise=, push=) -> TrialResult; when given as a
+    fn(demo, scene, object=, seed=, retarget_x=, pose_noise=, push=[, start_jitter=]) -> TrialResult
+    (start_jitter only when the cell sets one); when given as a
     callable (not "module:function") it must be picklable for workers > 1.
     """
     if workers < 1:

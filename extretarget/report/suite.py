@@ -49,6 +49,7 @@ class CellSpec(Strict):
     trials: Annotated[int, Field(ge=1)] | None = None   # per object; default: the suite's
     retarget_x: bool = True              # false: the paper's ablation (goals from remap_x only)
     pose_noise: Noise | None = None      # perception noise [m, deg]; default: the suite's
+    start_jitter: Noise | None = None    # seeded start placement [m, deg]; default: the suite's
     push: Literal["designed", "learned"] = "designed"
     paper: str | None = None             # key of the hardware counterpart in report.paper.CELLS
 
@@ -102,6 +103,9 @@ class Suite(Strict):
     # Perception noise of every cell that sets none. At zero noise the simulation is deterministic
     # and the seed varies nothing, so the trials of an object are copies of one trial.
     pose_noise: Noise = Field(default_factory=lambda: [0.0, 0.0])
+    # Placement of the object for each trial: up to [m, deg] from the scene's initial pose, drawn
+    # from the trial's seed, as the paper's hardware trials each started from a new placement.
+    start_jitter: Noise = Field(default_factory=lambda: [0.0, 0.0])
     cells: Annotated[list[CellSpec], Field(min_length=1)]
     tables: list[TableSpec] = Field(default_factory=list)
     comparisons: list[Comparison] = Field(default_factory=list)
@@ -112,8 +116,14 @@ class Suite(Strict):
         for c in self.cells:
             c.trials = c.trials or self.trials
             c.pose_noise = c.pose_noise if c.pose_noise is not None else list(self.pose_noise)
+            c.start_jitter = c.start_jitter if c.start_jitter is not None else list(self.start_jitter)
             c.label = c.label or c.name
         return self
+
+    def with_pose_noise(self, noise) -> "Suite":
+        """The suite with every cell's perception noise set to `noise` [m, deg]."""
+        cells = [c.model_copy(update={"pose_noise": list(noise)}) for c in self.cells]
+        return self.model_copy(update={"pose_noise": list(noise), "cells": cells})
 
     def cell(self, name: str) -> CellSpec:
         return next(c for c in self.cells if c.name == name)
@@ -168,6 +178,7 @@ class TrialSpec:
     retarget_x: bool
     pose_noise: tuple[float, float]
     push: str
+    start_jitter: tuple[float, float] = (0.0, 0.0)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -235,8 +246,11 @@ def plan_trials(suite: Suite) -> SuitePlan:
                           "scene": scene_hash[cell.scene], "object": entry, "seed": seed,
                           "retarget_x": cell.retarget_x, "pose_noise": list(cell.pose_noise),
                           "push": cell.push}
+                if any(cell.start_jitter):   # keys of earlier runs without jitter stay valid
+                    config["start_jitter"] = list(cell.start_jitter)
                 trials.append(TrialSpec(key=trial_key(config), cell=cell.name, object=obj,
                                         index=index, seed=seed, demo=cell.demo, scene=cell.scene,
                                         retarget_x=cell.retarget_x,
-                                        pose_noise=tuple(cell.pose_noise), push=cell.push))
+                                        pose_noise=tuple(cell.pose_noise), push=cell.push,
+                                        start_jitter=tuple(cell.start_jitter)))
     return SuitePlan(suite, trials, primitives)

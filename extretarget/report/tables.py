@@ -382,7 +382,8 @@ def build_report(res: Results) -> Report:
         summary.notes.append(
             f"{replicates['identical']} of {replicates['groups']} (cell, object) groups ran identical "
             f"trials (same outcome and simulated time): their seeds varied nothing (no perception "
-            f"noise?), so n counts copies and the intervals are too narrow; set pose_noise in the suite")
+            f"noise, no start jitter?), so n counts copies and the intervals are too narrow; set pose_noise or "
+            f"start_jitter in the suite")
     planned = sum(sum(c.planned.values()) for c in res.cells.values())
     finished = len(res.records)
     if res.issues:

@@ -6,11 +6,14 @@ name: paper
 description: Tables I and II, the retarget_x ablation and the failure analysis of Sec. VI
 seed: 0
 trials: 5                       # per object and cell
-# Perception noise [m, deg] of every cell (the sim backend's Gaussian pose-estimate noise). At zero
-# the simulation is deterministic and the 5 trials of an object are copies of one (`report show`
-# says so); a nonzero value makes them differ, as the paper's real perception did. Its hardware
-# noise level is not reported, so none is assumed here.
+# Perception noise [m, deg] of every cell (the sim backend's Gaussian pose-estimate noise). The
+# paper does not report its hardware noise level, so none is assumed here; `report run --pose-noise
+# 0.005,2` reruns the suite with noise.
 pose_noise: [0.0, 0.0]
+# Each trial places the object anew: up to 2 cm in x and y and 10 deg in yaw from the test scene's
+# initial pose, drawn from the trial's seed (a start by the wall stays by the wall), as each of the
+# paper's hardware trials started from a new placement (Table II: "5 different initial poses").
+start_jitter: [0.02, 10.0]
 
 cells:
   # ---- Table I: 7 standard objects x 5 trials per task (all demos on cracker)
