@@ -120,7 +120,8 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
         q = None
         if prim.robot_object is not None:
             q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
-            # A contact configuration with a collision-free way in; other seeds if the first has none.
+            # A contact configuration with a collision-free way in along the approach normal; other
+            # seeds if the first has none; else move_robot_to comes down on it from above.
             for k in range(3):
                 r = ik.solve(prim.robot_object, X_obs, seed=seed + k, q_seed=q_seed if k == 0 else None)
                 q_pre = pre_contact(ik, r.q, X_obs, seed=seed) if r.success else None
@@ -129,9 +130,6 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
             if not r.success:
                 raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
                                               f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-            if q_pre is None:
-                raise _Failed(step.primitive, f"move_robot_to: no collision-free pre-contact "
-                                              f"waypoint for '{prim.robot_object}'")
             move_robot_to(backend, r.q, q_pre=q_pre, home_q=home)
             q = r.q
         else:

@@ -184,7 +184,7 @@ def pre_contact(ik, q, X_WO: pin.SE3, seed: int = 0):
     return None
 
 
-def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
+def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> bool:
     """Collision-free relocation to a contact configuration (the paper's move_robot_to).
 
     Joint impedance along joint-space lines, as the authors do, to the home configuration and to
@@ -192,6 +192,9 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
     normal, collision-free: `pre_contact`); then in to `q_goal` (7 arm joints + gripper
     width) along the straight Cartesian line of the approach normal with the posture held at
     q_goal, slowly, so the fingers never sweep sideways into the object.
+    Without a pre-contact waypoint (none collision-free along the approach normal, e.g. an
+    obstacle right behind the contact) the hand comes down vertically instead: Cartesian moves
+    from home to `drop` m above the contact and straight down to it, posture held at q_goal.
     Returns whether every waypoint was reached.
     """
     from ..backends.control import tcp_pose
@@ -199,9 +202,13 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q) -> bool:
     q_goal = np.asarray(q_goal, dtype=float)
     backend.command_gripper(float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH)
     ok = move_joints(backend, home_q)
-    ok &= move_joints(backend, q_pre)
-    ok &= servo(backend, tcp_pose(q_goal[:7]), tol=0.004, speed=0.08, max_time=1.0,
-                q_null=q_goal[:7])
+    X_goal = tcp_pose(q_goal[:7])
+    if q_pre is not None:
+        ok &= move_joints(backend, q_pre)
+    else:
+        above = pin.SE3(X_goal.rotation, X_goal.translation + np.array([0.0, 0.0, drop]))
+        ok &= servo(backend, above, tol=0.01, speed=0.3, q_null=q_goal[:7])
+    ok &= servo(backend, X_goal, tol=0.004, speed=0.08, max_time=1.0, q_null=q_goal[:7])
     return ok
 
 

@@ -170,10 +170,8 @@ def relocate(backend, scene: Scene, requirement: str, seed: int) -> np.ndarray:
     if not r.success:
         raise PrimitiveFailed(f"retarget_q found no '{requirement}' configuration "
                               f"({r.failed}: {r.best_residual:.1f})")
-    q_pre = pre_contact(ik, r.q, X_WO, seed=seed)
-    if q_pre is None:
-        raise PrimitiveFailed(f"no collision-free pre-contact waypoint for '{requirement}'")
-    move_robot_to(backend, r.q, q_pre=q_pre, home_q=scene.robot.home_q)
+    move_robot_to(backend, r.q, q_pre=pre_contact(ik, r.q, X_WO, seed=seed),
+                  home_q=scene.robot.home_q)
     return r.q
 
 
