@@ -722,5 +722,5 @@ trajectory:
   - [-7.59999982082556e-06, 2.099999950491273e-06, -0.0002169999948840982, 0.9999999764244157]
   - [-7.499999818767194e-06, 2.099999949254814e-06, -0.000219699994691087, 0.9999999758356258]
   - [-7.499999814290932e-06, 2.0999999480014607e-06, -0.0002223999944931071, 0.9999999752387909]
-source: {kind: sim, notes: 'record-demo --from-sim --task avoidance --noise 0,0 --drop 0 --seed 0; labels
-    and switch times are the ground truth (middles of the rests)'}
+source: {kind: sim, notes: 'record-demo --from-sim --task avoidance --noise 0,0 --drop 0 --seed 0 --clearance
+    0.03; labels and switch times are the ground truth (middles of the rests)'}

@@ -59,6 +59,9 @@ def record_demo(
                                         "axis, e.g. 0.003,2 (with --from-sim)."),
     drop: float = typer.Option(0.0, "--drop", help="Fraction of tracker samples lost (with --from-sim)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the tracker noise and drops."),
+    clearance: Optional[float] = typer.Option(None, "--clearance", metavar="M",
+                                              help="How far past the obstacles the demonstrator pulls out "
+                                              "or goes around (with --from-sim; default 0.03)."),
     from_log: Optional[Path] = typer.Option(None, "--from-log", metavar="LOG",
                                             help="Import a tracker log (CSV or JSON lines; see "
                                             "extretarget.demos.tracker_log for the columns)."),
@@ -83,7 +86,10 @@ def record_demo(
             if task is None:
                 _fail("--from-sim needs --task (" + ", ".join(record.TASKS) + ")")
             scene_model = load_scene(from_sim)
-            rec = record.record_sim(scene_model, task)
+            params = record.TaskParams() if clearance is None else record.TaskParams(clearance=clearance)
+            if params.clearance < 0:
+                _fail(f"--clearance must be non-negative, got {clearance}")
+            rec = record.record_sim(scene_model, task, params)
             pos_std, rot_std = _floats(noise, 2, "--noise") if noise else (0.0, 0.0)
             if min(pos_std, rot_std) < 0:
                 _fail(f"--noise must be non-negative, got {noise!r}")
@@ -91,7 +97,7 @@ def record_demo(
                 _fail(f"--drop must be in [0, 1), got {drop}")
             rec.t, rec.xyz, rec.quat = record.corrupt(rec.t, rec.xyz, rec.quat, (pos_std, rot_std), drop, seed)
             notes = (f"record-demo --from-sim --task {task} --noise {pos_std:g},{rot_std:g} --drop {drop:g} "
-                     f"--seed {seed}; labels and switch times are the ground truth (middles of the rests)")
+                     f"--seed {seed} --clearance {params.clearance:g}; labels and switch times are the ground truth (middles of the rests)")
             scene_rel = os.path.relpath(from_sim.resolve(), output.resolve().parent)
             demo = record.demo_from_recording(rec, scene_rel, name, notes)
             dump_yaml(to_yaml_dict(demo), output)
