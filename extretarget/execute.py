@@ -29,6 +29,7 @@ from . import geometry
 from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
                       load_plan, load_scene)
 from .primitives import REGISTRY
+from .primitives.push import push_controller
 from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
                               observe_mean, pre_contact, retreat)
 
@@ -36,7 +37,7 @@ log = logging.getLogger(__name__)
 
 #: Simulated-time budget of each primitive, s.
 TIME_LIMITS = {"push": 30.0, "pull": 20.0, "pivot": 20.0, "grasp": 15.0}
-PUSH_CONTROLLERS = ("designed",)
+PUSH_CONTROLLERS = ("designed", "learned")     # primitives.push.push_controller
 
 
 class _Failed(Exception):
@@ -88,7 +89,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
             from .render import Recorder
             recorder = Recorder(backend)
         try:
-            _execute(backend, scene_m, plan_m, seed, result)
+            _execute(backend, scene_m, plan_m, seed, result, push)
             result.success, reason = _task_success(backend, scene_m, plan_m)
             if not result.success:
                 result.failure_reason = reason
@@ -107,7 +108,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     return result
 
 
-def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> None:
+def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed") -> None:
     from .retarget.robot_ik import RobotIK
 
     ik = RobotIK(scene)
@@ -138,7 +139,8 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult) -> Non
                     time_limit=TIME_LIMITS.get(step.primitive, 20.0),
                     posture_at=ik_posture(scene, seed, ik))
         try:
-            out = prim.controller()(backend, task)
+            controller = push_controller(push) if step.primitive == "push" else prim.controller()
+            out = controller(backend, task)
         except PrimitiveFailed as e:
             out = None
             reason = str(e)

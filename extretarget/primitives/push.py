@@ -231,3 +231,18 @@ PUSH = Primitive(
     description="Push from the side; the policy chooses its own contact",
     controller=PushController,
 )
+
+
+# ----------------------------------------------------------------------------- learned push (issue 6)
+PUSH_KINDS = ("designed", "learned")
+
+
+def push_controller(kind: str = "designed"):
+    """The push primitive's controller by name: "designed" (above; the fallback and the baseline) or
+    "learned" (the shipped PPO policy policies/push.npz, `learn.push_controller`)."""
+    if kind == "learned":
+        from ..learn.push_controller import LearnedPushController
+        return LearnedPushController()
+    if kind == "designed":
+        return PushController()
+    raise ValueError(f"push controller {kind!r} is not available (available: {', '.join(PUSH_KINDS)})")
