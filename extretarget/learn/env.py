@@ -134,8 +134,10 @@ def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_w
         p_tip = _tip_start(rng, X_s, obj, wall)
         if p_tip is None:
             continue
-        pose_noise = (float(rng.uniform(0, 0.003)), float(rng.uniform(0, 0.02))) if noise else (0.0, 0.0)
-        latency = int(rng.random() < 0.3) if noise else 0
+        # Tracker noise up to 1.5 mm / 0.6 deg: with 3 mm / 1.1 deg (velocity noise ~4 cm/s after
+        # differencing) a first run learned far slower than the noise-free probe (20% at 20 min).
+        pose_noise = (float(rng.uniform(0, 0.0015)), float(rng.uniform(0, 0.01))) if noise else (0.0, 0.0)
+        latency = int(rng.random() < 0.2) if noise else 0
         return PushTask(obj, X_s, X_g, bool(at_wall), p_tip, pose_noise, latency)
     raise ValueError("no push task fits the scene")
 

@@ -148,6 +148,38 @@ def panda_table(results: list[PandaResult]) -> str:
     return "\n".join(lines)
 
 
+# ----------------------------------------------------------------------------------- Table I
+ROOT = Path(__file__).resolve().parents[2]
+#: The paper's Table I tasks that push (demo, test scene), run through `execute.run_trial`.
+TABLE1 = {"avoidance": ("demos/avoidance.yaml", "scenes/avoidance_test.yaml"),
+          "storage": ("demos/storage.yaml", "scenes/storage_test.yaml"),
+          "grasping": ("demos/grasping.yaml", "scenes/grasping_test.yaml"),
+          "retrieval": ("demos/retrieval.yaml", "scenes/retrieval_test.yaml")}
+
+
+def _table1_job(args) -> dict:
+    from ..execute import run_trial
+
+    task, obj, push, seed = args
+    demo, scene = TABLE1[task]
+    r = run_trial(ROOT / demo, ROOT / scene, object=obj, seed=seed, push=push)
+    return {"task": task, "object": obj, "push": push, "success": r.success, "reason": r.failure_reason,
+            "failed_primitive": r.failed_primitive, "sim_time": r.sim_time, "wall_time": r.wall_time}
+
+
+def table1_table(rows: list[dict]) -> str:
+    pushes = list(dict.fromkeys(r["push"] for r in rows))
+    tasks = list(dict.fromkeys(r["task"] for r in rows))
+    lines = ["| task | " + " | ".join(pushes) + " |", "|---" * (1 + len(pushes)) + "|"]
+    for t in tasks:
+        cells = []
+        for p in pushes:
+            rs = [r for r in rows if r["task"] == t and r["push"] == p]
+            cells.append(f"{sum(r['success'] for r in rs)}/{len(rs)}")
+        lines.append(f"| {t} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> None:
     import argparse
     import json
@@ -156,7 +188,7 @@ def main(argv=None) -> None:
     from rich.console import Console
 
     ap = argparse.ArgumentParser(description="Learned push: held-out success on the fingertip and the Panda.")
-    ap.add_argument("what", choices=["fingertip", "panda"])
+    ap.add_argument("what", choices=["fingertip", "panda", "table1"])
     ap.add_argument("--policy", type=Path, default=None, help="policy npz (default: policies/push.npz)")
     ap.add_argument("--controllers", nargs="*", default=["learned", "designed"], choices=["learned", "designed"])
     ap.add_argument("--per-object", type=int, default=20)
@@ -172,6 +204,19 @@ def main(argv=None) -> None:
         console.print(res)
         if a.json:
             a.json.write_text(json.dumps(res, indent=1))
+        return
+    if a.what == "table1":
+        jobs = [(t, o, c, 0) for t in TABLE1 for o in a.objects for c in a.controllers]
+        rows = []
+        with mp.get_context("spawn").Pool(a.workers) as pool:
+            for r in pool.imap(_table1_job, jobs):
+                rows.append(r)
+                mark = "[green]ok[/]" if r["success"] else f"[red]FAIL[/] {r['failed_primitive']}: {r['reason']}"
+                console.print(f"{r['push']:8s} {r['task']:10s} {r['object']:10s} {mark} "
+                              f"(wall {r['wall_time']:.1f} s)", highlight=False)
+                if a.json:
+                    a.json.write_text(json.dumps(rows, indent=1))
+        console.print(table1_table(rows), highlight=False)
         return
     jobs = [(n, t, c, i, policy) for c in a.controllers
             for i, (n, t) in enumerate(panda_tasks(a.per_object, objects=a.objects))]

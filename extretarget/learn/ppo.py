@@ -25,13 +25,13 @@ class PPOConfig:
     lam: float = 0.95
     clip: float = 0.2
     epochs: int = 8
-    minibatch: int = 512
+    minibatch: int = 1024
     vf_coef: float = 0.5
     ent_coef: float = 0.0
     max_grad_norm: float = 0.5
     target_kl: float = 0.03          # stop the epochs of an update early beyond this
     init_log_std: float = -0.5
-    horizon: int = 128               # steps per env per update
+    horizon: int = 256               # steps per env per update
     envs_per_worker: int = 8
 
     def dict(self) -> dict:
