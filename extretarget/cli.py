@@ -126,6 +126,9 @@ def execute(
         fail(f"unknown backend {backend!r} (available: sim)")
     noise = _pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
     jitter = _pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
+    for path in (output, video):
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
     logging.basicConfig(level=logging.INFO, format="%(message)s", handlers=[
         RichHandler(console=err_console, show_path=False, show_level=False)])
     try:

@@ -123,6 +123,7 @@ def load(model: type[pydantic.BaseModel], path: str | Path, context: dict | None
 def dump_yaml(data: dict, path: str | Path) -> None:
     """Write atomically: nothing half-written on failure."""
     path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100))
     tmp.replace(path)

@@ -68,6 +68,7 @@ def render_plan(plan: Plan, scene: Scene, path: str | Path, camera: dict | None 
     fig.suptitle(f"{Path(plan.demo).name} -> {Path(plan.scene).name}" + ("" if plan.retarget_x else " (no retarget_x)"), fontsize=10)
     fig.tight_layout()
     path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return path
