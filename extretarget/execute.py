@@ -35,9 +35,8 @@ from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_join
 
 log = logging.getLogger(__name__)
 
-#: Simulated-time budget of each primitive, s.
-# Simulated seconds each primitive may take. The designed push is slow near walls and obstacles (it
-# re-contacts carefully) but keeps progressing: 30 s ended 2-4 cm short in a third of avoidance runs.
+#: Simulated-time budget of each primitive, s. The designed push is slow near walls and obstacles
+#: (it re-contacts carefully) but keeps progressing: 30 s ended 2-4 cm short in a third of avoidance runs.
 TIME_LIMITS = {"push": 60.0, "pull": 20.0, "pivot": 20.0, "grasp": 15.0}
 PUSH_CONTROLLERS = ("designed", "learned")     # primitives.push.push_controller
 
