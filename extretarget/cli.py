@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from .console import EXIT_BAD_INPUT, EXIT_INFEASIBLE, console, err_console, fail
+from .console import EXIT_BAD_INPUT, EXIT_INFEASIBLE, console, err_console, fail, parse_pair
 from .formats import FormatError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -124,8 +124,8 @@ def execute(
 
     if backend != "sim":
         fail(f"unknown backend {backend!r} (available: sim)")
-    noise = _pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
-    jitter = _pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
+    noise = parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
+    jitter = parse_pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
     for path in (output, video):
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -153,16 +153,6 @@ def execute(
         console.print(f"video: {video}")
     if not result.success:
         raise typer.Exit(1)
-
-
-def _pair(text: str, option: str, metavar: str) -> tuple[float, float]:
-    try:
-        values = tuple(float(v) for v in text.split(","))
-        if len(values) != 2 or min(values) < 0:
-            raise ValueError
-    except ValueError:
-        fail(f"{option} must be {metavar} with two non-negative numbers, got {text!r}")
-    return values
 
 
 def main() -> None:  # pragma: no cover - console entry for `python -m extretarget`

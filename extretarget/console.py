@@ -18,6 +18,17 @@ EXIT_INFEASIBLE = 3
 EXIT_INTERRUPTED = 130
 
 
+def parse_pair(text: str, option: str, metavar: str) -> tuple[float, float]:
+    """Two non-negative numbers written `A,B` (e.g. --pose-noise 0.005,2); bad input fails, exit 2."""
+    try:
+        values = tuple(float(v) for v in text.split(","))
+        if len(values) != 2 or min(values) < 0:
+            raise ValueError
+    except ValueError:
+        fail(f"{option} must be {metavar} with two non-negative numbers, got {text!r}")
+    return values
+
+
 def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
     """Print one error line (no traceback) and exit with `code`."""
     err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)

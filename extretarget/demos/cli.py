@@ -12,16 +12,7 @@ from rich.table import Table
 
 from ..console import console, err_console
 from ..console import fail as _fail
-
-
-def _floats(text: str, n: int, what: str) -> list[float]:
-    try:
-        vals = [float(x) for x in text.split(",")]
-    except ValueError:
-        vals = []
-    if len(vals) != n:
-        _fail(f"{what}: expected {n} comma-separated numbers, got {text!r}")
-    return vals
+from ..console import parse_pair
 
 
 def _warn(lines):
@@ -90,9 +81,7 @@ def record_demo(
             if params.clearance < 0:
                 _fail(f"--clearance must be non-negative, got {clearance}")
             rec = record.record_sim(scene_model, task, params)
-            pos_std, rot_std = _floats(noise, 2, "--noise") if noise else (0.0, 0.0)
-            if min(pos_std, rot_std) < 0:
-                _fail(f"--noise must be non-negative, got {noise!r}")
+            pos_std, rot_std = parse_pair(noise, "--noise", "M,DEG") if noise else (0.0, 0.0)
             if not 0.0 <= drop < 1.0:
                 _fail(f"--drop must be in [0, 1), got {drop}")
             rec.t, rec.xyz, rec.quat = record.corrupt(rec.t, rec.xyz, rec.quat, (pos_std, rot_std), drop, seed)

@@ -11,6 +11,7 @@ from typer.core import TyperCommand
 
 from ..console import EXIT_FAILED, EXIT_INTERRUPTED, console, err_console
 from ..console import fail as _fail
+from ..console import parse_pair
 from ..formats import FormatError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -59,7 +60,7 @@ def run(
     try:
         suite_model = load_suite(suite)
         if pose_noise is not None:
-            suite_model = suite_model.with_pose_noise(_pair(pose_noise, "--pose-noise"))
+            suite_model = suite_model.with_pose_noise(parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG"))
         plan = plan_trials(suite_model)
         resolve_trial_fn(trial_fn)  # fail here, once, rather than in every worker
     except (FormatError, ValueError) as e:
@@ -85,16 +86,6 @@ def run(
             err_console.print(f"[bold red]trial error:[/] {msg}", highlight=False, soft_wrap=True)
         _fail(f"{len(summary.errors)} trials raised (tracebacks in {out / 'errors.jsonl'}); "
               f"they are not recorded, a rerun tries them again", EXIT_RUN_FAILED)
-
-
-def _pair(text: str, option: str) -> list[float]:
-    try:
-        values = [float(v) for v in text.split(",")]
-        if len(values) != 2 or min(values) < 0:
-            raise ValueError
-    except ValueError:
-        _fail(f"{option} must be two non-negative numbers separated by a comma, got {text!r}")
-    return values
 
 
 @app.command()
