@@ -283,13 +283,9 @@ class Scene(Strict):
         """The same scene with the object's initial pose moved by dxy (m) and turned by dyaw (rad)
         about world z, still resting; a start flush against the wall (within 1 cm) stays flush."""
         X = self.initial_pose.X
-        R = geometry.yaw_rotation(dyaw) @ X.rotation
-        X_new = pin.SE3(R, X.translation + np.array([dxy[0], dxy[1], 0.0]))
-        X_new.translation[2] = geometry.rest_height(R, self.object.corners_O)
-        before = self.wall_clearance(X)
-        if before is not None and before < 0.01:
-            X_new.translation -= (self.wall_clearance(X_new) - before) * self.wall.normal_W
-        return self.model_copy(update={"initial_pose": Pose.from_se3(X_new)})
+        X_new = pin.SE3(geometry.yaw_rotation(dyaw) @ X.rotation,
+                        X.translation + np.array([dxy[0], dxy[1], 0.0]))
+        return self._placed(X_new, self.object)
 
     def with_object(self, obj: ObjectSpec | str) -> "Scene":
         """The same scene with another object at the same place: resting on the ground, and flush
@@ -297,7 +293,12 @@ class Scene(Strict):
         still starts there with a bigger or smaller object."""
         from .catalogue import catalogue_entry
         obj = catalogue_entry(obj) if isinstance(obj, str) else obj
-        X = self.initial_pose.X
+        return self._placed(self.initial_pose.X, obj)
+
+    def _placed(self, X: pin.SE3, obj: ObjectSpec) -> "Scene":
+        """`obj` started at X, resting on the ground, and at the wall clearance the scene's start had
+        if that was under 1 cm."""
+        X = X.copy()
         X.translation[2] = geometry.rest_height(X.rotation, obj.corners_O)
         before = self.wall_clearance(self.initial_pose.X)
         if before is not None and before < 0.01:
