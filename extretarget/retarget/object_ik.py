@@ -132,15 +132,14 @@ class ObjectIK:
         if unknown:
             raise ValueError(f"no object-environment requirement named {sorted(unknown)}")
         if "wall" in names and self.scene.wall is None:
-            return self._result(X_guess, names, t0, 0, failed="wall", worst=math.inf,
-                                note={"wall_mm": math.inf})
+            return self._result(X_guess, names, t0, 0, {"wall_mm": math.inf}, failed="wall", worst=math.inf)
         X0 = snap_to_ground(X_guess, self.corners_O)
         wall = Wall(self.scene.wall, self.corners_O, X0) if "wall" in names else None
         X1 = align_to_wall(X0, wall, self.corners_O) if wall else self._push_out(X0)
         reqs = [self.ground] + ([wall] if wall else []) + [self.clearance]
         res = self._residuals(reqs, X1)
         if _satisfied(res)[0] is None:
-            return self._result(X1, names, t0, 0, residuals=res)
+            return self._result(X1, names, t0, 0, res)
 
         param = _OnGround(X0)
         p_goal = X_guess.translation[:2]
@@ -160,7 +159,7 @@ class ObjectIK:
             if failed is None:
                 break
         _, X, res, failed, worst = best
-        return self._result(X, names, t0, attempt, residuals=res, failed=failed, worst=worst)
+        return self._result(X, names, t0, attempt, res, failed=failed, worst=worst)
 
     # ------------------------------------------------------------------------------ internals
     def _clear_starts(self, param: _OnGround, X: pin.SE3, wall: Wall | None) -> list[np.ndarray]:
@@ -232,10 +231,10 @@ class ObjectIK:
             out.update(r.report(X))
         return out
 
-    def _result(self, X, names, t0, restarts, residuals=None, failed=None, worst=0.0, note=None) -> XResult:
-        residuals = residuals if residuals is not None else (note or {})
-        if failed is not None and residuals is not None:
-            failed = failed.split("_")[0] if failed != "penetration_mm" else "clearance"
+    @staticmethod
+    def _result(X, names, t0, restarts, residuals, failed=None, worst=0.0) -> XResult:
+        if failed is not None:     # a residual key names its requirement: wall_mm -> wall
+            failed = "clearance" if failed == "penetration_mm" else failed.split("_")[0]
         return XResult(X_WO=X, success=failed is None, residuals=residuals,
                        solve_ms=(time.perf_counter() - t0) * 1e3, restarts=restarts, failed=failed,
                        worst=worst, requirements=list(names))
