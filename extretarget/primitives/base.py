@@ -228,6 +228,13 @@ def observe_mean(backend, seconds: float = 0.3) -> pin.SE3:
     return pin.SE3(R, p)
 
 
+def confirmed_in(backend, goal: GoalBall, X_hold: pin.SE3, stiffness, posture) -> bool:
+    """Hold the hand still at X_hold and confirm on an averaged estimate (the object at rest) that
+    it is inside the goal with a margin for tracker noise: how push and pull decide they are done."""
+    backend.command_cartesian(X_hold, stiffness=stiffness, q_null=posture)
+    return within(goal, observe_mean(backend, 0.25), 0.85)
+
+
 def within(goal: GoalBall, X: pin.SE3, fraction: float = 1.0) -> bool:
     """X inside the goal ball shrunk to `fraction` of its tolerances (a margin for noise)."""
     from ..geometry import rotation_angle

@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import Outcome, Primitive, Task, hold, observe_mean, retreat, servo, within
+from .base import Outcome, Primitive, Task, confirmed_in, hold, observe_mean, retreat, servo
 
 
 @dataclass
@@ -51,9 +51,7 @@ class PullController:
             dist = float(np.linalg.norm(e))
             yaw_err = float(pin.log3(X_G.rotation @ X.rotation.T)[2])
             if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
-                # Confirm on an averaged estimate, holding the hand (and the object) still.
-                backend.command_cartesian(target, stiffness=K, q_null=task.posture)
-                if within(goal, observe_mean(backend, 0.25), 0.85):
+                if confirmed_in(backend, goal, target, K, task.posture):
                     break
                 continue
             if backend.time() - t0 > task.time_limit:

@@ -24,8 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import (Outcome, Primitive, Task, hand_down, move_joints, nearest_hand_yaw, observe_mean,
-                   retreat, servo, within)
+from .base import (Outcome, Primitive, Task, confirmed_in, hand_down, move_joints, nearest_hand_yaw,
+                   observe_mean, retreat, servo, within)
 
 
 def _cross2(a, b) -> float:
@@ -87,10 +87,8 @@ class PushController:
             dist = float(np.linalg.norm(e))
             yaw_err = _yaw_error(X.rotation, X_G.rotation)
             if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
-                # Hold still a moment: done only if the object stays inside once it stops.
-                tcp = backend.robot_state().X_WE
-                backend.command_cartesian(tcp, stiffness=K, q_null=self._posture)
-                if within(goal, observe_mean(backend, 0.25), 0.85):
+                # done only if the object stays inside once it stops
+                if confirmed_in(backend, goal, backend.robot_state().X_WE, K, self._posture):
                     break
                 continue
             if backend.time() - t0 > task.time_limit:
