@@ -5,14 +5,21 @@ of issue 6 may replace it behind the same interface). Every tick it compares the
 G_i and picks a contact itself:
 - the face whose inward normal best matches the direction to the goal, kept with hysteresis (a
   face change must be clearly better, the probe's designed push flip-flopped without it);
-- a point offset along that face so the push turns the object toward the goal yaw: pushing at
-  r = a n + s t with force -n gives a torque -s (t x n)_z, so the sign of the offset follows from
-  the yaw error (choosing it from the push direction turned boxes the wrong way in the probe);
+- a point offset along that face that turns the object: pushing at r = a n + s t with force -n
+  gives a torque -s (t x n)_z, so the sign of the offset follows from the turn wanted (choosing it
+  from the push direction turned boxes the wrong way in the probe). Far from G_i the turn steers
+  (a pushed face slides on the fingers, so the object goes where its face normal points: turning
+  that normal toward the goal keeps it on course), within a window around the goal yaw; near G_i
+  it is the goal yaw error;
 - a push direction tilted toward the goal within the finger-object friction cone.
-Re-contacts (a new face, or the object turned away from the fingers) go over the top of the object,
-never around it. Goals flush against a wall need nothing special: pushing into the wall uses it as
-a fence that squares the face. Long pushes are split: the translation target is at most
-`max_leg` ahead, re-aimed each tick. Done when the observed pose is well inside G_i.
+Far from G_i the contact point stays put on the face (fingers sliding along a face drag the object
+sideways, into the obstacles of the avoidance and retrieval scenes); the commanded point moves at
+most `max_speed`, so the object is pushed quasi-statically instead of coasting past G_i. A face
+pushed for `stall_s` without progress is given up for another. Re-contacts (a new face or offset, or
+the object turned away from the fingers) go over the top of the object, never around it, with the
+hand turned so neither fingers nor hand body come down on the wall or an obstacle. Goals flush
+against a wall need nothing special: pushing into the wall uses it as a fence that squares the
+face. Done when the observed pose is well inside G_i and stays there.
 """
 
 from __future__ import annotations
@@ -32,16 +39,19 @@ def _cross2(a, b) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
 
 
-#: Closed fingers around the TCP (half extents along hand x, hand y) and how far they reach below it.
-_FINGERS, _FINGER_BOTTOM = np.array([0.011, 0.022]), -0.012
+#: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
+#: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis).
+_FINGERS = (np.array([0.011, 0.022]), -0.012)
+_HAND = (np.array([0.03, 0.105]), 0.045)
 
 
-def _fingers_blocked(c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
-    """Would the closed fingers, TCP at (c, z) with hand rotation R, land on the wall or an
+def _blocked(part, c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
+    """Would `part` (_FINGERS or _HAND), TCP at (c, z) with hand rotation R, land on the wall or an
     obstacle?"""
-    g = np.array([(x, y) for x in (-1.0, 0.0, 1.0) for y in (-1.0, 0.0, 1.0)]) * _FINGERS
+    half, above = part
+    g = np.array([(x, y) for x in (-1.0, 0.0, 1.0) for y in (-1.0, -0.5, 0.0, 0.5, 1.0)]) * half
     pts = c + g @ R[:2, :2].T
-    bottom = z + _FINGER_BOTTOM
+    bottom = z + above
     wall = scene.wall
     if wall is not None and bottom < wall.height + margin and \
             np.min((pts - wall.p_WF[:2]) @ wall.normal_W[:2]) < margin:
@@ -68,6 +78,10 @@ class PushController:
     max_tilt_deg: float = 20.0      # push direction off the face normal (friction cone 26 deg)
     max_offset: float = 0.85        # contact offset limit, fraction of the face half-length
     yaw_gain: float = 0.5           # m of contact offset per rad of yaw error
+    steer_window: float = 0.5       # steering may turn the object this fraction of rot_tol off the goal yaw
+    max_speed: float = 0.08         # m/s of the commanded contact point: quasi-static, no coasting
+    regrip: float = 0.02            # m the wanted contact offset may move before the fingers re-contact
+    stall_s: float = 4.0            # s without progress on one face before trying another
     stiffness: float = 1500.0
 
     def __call__(self, backend, task: Task) -> Outcome:
@@ -79,6 +93,9 @@ class PushController:
         face = None
         blocked: set[int] = set()
         blocked_at = np.zeros(2)
+        cmd = None                      # commanded TCP position, rate-limited toward the target
+        s_held = None                   # contact offset along the face pushed
+        least, t_least = math.inf, t0   # progress: the least error so far and when it was reached
         self._posture, self._first = task.posture, True
         backend.command_gripper(0.0)
         while True:
@@ -96,6 +113,17 @@ class PushController:
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)",
                                {"pos_err": dist, "rot_err_deg": math.degrees(yaw_err)})
             faces = self._faces(X, ext, obj.center_O)
+            # A face pushed without progress toward G_i (the object jammed against the wall or an
+            # obstacle, or the fingers against a fixture) is given up like a face the fingers cannot
+            # reach. Not near G_i: turning in place is slow progress, not a jam.
+            err = dist / goal.pos_tol + abs(math.degrees(yaw_err)) / goal.rot_tol_deg
+            if err < least - 0.25:
+                least, t_least = err, backend.time()
+            elif face is not None and dist > 2.0 * goal.pos_tol and \
+                    backend.time() - t_least > self.stall_s:
+                blocked.add(face)
+                blocked_at = X.translation[:2].copy()
+                face, t_least = None, backend.time()
             u = e / dist if dist > 1e-3 else None
             score = [(-f["n"]) @ u if u is not None else 0.0 for f in faces]
             # A face the fingers could not get down beside stays out until the object has moved.
@@ -113,25 +141,41 @@ class PushController:
             else:
                 contact = False
             f = faces[face]
-            # Offset along the face that turns the object toward the goal yaw.
-            turn = _cross2(f["t"], f["n"])
-            s = float(np.clip(-self.yaw_gain * yaw_err / turn, -self.max_offset * f["b"],
-                              self.max_offset * f["b"]))
-            if u is not None and dist > 0.5 * goal.pos_tol:
-                d = -f["n"]
-                tilt = math.atan2(_cross2(d, u), float(d @ u))
-                tilt = float(np.clip(tilt, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
-                d = geometry.yaw_rotation(tilt)[:2, :2] @ d
+            # Turn the object while pushing. Far from G_i, to steer: a face pushed off its normal
+            # slides, so the object goes where its face normal points, not where the hand pushes;
+            # turning -n toward the goal keeps it on course. The yaw stays within `steer_window` of
+            # the goal yaw meanwhile; near G_i it turns to the goal yaw alone.
+            d = -f["n"]
+            heading = math.atan2(_cross2(d, u), float(d @ u)) if u is not None else 0.0
+            if dist > 2.0 * goal.pos_tol:
+                window = self.steer_window * math.radians(goal.rot_tol_deg)
+                turn_by = float(np.clip(heading, yaw_err - window, yaw_err + window))
             else:
-                d = -f["n"]
+                turn_by = yaw_err
+            # Pushing at r = a n + s t with force -n gives a torque -s (t x n)_z.
+            s_want = float(np.clip(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]),
+                                   -self.max_offset * f["b"], self.max_offset * f["b"]))
+            # Far from G_i the contact point stays fixed on the face (sliding the fingers along a
+            # face drags the object sideways, off course); a clearly different offset is a new
+            # contact, from above. Near G_i, turning in place, the fingers follow the offset.
+            if dist <= 2.0 * goal.pos_tol:
+                s_held = s_want
+            elif contact or s_held is None or abs(s_want - s_held) > self.regrip:
+                s_held = s_want
+                contact = True
+            s = s_held
+            if u is not None and dist > 0.5 * goal.pos_tol:
+                tilt = float(np.clip(heading, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
+                d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
             z = max(0.5 * f["h"], 0.02)
             tcp = backend.robot_state().X_WE
-            R = self._hand(f, p_c, tcp.rotation, task.scene.wall)
+            R = self._hand(f, p_c, z, tcp.rotation, task.scene)
             off = np.append(p_c - tcp.translation[:2], 0.0)
             far = np.linalg.norm(off[:2] - (off[:2] @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
             if contact or far:
+                cmd = None
                 if not self._recontact(backend, task, X, f, p_c, z, R):
                     if within(goal, observe_mean(backend, 0.2), 0.85):
                         break           # in G_i already, and no room to push any closer
@@ -141,10 +185,17 @@ class PushController:
                 continue
             # Near the goal, small steps (the object coasts); the turning term only while far.
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
-            turn_need = f["b"] * abs(yaw_err) if dist > 2 * goal.pos_tol or turning else 0.0
+            turn_need = f["b"] * abs(turn_by) if dist > 2 * goal.pos_tol or turning else 0.0
             step = min(self.lead, max(dist, turn_need) + 0.003)
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
-            backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=self._posture)
+            # The target follows the object, so unlimited it runs away with it (25 cm/s in the
+            # probe's retrieval runs, the object then coasts past G_i into the next obstacle).
+            if cmd is None:
+                cmd = tcp.translation.copy()
+            delta = target - cmd
+            reach = self.max_speed * backend.control_dt
+            cmd = cmd + delta * min(1.0, reach / max(float(np.linalg.norm(delta)), 1e-9))
+            backend.command_cartesian(pin.SE3(R, cmd), stiffness=K, q_null=self._posture)
             backend.step()
         # Off the face last pushed (if any) horizontally first, so lifting cannot drag the object.
         if face is not None:
@@ -160,15 +211,16 @@ class PushController:
         return Outcome(True, None, detail)
 
     @staticmethod
-    def _hand(f: dict, p_c, R_now, wall) -> np.ndarray:
-        """Hand orientation for pushing face f: the thin side of the closed fingers (1.05 cm half
-        thickness) toward the face, unless the hand's long axis (+-11 cm along the closing axis)
-        would then reach over the wall; then the hand turned 90 deg."""
+    def _hand(f: dict, p_c, z: float, R_now, scene) -> np.ndarray:
+        """Hand orientation for pushing face f: the thin side of the closed fingers (1.1 cm half
+        thickness) toward the face, unless the hand body (+-10 cm along the closing axis) would
+        then come down on the wall or an obstacle; then the hand turned 90 deg."""
+        at = p_c + 0.02 * f["n"]
         R = hand_down(np.append(f["n"], 0.0))
-        if wall is not None:
-            ends = p_c + np.outer((-0.11, 0.11), R[:2, 1])
-            if np.min((ends - wall.p_WF[:2]) @ wall.normal_W[:2]) < 0.02:
-                R = hand_down(np.append(f["t"], 0.0))
+        if _blocked(_HAND, at, R, z, scene, margin=0.02):
+            turned = hand_down(np.append(f["t"], 0.0))
+            if not _blocked(_HAND, at, turned, z, scene, margin=0.02):
+                R = turned
         return nearest_hand_yaw(R, R_now)
 
     @staticmethod
@@ -196,7 +248,7 @@ class PushController:
         high = top + 0.04
         # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is closer.
         standoff = next((d for d in (0.04, 0.03, 0.024, 0.018)
-                         if not _fingers_blocked(p_c + d * f["n"], R, z, task.scene)), 0.018)
+                         if not _blocked(_FINGERS, p_c + d * f["n"], R, z, task.scene)), 0.018)
         pre = np.append(p_c + standoff * f["n"], z)
         if tcp.translation[2] < high:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
@@ -217,9 +269,10 @@ class PushController:
         servo(backend, pin.SE3(R, pre), tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
               max_time=0.2, q_null=self._posture)
-        # Blocked: the fingers came to rest on the wall or an obstacle instead of beside the face.
-        return not (backend.contact_force("env") > 1.0 and
-                    backend.robot_state().X_WE.translation[2] > z + 0.015)
+        # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
+        # instead of beside the face.
+        p_E = backend.robot_state().X_WE.translation
+        return p_E[2] < z + 0.015 and float(np.linalg.norm(p_E[:2] - p_c)) < 0.03
 
 
 PUSH = Primitive(
