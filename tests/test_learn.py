@@ -87,7 +87,7 @@ def test_fingertip_pushes_the_box_to_a_goal_straight_ahead(env):
     assert info["success"] and term and not trunc
     assert total > 10.0          # progress + success bonus
     # Only the commanded direction moved the box: it stayed on its line and did not turn.
-    Xo = env.sim.object_pose()
+    Xo = env.world.object_pose()
     assert abs(Xo.translation[1]) < 0.01 and abs(planar(Xo)[1]) < 0.1
 
 

@@ -35,12 +35,11 @@ from time import process_time as perf_counter  # CPU time: robust to a shared ma
 import numpy as np
 import pinocchio as pin
 import pybullet as pb
-import pybullet_data
 from scipy.spatial.transform import Rotation
 
-from .. import geometry
-from ..formats import ObjectSpec, Scene
+from ..formats import Scene
 from .base import RobotState
+from .world import build_world
 from .control import ARM_DOF, TORQUE_LIMIT, ArmDynamics, CartesianImpedance, JointImpedance, panda_urdf
 
 _TAU_LO = -TORQUE_LIMIT
@@ -105,25 +104,11 @@ class SimBackend:
 
     def _build(self) -> None:
         c = self.client
-        pb.resetSimulation(physicsClientId=c)
         # One stepSimulation call per torque update, split internally into `torque_hold` physics
         # steps of dt that all apply the same torques (a held digital command, no Python per step).
-        hold = self.physics.torque_hold
-        pb.setPhysicsEngineParameter(fixedTimeStep=self.physics.dt * hold, numSubSteps=hold,
-                                     numSolverIterations=self.physics.solver_iterations,
-                                     physicsClientId=c)
-        pb.setGravity(0, 0, -9.81, physicsClientId=c)
-        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=c)
-        s = self.scene
-        self.ground = pb.loadURDF("plane.urdf", physicsClientId=c)
-        self._dynamics(self.ground, -1, s.ground.friction)
-        self.fixtures: list[int] = []
-        if s.wall is not None:
-            self.fixtures.append(self._box(s.wall.size, s.wall.X_WB, 0.0, s.wall.friction,
-                                           (0.75, 0.75, 0.8, 1)))
-        for ob in s.obstacles:
-            self.fixtures.append(self._box(ob.size, ob.X_WB, 0.0, ob.friction, (0.6, 0.5, 0.4, 1)))
-        self.object = self._make_object(s.object)
+        self.world = w = build_world(c, self.scene, dt=self.physics.dt, substeps=self.physics.torque_hold,
+                                     solver_iterations=self.physics.solver_iterations)
+        self.ground, self.fixtures = w.ground, w.fixtures
         # Inertias from the file, so the simulated arm is the Pinocchio model the laws compensate
         # (PyBullet otherwise recomputes them from the collision meshes).
         self.robot = pb.loadURDF(panda_urdf(), useFixedBase=True,
@@ -140,42 +125,9 @@ class SimBackend:
                               contactStiffness=self.physics.finger_stiffness,
                               contactDamping=self.physics.finger_damping, physicsClientId=c)
 
-    def _dynamics(self, body: int, link: int, friction: float) -> None:
-        pb.changeDynamics(body, link, lateralFriction=friction, restitution=0.0,
-                          physicsClientId=self.client)
-
-    def _box(self, size, X_WB: pin.SE3, mass: float, friction: float, rgba) -> int:
-        c = self.client
-        half = (0.5 * np.asarray(size)).tolist()
-        col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
-        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba, physicsClientId=c)
-        p, q = geometry.xyz_quat(X_WB)
-        body = pb.createMultiBody(mass, col, vis, p.tolist(), q.tolist(), physicsClientId=c)
-        self._dynamics(body, -1, friction)
-        return body
-
-    def _make_object(self, obj: ObjectSpec) -> int:
-        c = self.client
-        # PyBullet reports a body's inertial (COM) frame; put the COM at the bounding-box centre and
-        # keep the offset so poses are reported in the object frame O.
-        self._p_OI = np.asarray(obj.center_O, dtype=float)
-        if obj.box is not None:
-            half = (0.5 * np.asarray(obj.box)).tolist()
-            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
-            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=(0.85, 0.3, 0.2, 1),
-                                       physicsClientId=c)
-        else:
-            import trimesh
-            mesh = trimesh.load(obj.mesh, force="mesh")
-            verts = (np.asarray(mesh.vertices) * obj.scale - self._p_OI).tolist()
-            # A dynamic PyBullet mesh collides as its convex hull (as Drake's proximity queries do).
-            col = pb.createCollisionShape(pb.GEOM_MESH, vertices=verts, physicsClientId=c)
-            vis = pb.createVisualShape(pb.GEOM_MESH, vertices=verts,
-                                       indices=np.asarray(mesh.faces).ravel().tolist(),
-                                       rgbaColor=(0.85, 0.3, 0.2, 1), physicsClientId=c)
-        body = pb.createMultiBody(obj.mass, col, vis, physicsClientId=c)
-        self._dynamics(body, -1, obj.friction)
-        return body
+    @property
+    def object(self) -> int:
+        return self.world.object
 
     # ------------------------------------------------------------------------------ reset
     def reset(self, X_WO: pin.SE3 | None = None, q=None, width: float = MAX_WIDTH,
@@ -204,10 +156,7 @@ class SimBackend:
         self._record_object()
 
     def set_object_pose(self, X_WO: pin.SE3) -> None:
-        X_WI = X_WO * pin.SE3(np.eye(3), self._p_OI)
-        p, q = geometry.xyz_quat(X_WI)
-        pb.resetBasePositionAndOrientation(self.object, p.tolist(), q.tolist(), physicsClientId=self.client)
-        pb.resetBaseVelocity(self.object, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+        self.world.set_object_pose(X_WO)
 
     def close(self) -> None:
         if pb.isConnected(self.client):
@@ -225,12 +174,7 @@ class SimBackend:
 
     def object_pose(self) -> pin.SE3:
         """Ground-truth X_WO (for judging success; controllers use `observe_object`)."""
-        p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
-        # pin.XYZQUATToSE3 takes xyz + quaternion in xyzw order, and is ~50x cheaper than scipy.
-        X = pin.XYZQUATToSE3(np.array(p + q))
-        if self._p_OI.any():
-            X = X * pin.SE3(np.eye(3), -self._p_OI)
-        return X
+        return self.world.object_pose()
 
     def object_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         v, w = pb.getBaseVelocity(self.object, physicsClientId=self.client)

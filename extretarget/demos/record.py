@@ -30,6 +30,7 @@ import pinocchio as pin
 from scipy.spatial.transform import Rotation, Slerp
 
 from .. import geometry
+from ..backends.world import build_world
 from ..formats.models import Demo, Scene
 from .segment import _Fixtures
 
@@ -319,59 +320,6 @@ class Recording:
     rest_drift: list[float]        # m, how far the object moved during each rest (freestanding check)
 
 
-class _World:
-    """Ground, wall, obstacles and the object of a Scene in a PyBullet DIRECT client. No robot: the
-    demonstrator is a hand. Same bodies, frictions and physics settings as backends/sim.py."""
-
-    def __init__(self, scene: Scene, dt: float):
-        import pybullet as pb
-        import pybullet_data
-
-        self.pb, c = pb, pb.connect(pb.DIRECT)
-        self.client = c
-        pb.setPhysicsEngineParameter(fixedTimeStep=dt, numSolverIterations=50, physicsClientId=c)
-        pb.setGravity(0, 0, -9.81, physicsClientId=c)
-        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=c)
-        ground = pb.loadURDF("plane.urdf", physicsClientId=c)
-        pb.changeDynamics(ground, -1, lateralFriction=scene.ground.friction, restitution=0.0,
-                          physicsClientId=c)
-        if scene.wall is not None:
-            self._box(scene.wall.size, scene.wall.X_WB, 0.0, scene.wall.friction)
-        for ob in scene.obstacles:
-            self._box(ob.size, ob.X_WB, 0.0, ob.friction)
-        obj = scene.object
-        # The body frame is the bounding-box centre (PyBullet reports the COM frame).
-        self.X_OB = pin.SE3(np.eye(3), np.asarray(obj.center_O, dtype=float))
-        if obj.box is not None:
-            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=(0.5 * np.asarray(obj.box)).tolist(),
-                                          physicsClientId=c)
-        else:
-            import trimesh
-            mesh = trimesh.load(obj.mesh, force="mesh")
-            verts = (np.asarray(mesh.vertices) * obj.scale - obj.center_O).tolist()
-            col = pb.createCollisionShape(pb.GEOM_MESH, vertices=verts, physicsClientId=c)
-        p, q = geometry.xyz_quat(scene.initial_pose.X * self.X_OB)
-        self.object = pb.createMultiBody(obj.mass, col, -1, p.tolist(), q.tolist(), physicsClientId=c)
-        pb.changeDynamics(self.object, -1, lateralFriction=obj.friction, restitution=0.0,
-                          physicsClientId=c)
-
-    def _box(self, size, X_WB: pin.SE3, mass: float, friction: float) -> int:
-        pb, c = self.pb, self.client
-        col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=(0.5 * np.asarray(size)).tolist(),
-                                      physicsClientId=c)
-        p, q = geometry.xyz_quat(X_WB)
-        body = pb.createMultiBody(mass, col, -1, p.tolist(), q.tolist(), physicsClientId=c)
-        pb.changeDynamics(body, -1, lateralFriction=friction, restitution=0.0, physicsClientId=c)
-        return body
-
-    def object_pose(self) -> pin.SE3:
-        p, q = self.pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
-        return geometry.se3(p, q) * self.X_OB.inverse()
-
-    def close(self):
-        self.pb.disconnect(physicsClientId=self.client)
-
-
 def record_sim(scene: Scene, task: str, params: TaskParams = TaskParams(), **kw) -> Recording:
     """Play the task's script in PyBullet and record the object pose (see `play`)."""
     return play(scene, schedule(plan_task(scene, task, params), params), task, **kw)
@@ -389,8 +337,11 @@ def play(scene: Scene, script: Script, what: str, rate_hz: float = 30.0, dt: flo
     ends = [t0 + s.duration for s, t0 in zip(script.strokes, script.starts)]
     marks = {int(np.searchsorted(ts, e, side="right")): k for k, e in enumerate(ends[:-1])}
     marks.update({int(np.searchsorted(ts, t0)) - 1: k - 1 for k, t0 in enumerate(script.starts) if k})
-    w = _World(scene, dt)
-    pb, c = w.pb, w.client
+    import pybullet as pb
+
+    c = pb.connect(pb.DIRECT)
+    w = build_world(c, scene, dt=dt)
+    X_OB = pin.SE3(np.eye(3), w.p_OI)
     try:
         # The hand needs a shape for its inertia (a shapeless body does not turn), but touches nothing.
         ball = pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.03, physicsClientId=c)
@@ -402,7 +353,7 @@ def play(scene: Scene, script: Script, what: str, rate_hz: float = 30.0, dt: flo
         grip, rec, err, at_mark = None, [], 0.0, {}
         for i in range(n):
             if held[i] >= 0 and grip is None:        # take hold where the object actually is
-                X_HB = geometry.se3(xyz_s[i], quat_s[i]).inverse() * w.object_pose() * w.X_OB
+                X_HB = geometry.se3(xyz_s[i], quat_s[i]).inverse() * w.object_pose() * X_OB
                 pO, qO = geometry.xyz_quat(X_HB)
                 grip = pb.createConstraint(hand, -1, w.object, -1, pb.JOINT_FIXED, [0, 0, 0], pO.tolist(),
                                            [0, 0, 0], parentFrameOrientation=qO.tolist(), physicsClientId=c)
@@ -421,7 +372,7 @@ def play(scene: Scene, script: Script, what: str, rate_hz: float = 30.0, dt: flo
             if held[i] >= 0:
                 err = max(err, float(np.linalg.norm(X.translation - xyz_s[i])))
     finally:
-        w.close()
+        pb.disconnect(physicsClientId=c)
     drift = [float(np.linalg.norm(a[1] - a[0])) for _, a in sorted(at_mark.items())]
     for k, d in enumerate(drift):
         if d > max_drift:

@@ -1,7 +1,7 @@
 """Training env of the learned push: a floating fingertip pushes a box to a goal on the ground.
 
-The world is the sim backend's (`SimBackend` builds ground, wall and object from a `formats.Scene`);
-the Panda it loads is removed and a fingertip takes its place: a cylinder on two velocity-controlled
+The world is the sim backend's (`backends.world.build_world`: ground, wall and object from a
+`formats.Scene`), with a fingertip where the sim backend puts the Panda: a cylinder on two velocity-controlled
 sliding joints at a fixed height, the end effector the policy later drives on the Panda through
 Cartesian control (`push_controller.py`). Physics as the push probe found (shared/reference/
 push-notes.md): 120 Hz, 12 substeps per 10 Hz control step done inside one `stepSimulation` call,
@@ -25,7 +25,8 @@ import pinocchio as pin
 import pybullet as pb
 
 from .. import geometry
-from ..backends.sim import Physics, SimBackend
+from ..backends.sim import Physics
+from ..backends.world import build_world
 from ..formats import ObjectSpec, Pose, Scene, Wall
 from ..formats.catalogue import catalogue_entry, objects_of_class
 
@@ -208,11 +209,10 @@ class PushEnv:
     def __init__(self, seed: int = 0, scene: Scene | None = None):
         self.scene = training_scene() if scene is None else scene
         self.rng = np.random.default_rng(seed)
-        self.sim = SimBackend(self.scene, physics=PHYSICS, seed=seed)
-        self.client = c = self.sim.client
-        pb.removeBody(self.sim.robot, physicsClientId=c)
+        self.client = c = pb.connect(pb.DIRECT)
         # One stepSimulation call per control step (no per-substep Python).
-        pb.setPhysicsEngineParameter(fixedTimeStep=CONTROL_DT, numSubSteps=PHYSICS.substeps, physicsClientId=c)
+        self.world = build_world(c, self.scene, dt=PHYSICS.dt, substeps=PHYSICS.substeps,
+                                 solver_iterations=PHYSICS.solver_iterations)
         col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, height=0.03, physicsClientId=c)
         vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, length=0.03,
                                    rgbaColor=(0.2, 0.2, 0.2, 1), physicsClientId=c)
@@ -230,15 +230,15 @@ class PushEnv:
         self.task: PushTask | None = None
 
     def close(self) -> None:
-        self.sim.close()
+        if pb.isConnected(self.client):
+            pb.disconnect(self.client)
 
     def sample(self) -> PushTask:
         return sample_task(self.rng, self.scene, sample_object(self.rng))
 
     def _set_object(self, obj: ObjectSpec) -> None:
         if obj is not self._obj_spec:
-            pb.removeBody(self.sim.object, physicsClientId=self.client)
-            self.sim.object = self.sim._make_object(obj)
+            self.world.replace_object(obj)
             self._obj_spec = obj
 
     def tip_xy(self) -> np.ndarray:
@@ -250,7 +250,7 @@ class PushEnv:
         self.task = task
         c = self.client
         self._set_object(task.obj)
-        self.sim.set_object_pose(task.X_start)
+        self.world.set_object_pose(task.X_start)
         pb.resetBasePositionAndOrientation(self.tip, [0, 0, tip_height(task.obj)], [0, 0, 0, 1], physicsClientId=c)
         for j in (0, 1):
             pb.resetJointState(self.tip, j, float(task.p_tip[j]), 0.0, physicsClientId=c)
@@ -285,7 +285,7 @@ class PushEnv:
                                      forces=[FINGER_FORCE] * 2, physicsClientId=c)
         pb.stepSimulation(physicsClientId=c)
         self.t += 1
-        X = self.sim.object_pose()
+        X = self.world.object_pose()
         p_tip = self.tip_xy()
         self._seen.append(X)
         self.action = a
