@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -210,6 +211,26 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> bool
         ok &= servo(backend, above, tol=0.01, speed=0.3, q_null=q_goal[:7])
     ok &= servo(backend, X_goal, tol=0.004, speed=0.08, max_time=1.0, q_null=q_goal[:7])
     return ok
+
+
+class PoseFilter:
+    """Exponential smoothing of the tracked object pose with time constant `tau` (s): a moving
+    object's estimate for decisions that tracker noise would otherwise flip every frame. Lags a
+    moving object by about its speed times tau."""
+
+    def __init__(self, tau: float = 0.08):
+        self.tau = tau
+        self._X: pin.SE3 | None = None
+        self._t = 0.0
+
+    def __call__(self, backend) -> pin.SE3:
+        X, t = backend.observe_object(), backend.time()
+        if self._X is None:
+            self._X = X
+        else:
+            self._X = pin.SE3.Interpolate(self._X, X, 1.0 - math.exp(-(t - self._t) / self.tau))
+        self._t = t
+        return self._X
 
 
 def observe_mean(backend, seconds: float = 0.3) -> pin.SE3:

@@ -31,8 +31,8 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import (Outcome, Primitive, Task, confirmed_in, hand_down, move_joints, nearest_hand_yaw,
-                   observe_mean, retreat, servo, within)
+from .base import (Outcome, PoseFilter, Primitive, Task, confirmed_in, hand_down, move_joints,
+                   nearest_hand_yaw, observe_mean, retreat, servo, within)
 
 
 def _cross2(a, b) -> float:
@@ -80,7 +80,8 @@ class PushController:
     yaw_gain: float = 0.5           # m of contact offset per rad of yaw error
     steer_window: float = 0.5       # steering may turn the object this fraction of rot_tol off the goal yaw
     max_speed: float = 0.08         # m/s of the commanded contact point: quasi-static, no coasting
-    regrip: float = 0.02            # m the wanted contact offset may move before the fingers re-contact
+    regrip: float = 0.04            # m the wanted contact offset may move before the fingers re-contact
+    filter_tau: float = 0.08        # s, smoothing of the tracked pose (a noisy yaw flips the offset)
     stall_s: float = 4.0            # s without progress on one face before trying another
     stiffness: float = 1500.0
 
@@ -98,8 +99,9 @@ class PushController:
         least, t_least = math.inf, t0   # progress: the least error so far and when it was reached
         self._posture, self._first = task.posture, True
         backend.command_gripper(0.0)
+        observe = PoseFilter(self.filter_tau)
         while True:
-            X = backend.observe_object()
+            X = observe(backend)
             e = X_G.translation[:2] - X.translation[:2]
             dist = float(np.linalg.norm(e))
             yaw_err = _yaw_error(X.rotation, X_G.rotation)
@@ -146,6 +148,7 @@ class PushController:
             # turning -n toward the goal keeps it on course. The yaw stays within `steer_window` of
             # the goal yaw meanwhile; near G_i it turns to the goal yaw alone.
             d = -f["n"]
+            z = max(0.5 * f["h"], 0.02)
             heading = math.atan2(_cross2(d, u), float(d @ u)) if u is not None else 0.0
             if dist > 2.0 * goal.pos_tol:
                 window = self.steer_window * math.radians(goal.rot_tol_deg)
@@ -155,6 +158,10 @@ class PushController:
             # Pushing at r = a n + s t with force -n gives a torque -s (t x n)_z.
             s_want = float(np.clip(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]),
                                    -self.max_offset * f["b"], self.max_offset * f["b"]))
+            # Less offset where the fingers or the hand would come down on an obstacle or the wall
+            # beside the face's end (the object close to it).
+            s_want = next((k * s_want for k in (1.0, 0.5) if self._room(
+                f, f["c"] + k * s_want * f["t"], z, task.scene)), 0.0)
             # Far from G_i the contact point stays fixed on the face (sliding the fingers along a
             # face drags the object sideways, off course); a clearly different offset is a new
             # contact, from above. Near G_i, turning in place, the fingers follow the offset.
@@ -168,7 +175,6 @@ class PushController:
                 tilt = float(np.clip(heading, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
-            z = max(0.5 * f["h"], 0.02)
             tcp = backend.robot_state().X_WE
             R = self._hand(f, p_c, z, tcp.rotation, task.scene)
             off = np.append(p_c - tcp.translation[:2], 0.0)
@@ -211,6 +217,14 @@ class PushController:
         return Outcome(True, None, detail)
 
     @staticmethod
+    def _room(f: dict, p_c, z: float, scene) -> bool:
+        """Can the fingers get down beside face f at p_c, with the hand either way round?"""
+        at = p_c + 0.02 * f["n"]
+        hands = [hand_down(np.append(f["n"], 0.0)), hand_down(np.append(f["t"], 0.0))]
+        return not _blocked(_FINGERS, at, hands[0], z, scene) and \
+            any(not _blocked(_HAND, at, R, z, scene, margin=0.02) for R in hands)
+
+    @staticmethod
     def _hand(f: dict, p_c, z: float, R_now, scene) -> np.ndarray:
         """Hand orientation for pushing face f: the thin side of the closed fingers (1.1 cm half
         thickness) toward the face, unless the hand body (+-10 cm along the closing axis) would
@@ -225,7 +239,8 @@ class PushController:
 
     @staticmethod
     def _faces(X: pin.SE3, ext: np.ndarray, center_O) -> list[dict]:
-        """The object's vertical faces: outward normal n, tangent t, centre c (2-D), half-length b."""
+        """The object's vertical faces: outward normal n, tangent t, centre c (2-D), half-length b
+        and height h."""
         R = X.rotation
         c0 = X.act(np.asarray(center_O, dtype=float))
         up = int(np.argmax(np.abs(R[2, :])))
