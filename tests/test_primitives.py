@@ -75,3 +75,77 @@ def test_table_counts():
     from extretarget.primitives.evaluate import TrialRecord
     recs = [TrialRecord("pivot", "oat", k, k != 1, None, 0, 0, 0, 0) for k in range(3)]
     assert "2/3" in table(recs)
+
+
+class _Tracker:
+    """A backend stand-in: a still object seen at 30 Hz with 5 mm / 2 deg Gaussian noise."""
+
+    def __init__(self, X: pin.SE3, seed: int = 0):
+        self.X, self.t, self.rng = X, 0.0, np.random.default_rng(seed)
+        self._seen = (-1.0, X)
+
+    def time(self):
+        return self.t
+
+    def observe_object(self):
+        if self.t - self._seen[0] >= 1 / 30 - 1e-9:
+            noisy = pin.SE3(pin.exp3(self.rng.normal(0, np.radians(2.0), 3)) @ self.X.rotation,
+                            self.X.translation + self.rng.normal(0, 0.005, 3))
+            self._seen = (self.t, noisy)
+        return self._seen[1]
+
+
+def test_pose_filter_averages_tracker_noise_and_follows_a_move():
+    from extretarget.primitives.base import PoseFilter
+
+    X = pin.SE3(np.eye(3), np.array([0.5, 0.0, 0.03]))
+    tracker, f = _Tracker(X), PoseFilter(0.08)
+    raw, filtered = [], []
+    for _ in range(600):
+        tracker.t += 1 / 60
+        raw.append(tracker.observe_object().translation[0])
+        filtered.append(f(tracker).translation[0])
+    assert np.std(filtered[60:]) < 0.6 * np.std(raw[60:])
+    tracker.X = pin.SE3(np.eye(3), np.array([0.55, 0.0, 0.03]))     # the object moved 5 cm
+    for _ in range(30):                                              # 0.5 s = 6 tau later
+        tracker.t += 1 / 60
+        x = f(tracker).translation[0]
+    assert abs(x - 0.55) < 0.01
+
+
+def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
+    from extretarget.primitives.push import _HAND, PushController, _blocked
+
+    # Pushing the -x face of a box near its end, 6.5 cm from a 16 cm high obstacle: with the
+    # thin side of the fingers toward the face the hand (+-10 cm along the closing axis) would come
+    # down on the obstacle, so the hand is turned 90 deg.
+    sc = Scene.model_validate(dict(name="t", object="cracker", obstacles=[
+        {"name": "ob", "size": [0.2, 0.2, 0.16], "xy": [0.5, -0.25]}],
+        initial_pose={"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]}))
+    X = sc.initial_pose.X
+    faces = PushController._faces(X, np.asarray(sc.object.extents), sc.object.center_O)
+    f = min(faces, key=lambda f: f["n"] @ np.array([1.0, 0.0]))           # the -x face
+    p_c = f["c"] + 0.8 * f["b"] * np.sign(f["t"][1]) * -f["t"]          # its end near the obstacle
+    z = 0.03
+    R = PushController._hand(f, p_c, z, np.diag([1.0, -1.0, -1.0]), sc)
+    assert not _blocked(_HAND, p_c + 0.02 * f["n"], R, z, sc, margin=0.02)
+    assert abs(R[:2, 0] @ f["n"]) < 1e-6                                 # turned: closing axis along n
+    # Without the obstacle: the thin side toward the face.
+    free = _flat_scene()
+    R = PushController._hand(f, p_c, z, np.diag([1.0, -1.0, -1.0]), free)
+    assert abs(abs(R[:2, 0] @ f["n"]) - 1.0) < 1e-6
+
+
+def test_push_to_the_wall_past_an_obstacle_corner():
+    # Retrieval's second push: from the gap's mouth to the wall, obstacle 3 a few cm beside the
+    # path; the object turned 6 deg from the goal. Sliding fingers and coasting lost it in the corner.
+    sc = Scene.model_validate(dict(name="t", object="cocoa", wall={"x": 0.80, "yaw_deg": 0},
+        obstacles=[{"name": "obstacle3", "size": [0.21, 0.255, 0.163], "xy": [0.635, -0.373]}],
+        initial_pose={"xyz": [0.43, -0.062, 0.0325], "rpy_deg": [0, 0, 6]}))
+    goal_x = 0.80 - 0.5 * sc.object.extents[0]
+    goal = _goal([goal_x, -0.07, float(sc.initial_pose.X.translation[2])])
+    with SimBackend(sc) as b:
+        out = REGISTRY["push"].controller()(b, Task(goal=goal, scene=sc, time_limit=40.0))
+        assert out.success, out.reason
+        X = b.object_pose()
+        assert np.linalg.norm(X.translation[:2] - goal.X.translation[:2]) < 0.02
