@@ -194,8 +194,8 @@ class PushController:
             turn_need = f["b"] * abs(turn_by) if dist > 2 * goal.pos_tol or turning else 0.0
             step = min(self.lead, max(dist, turn_need) + 0.003)
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
-            # The target follows the object, so unlimited it runs away with it (25 cm/s in the
-            # probe's retrieval runs, the object then coasts past G_i into the next obstacle).
+            # The target follows the object, so unlimited it runs away with it (25 cm/s seen in
+            # retrieval trials; the object then coasts past G_i into the next obstacle).
             if cmd is None:
                 cmd = tcp.translation.copy()
             delta = target - cmd
