@@ -71,6 +71,22 @@ def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
 
 
 @dataclass
+class _Progress:
+    """Progress toward G_i: stalled when the error (in units of the tolerances) has not dropped by
+    `step` for `seconds`."""
+    seconds: float
+    since: float
+    least: float = math.inf
+    step: float = 0.25
+
+    def stalled(self, err: float, t: float) -> bool:
+        if err < self.least - self.step:
+            self.least, self.since = err, t
+            return False
+        return t - self.since > self.seconds
+
+
+@dataclass
 class PushController:
     margin: float = 0.7             # stop when the error is this fraction of the G_i tolerances
     hysteresis: float = 0.35        # alignment gain a new face needs over the current one
@@ -96,7 +112,7 @@ class PushController:
         blocked_at = np.zeros(2)
         cmd = None                      # commanded TCP position, rate-limited toward the target
         s_held = None                   # contact offset along the face pushed
-        least, t_least = math.inf, t0   # progress: the least error so far and when it was reached
+        progress = _Progress(self.stall_s, t0)
         self._posture, self._first = task.posture, True
         backend.command_gripper(0.0)
         observe = PoseFilter(self.filter_tau)
@@ -118,14 +134,13 @@ class PushController:
             # A face pushed without progress toward G_i (the object jammed against the wall or an
             # obstacle, or the fingers against a fixture) is given up like a face the fingers cannot
             # reach. Not near G_i: turning in place is slow progress, not a jam.
-            err = dist / goal.pos_tol + abs(math.degrees(yaw_err)) / goal.rot_tol_deg
-            if err < least - 0.25:
-                least, t_least = err, backend.time()
-            elif face is not None and dist > 2.0 * goal.pos_tol and \
-                    backend.time() - t_least > self.stall_s:
+            stalled = progress.stalled(dist / goal.pos_tol + abs(math.degrees(yaw_err)) / goal.rot_tol_deg,
+                                       backend.time())
+            if stalled and face is not None and dist > 2.0 * goal.pos_tol:
                 blocked.add(face)
                 blocked_at = X.translation[:2].copy()
-                face, t_least = None, backend.time()
+                face = None
+                progress.since = backend.time()
             u = e / dist if dist > 1e-3 else None
             score = [(-f["n"]) @ u if u is not None else 0.0 for f in faces]
             # A face the fingers could not get down beside stays out until the object has moved.
@@ -143,25 +158,10 @@ class PushController:
             else:
                 contact = False
             f = faces[face]
-            # Turn the object while pushing. Far from G_i, to steer: a face pushed off its normal
-            # slides, so the object goes where its face normal points, not where the hand pushes;
-            # turning -n toward the goal keeps it on course. The yaw stays within `steer_window` of
-            # the goal yaw meanwhile; near G_i it turns to the goal yaw alone.
-            d = -f["n"]
             z = max(0.5 * f["h"], 0.02)
-            heading = math.atan2(_cross2(d, u), float(d @ u)) if u is not None else 0.0
-            if dist > 2.0 * goal.pos_tol:
-                window = self.steer_window * math.radians(goal.rot_tol_deg)
-                turn_by = float(np.clip(heading, yaw_err - window, yaw_err + window))
-            else:
-                turn_by = yaw_err
-            # Pushing at r = a n + s t with force -n gives a torque -s (t x n)_z.
-            s_want = float(np.clip(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]),
-                                   -self.max_offset * f["b"], self.max_offset * f["b"]))
-            # Less offset where the fingers or the hand would come down on an obstacle or the wall
-            # beside the face's end (the object close to it).
-            s_want = next((k * s_want for k in (1.0, 0.5) if self._room(
-                f, f["c"] + k * s_want * f["t"], z, task.scene)), 0.0)
+            heading = math.atan2(_cross2(-f["n"], u), float(-f["n"] @ u)) if u is not None else 0.0
+            turn_by = self._turn(heading, yaw_err, dist, goal)
+            s_want = self._offset(f, turn_by, z, task.scene)
             # Far from G_i the contact point stays fixed on the face (sliding the fingers along a
             # face drags the object sideways, off course); a clearly different offset is a new
             # contact, from above. Near G_i, turning in place, the fingers follow the offset.
@@ -171,6 +171,7 @@ class PushController:
                 s_held = s_want
                 contact = True
             s = s_held
+            d = -f["n"]
             if u is not None and dist > 0.5 * goal.pos_tol:
                 tilt = float(np.clip(heading, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
@@ -215,6 +216,24 @@ class PushController:
         if not goal.contains(X):
             return Outcome(False, f"push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
         return Outcome(True, None, detail)
+
+    def _turn(self, heading: float, yaw_err: float, dist: float, goal) -> float:
+        """How far to turn the object while pushing. Far from G_i, to steer: a face pushed off its
+        normal slides, so the object goes where its face normal points, not where the hand
+        pushes; turning -n toward the goal (by `heading`) keeps it on course, the yaw staying
+        within `steer_window` of the goal yaw meanwhile. Near G_i: the goal yaw error alone."""
+        if dist <= 2.0 * goal.pos_tol:
+            return yaw_err
+        window = self.steer_window * math.radians(goal.rot_tol_deg)
+        return float(np.clip(heading, yaw_err - window, yaw_err + window))
+
+    def _offset(self, f: dict, turn_by: float, z: float, scene) -> float:
+        """Contact offset s along face f that turns the object by `turn_by`: pushing at
+        r = a n + s t with force -n gives a torque -s (t x n)_z. Less offset where the fingers or
+        the hand would come down on an obstacle or the wall beside the face's end."""
+        s = float(np.clip(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]),
+                          -self.max_offset * f["b"], self.max_offset * f["b"]))
+        return next((k * s for k in (1.0, 0.5) if self._room(f, f["c"] + k * s * f["t"], z, scene)), 0.0)
 
     @staticmethod
     def _room(f: dict, p_c, z: float, scene) -> bool:
