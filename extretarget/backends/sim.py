@@ -106,9 +106,8 @@ class SimBackend:
         c = self.client
         # One stepSimulation call per torque update, split internally into `torque_hold` physics
         # steps of dt that all apply the same torques (a held digital command, no Python per step).
-        self.world = w = build_world(c, self.scene, dt=self.physics.dt, substeps=self.physics.torque_hold,
-                                     solver_iterations=self.physics.solver_iterations)
-        self.ground, self.fixtures = w.ground, w.fixtures
+        self.world = build_world(c, self.scene, dt=self.physics.dt, substeps=self.physics.torque_hold,
+                                 solver_iterations=self.physics.solver_iterations)
         # Inertias from the file, so the simulated arm is the Pinocchio model the laws compensate
         # (PyBullet otherwise recomputes them from the collision meshes).
         self.robot = pb.loadURDF(panda_urdf(), useFixedBase=True,
@@ -124,6 +123,15 @@ class SimBackend:
             pb.changeDynamics(self.robot, link, lateralFriction=self.physics.finger_friction,
                               contactStiffness=self.physics.finger_stiffness,
                               contactDamping=self.physics.finger_damping, physicsClientId=c)
+
+    # Body ids, as the world holds them (the object's changes when the world replaces it).
+    @property
+    def ground(self) -> int:
+        return self.world.ground
+
+    @property
+    def fixtures(self) -> list[int]:
+        return self.world.fixtures
 
     @property
     def object(self) -> int:

@@ -134,9 +134,10 @@ class PushController:
             # A face pushed without progress toward G_i (the object jammed against the wall or an
             # obstacle, or the fingers against a fixture) is given up like a face the fingers cannot
             # reach. Not near G_i: turning in place is slow progress, not a jam.
+            near = dist <= 2.0 * goal.pos_tol       # turning into G_i rather than travelling
             stalled = progress.stalled(dist / goal.pos_tol + abs(math.degrees(yaw_err)) / goal.rot_tol_deg,
                                        backend.time())
-            if stalled and face is not None and dist > 2.0 * goal.pos_tol:
+            if stalled and face is not None and not near:
                 blocked.add(face)
                 blocked_at = X.translation[:2].copy()
                 face = None
@@ -160,12 +161,12 @@ class PushController:
             f = faces[face]
             z = max(0.5 * f["h"], 0.02)
             heading = math.atan2(_cross2(-f["n"], u), float(-f["n"] @ u)) if u is not None else 0.0
-            turn_by = self._turn(heading, yaw_err, dist, goal)
+            turn_by = yaw_err if near else self._steer(heading, yaw_err, goal)
             s_want = self._offset(f, turn_by, z, task.scene)
             # Far from G_i the contact point stays fixed on the face (sliding the fingers along a
             # face drags the object sideways, off course); a clearly different offset is a new
             # contact, from above. Near G_i, turning in place, the fingers follow the offset.
-            if dist <= 2.0 * goal.pos_tol:
+            if near:
                 s_held = s_want
             elif contact or s_held is None or abs(s_want - s_held) > self.regrip:
                 s_held = s_want
@@ -178,8 +179,8 @@ class PushController:
             p_c = f["c"] + s * f["t"]
             tcp = backend.robot_state().X_WE
             R = self._hand(f, p_c, z, tcp.rotation, task.scene)
-            off = np.append(p_c - tcp.translation[:2], 0.0)
-            far = np.linalg.norm(off[:2] - (off[:2] @ f["n"]) * f["n"]) > 0.03 or \
+            off = p_c - tcp.translation[:2]
+            far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
             if contact or far:
                 cmd = None
@@ -192,7 +193,7 @@ class PushController:
                 continue
             # Near the goal, small steps (the object coasts); the turning term only while far.
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
-            turn_need = f["b"] * abs(turn_by) if dist > 2 * goal.pos_tol or turning else 0.0
+            turn_need = f["b"] * abs(turn_by) if not near or turning else 0.0
             step = min(self.lead, max(dist, turn_need) + 0.003)
             target = np.append(p_c + step * d - 0.004 * f["n"], z)
             # The target follows the object, so unlimited it runs away with it (25 cm/s seen in
@@ -217,13 +218,11 @@ class PushController:
             return Outcome(False, f"push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
         return Outcome(True, None, detail)
 
-    def _turn(self, heading: float, yaw_err: float, dist: float, goal) -> float:
-        """How far to turn the object while pushing. Far from G_i, to steer: a face pushed off its
-        normal slides, so the object goes where its face normal points, not where the hand
-        pushes; turning -n toward the goal (by `heading`) keeps it on course, the yaw staying
-        within `steer_window` of the goal yaw meanwhile. Near G_i: the goal yaw error alone."""
-        if dist <= 2.0 * goal.pos_tol:
-            return yaw_err
+    def _steer(self, heading: float, yaw_err: float, goal) -> float:
+        """How far to turn the object while travelling to G_i: a face pushed off its normal slides,
+        so the object goes where its face normal points, not where the hand pushes; turning -n
+        toward the goal (by `heading`) keeps it on course, the yaw staying within `steer_window`
+        of the goal yaw meanwhile. (Near G_i the turn is the goal yaw error alone.)"""
         window = self.steer_window * math.radians(goal.rot_tol_deg)
         return float(np.clip(heading, yaw_err - window, yaw_err + window))
 
@@ -236,24 +235,27 @@ class PushController:
         return next((k * s for k in (1.0, 0.5) if self._room(f, f["c"] + k * s * f["t"], z, scene)), 0.0)
 
     @staticmethod
-    def _room(f: dict, p_c, z: float, scene) -> bool:
+    def _hands(f: dict) -> list[np.ndarray]:
+        """The two hand orientations for pushing face f: the thin side of the closed fingers (1.1 cm
+        half thickness) toward the face, and the hand turned 90 deg (closing axis along the normal)."""
+        return [hand_down(np.append(f["n"], 0.0)), hand_down(np.append(f["t"], 0.0))]
+
+    @classmethod
+    def _room(cls, f: dict, p_c, z: float, scene) -> bool:
         """Can the fingers get down beside face f at p_c, with the hand either way round?"""
         at = p_c + 0.02 * f["n"]
-        hands = [hand_down(np.append(f["n"], 0.0)), hand_down(np.append(f["t"], 0.0))]
+        hands = cls._hands(f)
         return not _blocked(_FINGERS, at, hands[0], z, scene) and \
             any(not _blocked(_HAND, at, R, z, scene, margin=0.02) for R in hands)
 
-    @staticmethod
-    def _hand(f: dict, p_c, z: float, R_now, scene) -> np.ndarray:
-        """Hand orientation for pushing face f: the thin side of the closed fingers (1.1 cm half
-        thickness) toward the face, unless the hand body (+-10 cm along the closing axis) would
-        then come down on the wall or an obstacle; then the hand turned 90 deg."""
+    @classmethod
+    def _hand(cls, f: dict, p_c, z: float, R_now, scene) -> np.ndarray:
+        """Hand orientation for pushing face f: the thin side toward the face, unless the hand body
+        (+-10 cm along the closing axis) would then come down on the wall or an obstacle and the
+        turned hand would not."""
         at = p_c + 0.02 * f["n"]
-        R = hand_down(np.append(f["n"], 0.0))
-        if _blocked(_HAND, at, R, z, scene, margin=0.02):
-            turned = hand_down(np.append(f["t"], 0.0))
-            if not _blocked(_HAND, at, turned, z, scene, margin=0.02):
-                R = turned
+        hands = cls._hands(f)
+        R = next((R for R in hands if not _blocked(_HAND, at, R, z, scene, margin=0.02)), hands[0])
         return nearest_hand_yaw(R, R_now)
 
     @staticmethod
