@@ -12,25 +12,39 @@ def train_push(
     seed: int = typer.Option(0, "--seed", help="Seed of the policy, the envs and the updates."),
     workers: int = typer.Option(2, "--workers", help="Env worker processes (one per core)."),
     eval_every: float = typer.Option(2.5, "--eval-every", help="Minutes of training between held-out evaluations."),
+    effector: str = typer.Option("fingertip", "--effector", help="Floating end effector: fingertip or hand "
+                                 "(the Panda's hand and closed fingers)."),
+    max_dist: float = typer.Option(0.30, "--max-dist", help="Training starts at most this far from the goal (m)."),
+    init: Path = typer.Option(None, "--init", help="Continue from this checkpoint.pt (e.g. fine-tune a "
+                              "fingertip run on the hand)."),
+    lr: float = typer.Option(None, "--lr", help="Initial learning rate (default 3e-4; decays to 3e-5)."),
     output: Path = typer.Option(Path("policies/push.npz"), "-o", "--output",
                                 help="Policy weights (.npz); metadata goes next to it (.json)."),
 ):
-    """Train the push policy with PPO on a floating fingertip (needs the `train` extra: torch CPU)."""
+    """Train the push policy with PPO on a floating end effector (needs the `train` extra: torch CPU)."""
     from ..cli import console, fail
 
     if minutes <= 0 or workers < 1 or eval_every <= 0:
         fail("--minutes and --eval-every must be positive and --workers at least 1")
+    from .env import EFFECTORS
+    if effector not in EFFECTORS:
+        fail(f"--effector must be one of {', '.join(EFFECTORS)}, got {effector!r}")
+    if max_dist <= 0.05 or (lr is not None and lr <= 0):
+        fail("--max-dist must exceed 0.05 m and --lr be positive")
+    if init is not None and not init.is_file():
+        fail(f"--init: checkpoint not found: {init}")
     if output.suffix != ".npz":
         fail(f"-o must name an .npz file, got {output}")
     try:
         import torch  # noqa: F401
     except ImportError:
         fail("train-push needs torch: pip install '.[train]' --extra-index-url https://download.pytorch.org/whl/cpu")
-    from .train import TrainConfig, train
+    from .train import TrainConfig, ppo_config, train
 
-    meta = train(output, TrainConfig(minutes=minutes, seed=seed, workers=workers, eval_every=eval_every),
-                 console=console)
+    cfg = TrainConfig(minutes=minutes, seed=seed, workers=workers, eval_every=eval_every, effector=effector,
+                      max_dist=max_dist, init=None if init is None else str(init))
+    meta = train(output, cfg, ppo_config(lr), console=console)
     ev = meta["evaluation"]
-    console.print(f"wrote {output} and {output.with_suffix('.json')}: held-out fingertip success "
-                  f"{ev['fingertip_heldout']['success']}% after {ev['minutes']} min "
+    console.print(f"wrote {output} and {output.with_suffix('.json')}: held-out {effector} success "
+                  f"{ev['heldout']['success']}% after {ev['minutes']} min "
                   f"(selected on validation {ev['validation']['success']}%)", highlight=False)

@@ -1,17 +1,22 @@
-"""Training env of the learned push: a floating fingertip pushes a box to a goal on the ground.
+"""Training env of the learned push: a floating end effector pushes a box to a goal on the ground.
 
 The world is the sim backend's (`backends.world.build_world`: ground, wall and object from a
-`formats.Scene`), with a fingertip where the sim backend puts the Panda: a cylinder on two velocity-controlled
-sliding joints at a fixed height, the end effector the policy later drives on the Panda through
-Cartesian control (`push_controller.py`). Physics as the push probe found (shared/reference/
+`formats.Scene`), with an end effector where the sim backend puts the Panda, on two velocity-controlled
+sliding joints at a fixed height: the end effector the policy later drives on the Panda through
+Cartesian control (`push_controller.py`). Two effectors (`EFFECTORS`): "fingertip", a 1.1 cm
+cylinder (the closed fingers' thin side), and "hand", the Panda's own hand and closed fingers (the
+URDF's collision meshes) pointing down, yawed so the fingers' thin side faces the object from the
+start, as the Panda approaches; the hand body (6.3 x 20.4 cm, from 3.9 cm above the TCP) meets tall
+objects before the fingers do, which the fingertip never sees. Physics as the push probe found (shared/reference/
 push-notes.md): 120 Hz, 12 substeps per 10 Hz control step done inside one `stepSimulation` call,
 one motor command per control step.
 
-Tasks: goals 5-30 cm from the start with a yaw change up to +-45 deg; 40% flush (0-1 cm) against
+Tasks: goals 5-30 cm (training on the hand: 5-40 cm) from the start with a yaw change up to +-45 deg; 40% flush (0-1 cm) against
 the wall with a face parallel to it. Domain randomisation: a standard catalogue object with every
 extent scaled by 0.8-1.2, mass 0.12-0.6 kg, friction 0.35-0.65, tracker noise and 0-1 control step
 of latency. The observation (`Observer`) holds no object identity: poses in the goal frame, the
-object's size, the wall, the last action.
+object's size, the wall, the last action; with the hand also its yaw in the goal frame (doubled: the hand is
+symmetric under a half turn).
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ from ..backends.sim import Physics
 from ..backends.world import build_world
 from ..formats import ObjectSpec, Pose, Scene, Wall
 from ..formats.catalogue import catalogue_entry, objects_of_class
+from ..robot import PANDA_DIR
 
 CONTROL_HZ = 10.0
 CONTROL_DT = 1.0 / CONTROL_HZ
@@ -41,10 +47,20 @@ POS_TOL, ROT_TOL = 0.02, 0.25        # success: the authors' sim tolerance (m, r
 WALL_RANGE = 0.4                     # m; a wall farther from the goal is reported as absent
 OBS_DIM, ACT_DIM = 21, 2
 STANDARD = tuple(objects_of_class("standard"))
+EFFECTORS = ("fingertip", "hand")
 
 OBS_NAMES = ("box_x_G", "box_y_G", "sin_dyaw", "cos_dyaw", "tip_x_G", "tip_y_G", "tip_x_O", "tip_y_O",
              "box_vx_G", "box_vy_G", "box_wz", "half_x", "half_y", "tip_surface_dist",
              "wall_near", "wall_dist_G", "wall_nx_G", "wall_ny_G", "prev_ax", "prev_ay", "box_dist")
+HAND_OBS_NAMES = ("hand_sin2yaw_G", "hand_cos2yaw_G")
+
+
+def obs_names(effector: str) -> tuple[str, ...]:
+    return OBS_NAMES + (HAND_OBS_NAMES if effector == "hand" else ())
+
+
+def obs_dim(effector: str) -> int:
+    return len(obs_names(effector))
 
 
 def training_scene() -> Scene:
@@ -105,8 +121,9 @@ def sample_object(rng: np.random.Generator, name: str | None = None, randomise: 
 
 
 def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_wall: bool | None = None,
-                noise: bool = True) -> PushTask:
-    """A start and goal for `obj` in `scene` within the Panda's reach (x 0.28-0.72 m, |y| < 0.35 m)."""
+                noise: bool = True, max_dist: float = 0.30) -> PushTask:
+    """A start and goal for `obj` in `scene` within the Panda's reach (x 0.28-0.72 m, |y| < 0.35 m),
+    the start 5 cm to `max_dist` from the goal."""
     wall = scene.wall
     if at_wall is None:
         at_wall = wall is not None and rng.random() < 0.4
@@ -122,7 +139,7 @@ def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_w
             X_g = _rest(obj, (rng.uniform(0.35, 0.52), rng.uniform(-0.22, 0.22)), rng.uniform(-math.pi, math.pi))
             away = rng.uniform(-math.pi, math.pi)
         p_g, yaw_g = planar(X_g)
-        p_s = p_g + rng.uniform(0.05, 0.30) * np.array([math.cos(away), math.sin(away)])
+        p_s = p_g + rng.uniform(0.05, max_dist) * np.array([math.cos(away), math.sin(away)])
         X_s = _rest(obj, p_s, yaw_g + rng.uniform(-math.pi / 4, math.pi / 4))
         clear_s = scene.wall_clearance(X_s, obj)
         clear_g = scene.wall_clearance(X_g, obj)
@@ -157,6 +174,13 @@ def _tip_start(rng, X_s: pin.SE3, obj: ObjectSpec, wall: Wall | None):
     return None
 
 
+def hand_yaw(task: PushTask) -> float:
+    """Yaw of the hand's x axis (the fingers' thin side) pointing from the start of the TCP to the
+    object: the orientation the Panda approaches in and keeps while pushing."""
+    d = task.X_start.translation[:2] - task.p_tip
+    return math.atan2(d[1], d[0])
+
+
 def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None) -> list[PushTask]:
     """The fixed held-out fingertip tasks: randomised objects, no tracker noise (as the probe)."""
     rng = np.random.default_rng(seed)
@@ -169,8 +193,12 @@ class Observer:
     """The policy's observation from an observed object pose and the fingertip position (world).
     The same code runs in training and on the Panda (`push_controller.py`)."""
 
-    def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT):
+    def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT,
+                 hand_yaw: float | None = None):
         self.p_g, self.yaw_g = planar(X_WG)
+        # The hand effector's extra inputs; a fingertip (None) has no orientation.
+        self.hand = () if hand_yaw is None else (math.sin(2.0 * (hand_yaw - self.yaw_g)),
+                                                 math.cos(2.0 * (hand_yaw - self.yaw_g)))
         self.R_g = rot2(self.yaw_g)
         self.half = 0.5 * np.asarray(obj.extents[:2], dtype=float)
         self.dt = dt
@@ -199,23 +227,54 @@ class Observer:
         self.prev = (e, dyaw)
         return np.concatenate([e, (math.sin(dyaw), math.cos(dyaw)), self.R_g.T @ (p_tip_W - self.p_g), tip_O,
                                vel, self.half, (surface_distance(tip_O, self.half) - FINGER_RADIUS,),
-                               self.wall, prev_action, (np.linalg.norm(e),)]).astype(np.float32)
+                               self.wall, prev_action, (np.linalg.norm(e),), self.hand]).astype(np.float32)
 
 
 # ----------------------------------------------------------------------------------- env
-class PushEnv:
-    """Fingertip pushing in the sim backend's world. `reset(task)` / `step(action)` (gym-like)."""
+def _fingertip_shapes(c: int) -> tuple[int, int]:
+    col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, height=0.03, physicsClientId=c)
+    vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, length=0.03,
+                               rgbaColor=(0.2, 0.2, 0.2, 1), physicsClientId=c)
+    return col, vis
 
-    def __init__(self, seed: int = 0, scene: Scene | None = None):
+
+def _hand_shapes(c: int) -> tuple[int, int]:
+    """The Panda hand and its closed fingers (panda.urdf's collision meshes) in a frame at the TCP
+    with z up and x along the hand's x: the hand points down (half a turn about x), its origin
+    10.5 cm above the TCP, the fingers' joint frames 5.84 cm below the hand, the right finger
+    turned half a turn about its z (as in the URDF)."""
+    down = (1.0, 0.0, 0.0, 0.0)
+    right = pb.getQuaternionFromEuler((math.pi, 0.0, math.pi))
+    meshes = [str(PANDA_DIR / "meshes" / "collision" / f) for f in ("hand.obj", "finger.obj", "finger.obj")]
+    kw = dict(shapeTypes=[pb.GEOM_MESH] * 3, fileNames=meshes, meshScales=[[1, 1, 1]] * 3,
+              physicsClientId=c)
+    frames = dict(framePositions=[[0, 0, 0.105], [0, 0, 0.105 - 0.0584], [0, 0, 0.105 - 0.0584]],
+                  frameOrientations=[down, down, right])
+    col = pb.createCollisionShapeArray(collisionFramePositions=frames["framePositions"],
+                                       collisionFrameOrientations=frames["frameOrientations"], **kw)
+    vis = pb.createVisualShapeArray(visualFramePositions=frames["framePositions"],
+                                    visualFrameOrientations=frames["frameOrientations"],
+                                    rgbaColors=[[0.85, 0.85, 0.85, 1]] * 3, **kw)
+    return col, vis
+
+
+class PushEnv:
+    """Pushing in the sim backend's world with the end effector `effector` (one of `EFFECTORS`).
+    `reset(task)` / `step(action)` (gym-like). Training tasks start up to `max_dist` from the goal."""
+
+    def __init__(self, seed: int = 0, scene: Scene | None = None, effector: str = "fingertip",
+                 max_dist: float = 0.30):
+        if effector not in EFFECTORS:
+            raise ValueError(f"unknown effector {effector!r}; expected one of {', '.join(EFFECTORS)}")
         self.scene = training_scene() if scene is None else scene
+        self.effector, self.max_dist = effector, max_dist
         self.rng = np.random.default_rng(seed)
         self.client = c = pb.connect(pb.DIRECT)
         # One stepSimulation call per control step (no per-substep Python).
         self.world = build_world(c, self.scene, dt=PHYSICS.dt, substeps=PHYSICS.substeps,
                                  solver_iterations=PHYSICS.solver_iterations)
-        col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, height=0.03, physicsClientId=c)
-        vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, length=0.03,
-                                   rgbaColor=(0.2, 0.2, 0.2, 1), physicsClientId=c)
+        col, vis = _hand_shapes(c) if effector == "hand" else _fingertip_shapes(c)
+        # Base (yawed like the hand) -> slide along base x -> slide along base y -> the effector.
         self.tip = pb.createMultiBody(
             0.0, -1, -1, [0, 0, 0.02], linkMasses=[0.05, 0.1], linkCollisionShapeIndices=[-1, col],
             linkVisualShapeIndices=[-1, vis], linkPositions=[[0, 0, 0]] * 2,
@@ -224,8 +283,12 @@ class PushEnv:
             linkJointTypes=[pb.JOINT_PRISMATIC] * 2, linkJointAxis=[[1, 0, 0], [0, 1, 0]], physicsClientId=c)
         pb.changeDynamics(self.tip, 1, lateralFriction=PHYSICS.finger_friction, restitution=0.0,
                           physicsClientId=c)
+        if effector == "hand":
+            pb.changeDynamics(self.tip, 1, contactStiffness=PHYSICS.finger_stiffness,
+                              contactDamping=PHYSICS.finger_damping, physicsClientId=c)
         for j in (0, 1):
             pb.changeDynamics(self.tip, j, jointDamping=0.0, linearDamping=0.0, physicsClientId=c)
+        self._R_B = np.eye(2)       # base yaw: slide coordinates -> world xy
         self._obj_spec = self.scene.object
         self.task: PushTask | None = None
 
@@ -234,7 +297,7 @@ class PushEnv:
             pb.disconnect(self.client)
 
     def sample(self) -> PushTask:
-        return sample_task(self.rng, self.scene, sample_object(self.rng))
+        return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist)
 
     def _set_object(self, obj: ObjectSpec) -> None:
         if obj is not self._obj_spec:
@@ -243,7 +306,17 @@ class PushEnv:
 
     def tip_xy(self) -> np.ndarray:
         s = pb.getJointStates(self.tip, (0, 1), physicsClientId=self.client)
-        return np.array([s[0][0], s[1][0]])
+        return self._R_B @ np.array([s[0][0], s[1][0]])
+
+    def _place_tip(self, p_W: np.ndarray) -> None:
+        q = self._R_B.T @ p_W
+        for j in (0, 1):
+            pb.resetJointState(self.tip, j, float(q[j]), 0.0, physicsClientId=self.client)
+
+    def _touching(self) -> bool:
+        c = self.client
+        return any(pb.getClosestPoints(self.tip, body, 0.004, physicsClientId=c)
+                   for body in (self.world.object, *self.world.fixtures))
 
     def reset(self, task: PushTask | None = None) -> np.ndarray:
         task = self.sample() if task is None else task
@@ -251,16 +324,29 @@ class PushEnv:
         c = self.client
         self._set_object(task.obj)
         self.world.set_object_pose(task.X_start)
-        pb.resetBasePositionAndOrientation(self.tip, [0, 0, tip_height(task.obj)], [0, 0, 0, 1], physicsClientId=c)
-        for j in (0, 1):
-            pb.resetJointState(self.tip, j, float(task.p_tip[j]), 0.0, physicsClientId=c)
-        self.observer = Observer(task.X_goal, task.obj, self.scene.wall)
+        yaw = hand_yaw(task) if self.effector == "hand" else 0.0
+        self._R_B = rot2(yaw)
+        pb.resetBasePositionAndOrientation(self.tip, [0, 0, tip_height(task.obj)],
+                                           [0, 0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)], physicsClientId=c)
+        p_tip = np.array(task.p_tip, dtype=float)
+        self._place_tip(p_tip)
+        if self.effector == "hand":
+            # The hand body is wider than the start clearance was drawn for: back off along the
+            # approach until it is clear of the object and the wall (no extra random draws).
+            back = -self._R_B[:, 0]
+            for _ in range(12):
+                if not self._touching():
+                    break
+                p_tip = p_tip + 0.01 * back
+                self._place_tip(p_tip)
+        self.observer = Observer(task.X_goal, task.obj, self.scene.wall,
+                                 hand_yaw=yaw if self.effector == "hand" else None)
         self._R_g = self.observer.R_g
         self._seen = deque([task.X_start] * (task.latency_steps + 1), maxlen=task.latency_steps + 1)
         self.t = 0
         self.action = np.zeros(2)
-        self._progress = self._potential(task.X_start, task.p_tip)
-        return self.observer(self._observe(), task.p_tip, self.action)
+        self._progress = self._potential(task.X_start, p_tip)
+        return self.observer(self._observe(), p_tip, self.action)
 
     def _observe(self) -> pin.SE3:
         X = self._seen[0]
@@ -279,9 +365,9 @@ class PushEnv:
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:
         """One 10 Hz control step: (observation, reward, terminated, truncated, info)."""
         a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        v_W = self._R_g @ (MAX_SPEED * a)
+        v_B = self._R_B.T @ (self._R_g @ (MAX_SPEED * a))
         c = self.client
-        pb.setJointMotorControlArray(self.tip, (0, 1), pb.VELOCITY_CONTROL, targetVelocities=v_W.tolist(),
+        pb.setJointMotorControlArray(self.tip, (0, 1), pb.VELOCITY_CONTROL, targetVelocities=v_B.tolist(),
                                      forces=[FINGER_FORCE] * 2, physicsClientId=c)
         pb.stepSimulation(physicsClientId=c)
         self.t += 1
@@ -305,5 +391,6 @@ class PushEnv:
         return obs, float(reward), success or failed, truncated, info
 
 
-__all__ = ["PushEnv", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",
-           "training_scene", "OBS_DIM", "ACT_DIM", "OBS_NAMES", "MAX_SPEED", "CONTROL_DT"]
+__all__ = ["PushEnv", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks", "hand_yaw",
+           "training_scene", "obs_dim", "obs_names", "EFFECTORS", "OBS_DIM", "ACT_DIM", "OBS_NAMES",
+           "MAX_SPEED", "CONTROL_DT"]

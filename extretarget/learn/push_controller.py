@@ -1,6 +1,6 @@
 """The learned push behind the push primitive's interface: `LearnedPushController()(backend, task)`.
 
-The policy was trained on a floating fingertip (`env.py`); on the arm the same 10 Hz planar
+The policy was trained on a floating fingertip or the floating Panda hand (`env.py`); on the arm the same 10 Hz planar
 velocity commands move the TCP through the backend's Cartesian impedance: the TCP target advances
 by v * dt every backend tick, leashed to 2 cm ahead of the TCP (at the push stiffness of 1500 N/m
 that caps the pushing force at ~30 N, the training fingertip's motor limit), at the fingertip's
@@ -21,7 +21,7 @@ import pinocchio as pin
 
 from .. import geometry
 from ..primitives.base import Outcome, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
-from .env import CONTROL_DT, MAX_SPEED, Observer, planar, tip_height
+from .env import CONTROL_DT, MAX_SPEED, Observer, obs_dim, planar, tip_height
 from .policy import Policy
 
 #: The shipped policy (trained by `extretarget train-push`).
@@ -47,7 +47,9 @@ class LearnedPushController:
         backend.command_gripper(0.0)
         X = backend.observe_object()
         R, posture = self._approach(backend, task, X, z, posture)
-        obs_fn = Observer(goal.X, obj, task.scene.wall, dt=CONTROL_DT)
+        # A policy trained on the hand also sees the hand's yaw (held while pushing).
+        hand = math.atan2(R[1, 0], R[0, 0]) if self.policy.obs_dim == obs_dim("hand") else None
+        obs_fn = Observer(goal.X, obj, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand)
         _, yaw_g = planar(goal.X)
         c, s = math.cos(yaw_g), math.sin(yaw_g)
         R_g = np.array([[c, -s], [s, c]])

@@ -1,4 +1,4 @@
-"""Train the push policy: PPO over fingertip envs in worker processes, for a wall-clock budget.
+"""Train the push policy: PPO over push envs in worker processes, for a wall-clock budget.
 
     python -m extretarget.learn.train --minutes 60 --seed 0 --workers 2 -o policies/push.npz
     (or `extretarget train-push ...`)
@@ -7,7 +7,9 @@ Each worker process steps `envs_per_worker` envs; the main process batches the p
 thread per process: more threads starved the workers in the probe) and runs the PPO updates.
 Every `eval_every` minutes of training the deterministic policy runs on 100 validation tasks (which
 pick the shipped checkpoint) and on the 200 fixed held-out tasks (the learning curve; never used
-for selection); evaluation time is not counted as training time. Outputs, next to `-o`:
+for selection), both with the training effector; evaluation time is not counted as training time.
+`init` continues from a checkpoint (e.g. a fingertip run, fine-tuned on the hand): inputs the
+checkpoint lacks (the hand's yaw) start with zero weights, so the policy starts as it was. Outputs, next to `-o`:
     push.npz / push.json          the best-on-validation policy and its metadata
     push_train/progress.csv       one row per PPO update
     push_train/curve.csv          held-out success vs minutes of training
@@ -28,7 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .env import ACT_DIM, CONTROL_HZ, EPISODE_STEPS, MAX_SPEED, OBS_DIM, OBS_NAMES, POS_TOL, ROT_TOL, PushEnv, heldout_tasks
+from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, POS_TOL, ROT_TOL, PushEnv, heldout_tasks,
+                  obs_names)
 from .evaluate import run_episode, summarise
 
 VALIDATION_SEED = 20_000
@@ -36,10 +39,10 @@ HELDOUT_SEED = 10_000
 
 
 # ----------------------------------------------------------------------------------- workers
-def _worker(conn, seed: int, n_envs: int) -> None:
+def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
-    envs = [PushEnv(seed=seed * 1000 + i) for i in range(n_envs)]
-    eval_env = PushEnv(seed=seed)
+    envs = [PushEnv(seed=seed * 1000 + i, effector=effector, max_dist=max_dist) for i in range(n_envs)]
+    eval_env = PushEnv(seed=seed, effector=effector)
     tasks = {}
     try:
         while True:
@@ -73,12 +76,13 @@ def _worker(conn, seed: int, n_envs: int) -> None:
 
 
 class VecEnv:
-    def __init__(self, workers: int, envs_per_worker: int, seed: int):
+    def __init__(self, workers: int, envs_per_worker: int, seed: int, effector: str = "fingertip",
+                 max_dist: float = 0.30):
         ctx = mp.get_context("spawn")
         self.pipes, self.procs = [], []
         for w in range(workers):
             a, b = ctx.Pipe()
-            p = ctx.Process(target=_worker, args=(b, seed * 100 + w, envs_per_worker), daemon=True)
+            p = ctx.Process(target=_worker, args=(b, seed * 100 + w, envs_per_worker, effector, max_dist), daemon=True)
             p.start()
             self.pipes.append(a)
             self.procs.append(p)
@@ -122,12 +126,43 @@ class TrainConfig:
     eval_every: float = 2.5          # minutes of training between evaluations
     n_validation: int = 100
     n_heldout: int = 200
+    effector: str = "fingertip"      # one of env.EFFECTORS
+    max_dist: float = 0.30           # m, training starts at most this far from the goal
+    init: str | None = None          # checkpoint.pt to continue from
+
+    def __post_init__(self):
+        if self.effector not in EFFECTORS:
+            raise ValueError(f"unknown effector {self.effector!r}; expected one of {', '.join(EFFECTORS)}")
 
 
 def export(path: Path, model, obs_rms, meta: dict) -> None:
     arrays = model.actor_arrays()
     np.savez(path, obs_mean=obs_rms.mean, obs_var=obs_rms.var, **arrays)
     path.with_suffix(".json").write_text(json.dumps(meta, indent=2) + "\n")
+
+
+def load_checkpoint(path, model, obs_rms, ret_rms) -> None:
+    """Continue from a checkpoint.pt (weights only): actor, critic, log std and the running
+    statistics; observation inputs beyond the checkpoint's get zero weights and unit statistics."""
+    import torch
+    ck = torch.load(path, map_location="cpu", weights_only=True)
+    state = model.state_dict()
+    for k, v in ck["model"].items():
+        if state[k].shape != v.shape:       # first layers: the new inputs' columns stay zero
+            if v.shape[1] > state[k].shape[1]:
+                raise ValueError(f"{path}: the checkpoint has {v.shape[1]} inputs, the effector's "
+                                 f"observation only {state[k].shape[1]}")
+            w = torch.zeros_like(state[k])
+            w[:, :v.shape[1]] = v
+            v = w
+        state[k] = v
+    model.load_state_dict(state)
+    n = len(ck["obs_mean"])
+    obs_rms.mean[:n], obs_rms.var[:n] = ck["obs_mean"].numpy(), ck["obs_var"].numpy()
+    obs_rms.var[n:] = 0.5                    # sin/cos of a uniform angle
+    obs_rms.count = float(ck.get("obs_count", 1e6))
+    ret_rms.var = ck["ret_var"].numpy()
+    ret_rms.count = 1e6
 
 
 def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=None) -> dict:
@@ -147,15 +182,19 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
     run_dir = output.parent / f"{output.stem}_train"
     run_dir.mkdir(exist_ok=True)
 
-    model = ppo.ActorCritic(OBS_DIM, ACT_DIM, ppo_cfg)
+    names = obs_names(cfg.effector)
+    n_obs = len(names)
+    model = ppo.ActorCritic(n_obs, ACT_DIM, ppo_cfg)
     opt = torch.optim.Adam(model.parameters(), lr=ppo_cfg.lr, eps=1e-5)
-    obs_rms, ret_rms = ppo.RunningMeanStd((OBS_DIM,)), ppo.RunningMeanStd()
-    venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed)
+    obs_rms, ret_rms = ppo.RunningMeanStd((n_obs,)), ppo.RunningMeanStd()
+    if cfg.init is not None:
+        load_checkpoint(cfg.init, model, obs_rms, ret_rms)
+    venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed, cfg.effector, cfg.max_dist)
     N, T = venv.n, ppo_cfg.horizon
     meta = {
         "kind": "extretarget push policy", "format": "npz: W0,b0,W1,b1,W2,b2 (x @ W + b, tanh hidden), "
         "obs_mean, obs_var (x = clip((obs - mean) / sqrt(var + 1e-8), -10, 10))",
-        "observation": {"dim": OBS_DIM, "names": list(OBS_NAMES), "frames": "G: goal frame (planar), "
+        "observation": {"dim": n_obs, "names": list(names), "effector": cfg.effector, "frames": "G: goal frame (planar), "
                         "O: object frame; poses from the tracker, velocities by differencing it"},
         "action": {"dim": ACT_DIM, "meaning": "planar fingertip (TCP) velocity in the goal frame",
                    "scale_m_s": MAX_SPEED, "range": [-1, 1], "control_hz": CONTROL_HZ},
@@ -195,16 +234,18 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
                       highlight=False)
         if val["success"] >= best[0]:
             best = (val["success"], point)
-            export(output, model, obs_rms, meta | {"evaluation": {"fingertip_heldout": held, "validation": val,
+            export(output, model, obs_rms, meta | {"evaluation": {"heldout": held, "effector": cfg.effector,
+                                                                  "validation": val,
                                                                   "minutes": point["minutes"], "env_steps": steps},
                                                    "curve": curve})
         torch.save({"model": model.state_dict(), "opt": opt.state_dict(),
                     "obs_mean": torch.as_tensor(obs_rms.mean), "obs_var": torch.as_tensor(obs_rms.var),
-                    "ret_var": torch.as_tensor(ret_rms.var), "minutes": train_time / 60.0, "steps": steps},
+                    "ret_var": torch.as_tensor(ret_rms.var), "obs_count": obs_rms.count,
+                    "minutes": train_time / 60.0, "steps": steps, "effector": cfg.effector},
                    run_dir / "checkpoint.pt")
 
     buf = {k: np.zeros((T, N) + s, dtype=np.float32) for k, s in
-           (("obs", (OBS_DIM,)), ("act", (ACT_DIM,)), ("logp", ()), ("val", ()), ("rew", ()), ("done", ()))}
+           (("obs", (n_obs,)), ("act", (ACT_DIM,)), ("logp", ()), ("val", ()), ("rew", ()), ("done", ()))}
     columns = [TextColumn("[progress.description]{task.description}"), BarColumn(), TimeRemainingColumn()]
     try:
         with Progress(*columns, console=console, transient=False) as bar:
@@ -277,11 +318,12 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
     shipped["training"]["minutes_trained"] = round(train_time / 60.0, 2)
     shipped["training"]["env_steps"] = steps
     meta_path.write_text(json.dumps(shipped, indent=2) + "\n")
-    plot_curve(curve, output.parent / f"{output.stem}_curve.png")
+    plot_curve(curve, output.parent / f"{output.stem}_curve.png", f"Learned push, floating {cfg.effector}"
+               + (f" (from {Path(cfg.init).parent.parent.name})" if cfg.init else ""))
     return shipped
 
 
-def plot_curve(curve: list[dict], path: Path) -> None:
+def plot_curve(curve: list[dict], path: Path, title: str = "Learned push, floating fingertip") -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -297,7 +339,7 @@ def plot_curve(curve: list[dict], path: Path) -> None:
     ax.set_ylim(0, 100)
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize=8)
-    ax.set_title("Learned push, floating fingertip")
+    ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -310,9 +352,20 @@ def main(argv=None) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--eval-every", type=float, default=2.5)
+    p.add_argument("--effector", choices=EFFECTORS, default="fingertip")
+    p.add_argument("--max-dist", type=float, default=0.30)
+    p.add_argument("--init", default=None)
+    p.add_argument("--lr", type=float, default=None)
     p.add_argument("-o", "--output", type=Path, default=Path("policies/push.npz"))
     a = p.parse_args(argv)
-    train(a.output, TrainConfig(minutes=a.minutes, seed=a.seed, workers=a.workers, eval_every=a.eval_every))
+    train(a.output, TrainConfig(minutes=a.minutes, seed=a.seed, workers=a.workers, eval_every=a.eval_every,
+                                effector=a.effector, max_dist=a.max_dist, init=a.init), ppo_config(a.lr))
+
+
+def ppo_config(lr: float | None):
+    """PPO settings, with the initial learning rate overridden (fine-tuning starts lower)."""
+    from . import ppo
+    return ppo.PPOConfig() if lr is None else ppo.PPOConfig(lr=lr)
 
 
 if __name__ == "__main__":
