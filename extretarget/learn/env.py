@@ -6,8 +6,9 @@ sliding joints at a fixed height: the end effector the policy later drives on th
 Cartesian control (`push_controller.py`). Two effectors (`EFFECTORS`): "fingertip", a 1.1 cm
 cylinder (the closed fingers' thin side), and "hand", the Panda's own hand and closed fingers (the
 URDF's collision meshes) pointing down, yawed so the fingers' thin side faces the object from the
-start, as the Panda approaches; the hand body (6.3 x 20.4 cm, from 3.9 cm above the TCP) meets tall
-objects before the fingers do, which the fingertip never sees. Physics as the push probe found (shared/reference/
+start, as the Panda approaches; the hand body (6.3 x 20.4 cm, from 3.9 cm above the TCP) meets the
+wall and tall objects before the fingers do, which the fingertip never sees, and like the arm the
+hand cannot move out beyond `REACH` from the robot's base. Physics as the push probe found (shared/reference/
 push-notes.md): 120 Hz, 12 substeps per 10 Hz control step done inside one `stepSimulation` call,
 one motor command per control step.
 
@@ -42,6 +43,8 @@ PHYSICS = Physics(dt=1.0 / 120.0, solver_iterations=50, control_hz=CONTROL_HZ)
 EPISODE_STEPS = 100                  # 10 s
 MAX_SPEED = 0.15                     # m/s of the fingertip at |action| = 1
 FINGER_RADIUS = 0.011                # the closed Panda fingers' thin side (1.05 cm half thickness)
+HAND_CLEARANCE = 0.039               # m from the TCP up to the hand body's underside (hand.obj, 10.5 cm TCP)
+REACH = 0.74                         # m from the Panda's base axis: farther out the elbow hits its limit
 FINGER_FORCE = 30.0                  # N, the sliding joints' motor limit (Cartesian impedance pushes ~this)
 POS_TOL, ROT_TOL = 0.02, 0.25        # success: the authors' sim tolerance (m, rad)
 WALL_RANGE = 0.4                     # m; a wall farther from the goal is reported as absent
@@ -365,7 +368,15 @@ class PushEnv:
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:
         """One 10 Hz control step: (observation, reward, terminated, truncated, info)."""
         a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        v_B = self._R_B.T @ (self._R_g @ (MAX_SPEED * a))
+        v_W = self._R_g @ (MAX_SPEED * a)
+        if self.effector == "hand":
+            # The arm's workspace: no motion outward past REACH (the robot base is the world origin).
+            p = self.tip_xy()
+            r = float(np.linalg.norm(p))
+            out = float(v_W @ p) / max(r, 1e-9)
+            if out > 0.0:
+                v_W = v_W - out * min(max((r - REACH) / 0.02 + 1.0, 0.0), 1.0) * p / max(r, 1e-9)
+        v_B = self._R_B.T @ v_W
         c = self.client
         pb.setJointMotorControlArray(self.tip, (0, 1), pb.VELOCITY_CONTROL, targetVelocities=v_B.tolist(),
                                      forces=[FINGER_FORCE] * 2, physicsClientId=c)

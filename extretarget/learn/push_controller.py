@@ -21,8 +21,22 @@ import pinocchio as pin
 
 from .. import geometry
 from ..primitives.base import Outcome, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
-from .env import CONTROL_DT, MAX_SPEED, Observer, obs_dim, planar, tip_height
+from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, Observer, obs_dim, planar, tip_height
 from .policy import Policy
+
+def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
+    """TCP height while pushing: the training height (mid-height of the object), raised so the hand
+    body passes `margin` over every obstacle it can clear while the fingertips (7 mm below the TCP)
+    stay `finger_depth` below the object's top. The training env has no obstacles; taller ones stay
+    the policy's problem."""
+    z = tip_height(obj)
+    z_max = float(obj.extents[2]) - finger_depth
+    for ob in scene.obstacles:
+        need = float(ob.size[2]) + margin - HAND_CLEARANCE
+        if z < need <= z_max:
+            z = need
+    return z
+
 
 #: The shipped policy (trained by `extretarget train-push`).
 DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "push.npz"
@@ -42,7 +56,7 @@ class LearnedPushController:
     def __call__(self, backend, task: Task) -> Outcome:
         obj, goal = task.scene.object, task.goal
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
-        z = tip_height(obj)
+        z = push_height(obj, task.scene)
         posture = task.posture
         backend.command_gripper(0.0)
         X = backend.observe_object()
