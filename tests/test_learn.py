@@ -11,8 +11,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from extretarget.learn.env import (OBS_DIM, OBS_NAMES, Observer, PushEnv, heldout_tasks, planar,
-                                   sample_object, sample_task, training_scene, wrap)
+from extretarget.learn.env import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Observer, PushEnv, PushTask,
+                                   heldout_tasks, obs_dim, obs_names, planar, sample_object,
+                                   sample_task, training_scene, wrap)
 from extretarget.learn.policy import Policy, PolicyError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -67,6 +68,81 @@ def test_observation_has_no_object_identity():
     ob = Observer(G, b, None)(X, np.array([0.3, 0.0]), np.zeros(2))
     assert oa.shape == (OBS_DIM,) == (len(OBS_NAMES),)
     assert np.array_equal(oa, ob)
+
+
+def test_hand_observation_adds_its_yaw_modulo_a_half_turn():
+    obj = sample_object(None, "cracker", randomise=False)
+    X = pin.SE3(np.eye(3), np.array([0.45, 0.0, 0.03]))
+    G = pin.SE3(pin.exp3(np.array([0.0, 0.0, 0.3])), np.array([0.6, 0.0, 0.03]))
+    o = [Observer(G, obj, None, hand_yaw=y)(X, np.array([0.3, 0.0]), np.zeros(2)) for y in (0.5, 0.5 + math.pi, 1.0)]
+    assert o[0].shape == (obs_dim("hand"),) == (len(obs_names("hand")),) == (OBS_DIM + 2,)
+    assert np.allclose(o[0], o[1], atol=1e-6) and not np.allclose(o[0], o[2])
+    assert np.allclose(o[0][-2:], [math.sin(2 * 0.2), math.cos(2 * 0.2)], atol=1e-6)   # in the goal frame
+    assert np.array_equal(o[0][:OBS_DIM], o[2][:OBS_DIM])
+
+
+@pytest.fixture(scope="module")
+def hand_env():
+    e = PushEnv(seed=4, effector="hand", max_dist=0.4)
+    yield e
+    e.close()
+
+
+def _straight_task(env, yaw_tip: float = 0.0) -> PushTask:
+    """The cracker at (0.5, 0), the TCP 11 cm from its centre at bearing `yaw_tip` + pi."""
+    obj = sample_object(None, "cracker", randomise=False)
+    X = pin.SE3(np.eye(3), np.array([0.5, 0.0, 0.5 * obj.extents[2]]))
+    G = pin.SE3(np.eye(3), np.array([0.6, 0.0, 0.5 * obj.extents[2]]))
+    p_tip = X.translation[:2] - 0.16 * np.array([math.cos(yaw_tip), math.sin(yaw_tip)])
+    return PushTask(obj, X, G, False, p_tip)
+
+
+def test_hand_effector_is_the_panda_hand_turned_toward_the_object(hand_env):
+    import pybullet as pb
+
+    for yaw in (0.0, math.pi / 2):
+        task = _straight_task(hand_env, yaw)
+        hand_env.reset(task)
+        assert hand_env.hand_yaw == pytest.approx(yaw)
+        lo, hi = (np.array(v) for v in pb.getAABB(hand_env.tip, 1, physicsClientId=hand_env.client))
+        z = 0.5 * task.obj.extents[2]
+        # panda.urdf: fingertips 7.2 mm below the TCP, hand top 13.1 cm above it, the hand 6.3 cm
+        # thick along its x (toward the object) and 20.4 cm wide along the closing axis (Bullet's
+        # AABB adds its collision margin, ~2 mm a side).
+        assert lo[2] == pytest.approx(z - 0.0072 - 0.002, abs=1.5e-3)
+        assert hi[2] == pytest.approx(z + 0.131 + 0.002, abs=1.5e-3)
+        size = hi[:2] - lo[:2] - 0.004
+        thick, wide = (size[0], size[1]) if yaw == 0.0 else (size[1], size[0])
+        assert thick == pytest.approx(0.063, abs=3e-3) and wide == pytest.approx(0.204, abs=3e-3)
+        assert np.allclose(hand_env.tip_xy(), task.p_tip)
+    assert HAND_CLEARANCE == pytest.approx(0.105 - 0.066)
+
+
+def test_hand_starts_clear_of_the_object_and_wall(hand_env):
+    moved = 0
+    for task in heldout_tasks(60):
+        hand_env.reset(task)
+        assert not hand_env._touching()
+        p = hand_env.tip_xy()
+        d = task.X_start.translation[:2] - p
+        assert math.atan2(d[1], d[0]) == pytest.approx(hand_env.hand_yaw)      # x axis at the object
+        moved += not np.allclose(p, task.p_tip)
+    assert 0 < moved < 30
+
+
+def test_hand_effector_pushes_straight_ahead_and_stays_within_reach(hand_env):
+    hand_env.reset(_straight_task(hand_env))
+    for _ in range(30):
+        *_, term, _, info = hand_env.step(np.array([1.0, 0.0]))
+        if term:
+            break
+    assert info["success"]
+    # Outward along +y from (0.5, 0): stops at the reach limit, not at the 9 m the commands ask for.
+    hand_env.reset(_straight_task(hand_env, math.pi / 2))
+    for _ in range(60):
+        hand_env.step(np.array([0.0, -1.0]))
+    r = float(np.linalg.norm(hand_env.tip_xy()))
+    assert REACH - 0.02 < r < REACH + 0.005
 
 
 def test_fingertip_pushes_the_box_to_a_goal_straight_ahead(env):
@@ -149,22 +225,66 @@ def test_training_smoke_writes_policy_log_and_curve(tmp_path):
     from extretarget.learn import ppo
     from extretarget.learn.train import TrainConfig, train
 
+    small = ppo.PPOConfig(horizon=8, envs_per_worker=2, minibatch=8)
     cfg = TrainConfig(minutes=0.04, seed=1, workers=1, eval_every=0.02, n_validation=2, n_heldout=2)
-    meta = train(tmp_path / "push.npz", cfg, ppo.PPOConfig(horizon=8, envs_per_worker=2, minibatch=8))
+    meta = train(tmp_path / "push.npz", cfg, small)
     assert (tmp_path / "push.npz").is_file() and (tmp_path / "push_curve.png").is_file()
     rows = (tmp_path / "push_train" / "progress.csv").read_text().splitlines()
     assert len(rows) >= 2 and rows[0].startswith("minutes,env_steps")
     assert len(meta["curve"]) >= 1 and meta["training"]["env_steps"] > 0
     assert Policy.load(tmp_path / "push.npz").obs_dim == OBS_DIM
     assert json.loads((tmp_path / "push.json").read_text())["observation"]["dim"] == OBS_DIM
+    # Fine-tuned on the hand from that run's checkpoint.
+    hand = replace(cfg, effector="hand", init=str(tmp_path / "push_train" / "checkpoint.pt"))
+    meta = train(tmp_path / "hand.npz", hand, small)
+    assert meta["observation"]["effector"] == "hand" and meta["evaluation"]["effector"] == "hand"
+    assert Policy.load(tmp_path / "hand.npz").obs_dim == obs_dim("hand")
+
+
+def test_fine_tuning_starts_from_the_checkpoints_policy(tmp_path):
+    pytest.importorskip("torch")
+    import torch
+
+    from extretarget.learn import ppo
+    from extretarget.learn.train import load_checkpoint
+
+    torch.manual_seed(0)
+    cfg = ppo.PPOConfig()
+    finger = ppo.ActorCritic(OBS_DIM, 2, cfg)
+    for p in finger.parameters():
+        torch.nn.init.normal_(p, std=0.2)
+    rng = np.random.default_rng(0)
+    torch.save({"model": finger.state_dict(), "obs_mean": torch.as_tensor(rng.normal(size=OBS_DIM)),
+                "obs_var": torch.as_tensor(rng.uniform(0.5, 2.0, OBS_DIM)), "ret_var": torch.tensor(3.0)},
+               tmp_path / "checkpoint.pt")
+    hand = ppo.ActorCritic(obs_dim("hand"), 2, cfg)
+    obs_rms, ret_rms = ppo.RunningMeanStd((obs_dim("hand"),)), ppo.RunningMeanStd()
+    load_checkpoint(tmp_path / "checkpoint.pt", hand, obs_rms, ret_rms)
+    obs = rng.normal(size=(8, obs_dim("hand")))
+    with torch.no_grad():
+        old = finger.actor(torch.as_tensor((obs[:, :OBS_DIM] - obs_rms.mean[:OBS_DIM])
+                                           / np.sqrt(obs_rms.var[:OBS_DIM] + 1e-8), dtype=torch.float32))
+        new = hand.actor(torch.as_tensor(obs_rms.normalise(obs)))
+        val_old = finger.value(torch.as_tensor((obs[:, :OBS_DIM] - obs_rms.mean[:OBS_DIM])
+                                               / np.sqrt(obs_rms.var[:OBS_DIM] + 1e-8), dtype=torch.float32))
+        val_new = hand.value(torch.as_tensor(obs_rms.normalise(obs)))
+    # The hand's yaw inputs start at zero weight: same actions and values whatever the hand's yaw.
+    assert np.allclose(old.numpy(), new.numpy(), atol=1e-5) and np.allclose(val_old, val_new, atol=1e-4)
+    assert float(ret_rms.var) == pytest.approx(3.0)
+    # A hand checkpoint cannot seed a fingertip policy (it would drop inputs).
+    torch.save({"model": hand.state_dict(), "obs_mean": torch.zeros(obs_dim("hand")),
+                "obs_var": torch.ones(obs_dim("hand")), "ret_var": torch.tensor(1.0)}, tmp_path / "hand.pt")
+    with pytest.raises(ValueError, match="inputs"):
+        load_checkpoint(tmp_path / "hand.pt", finger, ppo.RunningMeanStd((OBS_DIM,)), ret_rms)
 
 
 @pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
 def test_shipped_policy_metadata_and_inference():
     pol = Policy.load(SHIPPED)
     meta = json.loads(SHIPPED.with_suffix(".json").read_text())
-    assert pol.obs_dim == meta["observation"]["dim"] == OBS_DIM
-    assert meta["observation"]["names"] == list(OBS_NAMES)
+    effector = meta["observation"].get("effector", "fingertip")
+    assert pol.obs_dim == meta["observation"]["dim"] == obs_dim(effector)
+    assert meta["observation"]["names"] == list(obs_names(effector))
     assert SHIPPED.stat().st_size < 1_000_000
-    a = pol(np.zeros((4, OBS_DIM)))
+    a = pol(np.zeros((4, pol.obs_dim)))
     assert a.shape == (4, 2) and np.all(np.abs(a) <= 1.0)

@@ -177,13 +177,6 @@ def _tip_start(rng, X_s: pin.SE3, obj: ObjectSpec, wall: Wall | None):
     return None
 
 
-def hand_yaw(task: PushTask) -> float:
-    """Yaw of the hand's x axis (the fingers' thin side) pointing from the start of the TCP to the
-    object: the orientation the Panda approaches in and keeps while pushing."""
-    d = task.X_start.translation[:2] - task.p_tip
-    return math.atan2(d[1], d[0])
-
-
 def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None) -> list[PushTask]:
     """The fixed held-out fingertip tasks: randomised objects, no tracker noise (as the probe)."""
     rng = np.random.default_rng(seed)
@@ -292,6 +285,7 @@ class PushEnv:
         for j in (0, 1):
             pb.changeDynamics(self.tip, j, jointDamping=0.0, linearDamping=0.0, physicsClientId=c)
         self._R_B = np.eye(2)       # base yaw: slide coordinates -> world xy
+        self.hand_yaw: float | None = None
         self._obj_spec = self.scene.object
         self.task: PushTask | None = None
 
@@ -316,6 +310,37 @@ class PushEnv:
         for j in (0, 1):
             pb.resetJointState(self.tip, j, float(q[j]), 0.0, physicsClientId=self.client)
 
+    def _place(self, task: PushTask) -> np.ndarray:
+        """Put the effector at the task's start; returns its xy. The hand points its x axis at the
+        object's centre; where its body (wider than the start clearance was drawn for) touches the
+        object or the wall, it backs off along that line, else tries the line turned a quarter or
+        half a turn about the object (deterministic: no random draws), else starts as drawn."""
+        c = self.client
+        z = tip_height(task.obj)
+        if self.effector == "fingertip":
+            self.hand_yaw, self._R_B = None, np.eye(2)
+            pb.resetBasePositionAndOrientation(self.tip, [0, 0, z], [0, 0, 0, 1], physicsClientId=c)
+            self._place_tip(task.p_tip)
+            return np.array(task.p_tip, dtype=float)
+        p_obj = task.X_start.translation[:2]
+        for turn in (0.0, 0.5 * math.pi, -0.5 * math.pi, math.pi):
+            d = rot2(turn) @ (task.p_tip - p_obj)
+            yaw = math.atan2(-d[1], -d[0])
+            self.hand_yaw, self._R_B = yaw, rot2(yaw)
+            pb.resetBasePositionAndOrientation(self.tip, [0, 0, z], [0, 0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)],
+                                               physicsClientId=c)
+            for k in range(13):
+                p = p_obj + d * (1.0 + 0.01 * k / float(np.linalg.norm(d)))
+                self._place_tip(p)
+                if not self._touching():
+                    return p
+        d = task.p_tip - p_obj
+        self.hand_yaw, self._R_B = math.atan2(-d[1], -d[0]), rot2(math.atan2(-d[1], -d[0]))
+        pb.resetBasePositionAndOrientation(self.tip, [0, 0, z], [0, 0, math.sin(0.5 * self.hand_yaw),
+                                           math.cos(0.5 * self.hand_yaw)], physicsClientId=c)
+        self._place_tip(task.p_tip)
+        return np.array(task.p_tip, dtype=float)
+
     def _touching(self) -> bool:
         c = self.client
         return any(pb.getClosestPoints(self.tip, body, 0.004, physicsClientId=c)
@@ -324,26 +349,10 @@ class PushEnv:
     def reset(self, task: PushTask | None = None) -> np.ndarray:
         task = self.sample() if task is None else task
         self.task = task
-        c = self.client
         self._set_object(task.obj)
         self.world.set_object_pose(task.X_start)
-        yaw = hand_yaw(task) if self.effector == "hand" else 0.0
-        self._R_B = rot2(yaw)
-        pb.resetBasePositionAndOrientation(self.tip, [0, 0, tip_height(task.obj)],
-                                           [0, 0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)], physicsClientId=c)
-        p_tip = np.array(task.p_tip, dtype=float)
-        self._place_tip(p_tip)
-        if self.effector == "hand":
-            # The hand body is wider than the start clearance was drawn for: back off along the
-            # approach until it is clear of the object and the wall (no extra random draws).
-            back = -self._R_B[:, 0]
-            for _ in range(12):
-                if not self._touching():
-                    break
-                p_tip = p_tip + 0.01 * back
-                self._place_tip(p_tip)
-        self.observer = Observer(task.X_goal, task.obj, self.scene.wall,
-                                 hand_yaw=yaw if self.effector == "hand" else None)
+        p_tip = self._place(task)
+        self.observer = Observer(task.X_goal, task.obj, self.scene.wall, hand_yaw=self.hand_yaw)
         self._R_g = self.observer.R_g
         self._seen = deque([task.X_start] * (task.latency_steps + 1), maxlen=task.latency_steps + 1)
         self.t = 0
@@ -402,6 +411,6 @@ class PushEnv:
         return obs, float(reward), success or failed, truncated, info
 
 
-__all__ = ["PushEnv", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks", "hand_yaw",
+__all__ = ["PushEnv", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",
            "training_scene", "obs_dim", "obs_names", "EFFECTORS", "OBS_DIM", "ACT_DIM", "OBS_NAMES",
            "MAX_SPEED", "CONTROL_DT"]

@@ -1,13 +1,15 @@
 """The learned push behind the push primitive's interface: `LearnedPushController()(backend, task)`.
 
-The policy was trained on a floating fingertip or the floating Panda hand (`env.py`); on the arm the same 10 Hz planar
-velocity commands move the TCP through the backend's Cartesian impedance: the TCP target advances
-by v * dt every backend tick, leashed to 2 cm ahead of the TCP (at the push stiffness of 1500 N/m
-that caps the pushing force at ~30 N, the training fingertip's motor limit), at the fingertip's
-height with the closed fingers' thin side (1.1 cm half thickness, the training fingertip's radius)
-toward the object. The observation is built by the same `Observer` from the tracker's pose and the
-TCP position. The controller first brings the TCP down 4 cm behind the object (over the top, as the
-designed push re-contacts); the policy then chooses its own contacts.
+The policy was trained on a floating end effector (`env.py`: a fingertip, or the Panda's own hand
+and fingers); on the arm the same 10 Hz planar velocity commands move the TCP through the backend's
+Cartesian impedance: the TCP target advances by v * dt every backend tick, leashed to 2 cm ahead of
+the TCP (at the push stiffness of 1500 N/m that caps the pushing force at ~30 N, the training
+effector's motor limit), at the training height (`push_height`: raised over low obstacles) with the
+closed fingers' thin side (1.1 cm half thickness, the fingertip's radius) toward the object. The
+observation is built by the same `Observer` from the tracker's pose, the TCP position and (for a
+hand policy) the hand's yaw. The controller first brings the TCP down 4 cm behind the object (over
+the top, as the designed push re-contacts), within the arm's reach where it can; the policy then
+chooses its own contacts.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import pinocchio as pin
 
 from .. import geometry
 from ..primitives.base import Outcome, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
-from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, Observer, obs_dim, planar, tip_height
+from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_dim, planar, tip_height
 from .policy import Policy
 
 def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
@@ -122,14 +124,19 @@ class LearnedPushController:
         wall = task.scene.wall
         c, s = math.cos(yaw), math.sin(yaw)
         R_O = np.array([[c, -s], [s, c]])
+        # Candidates around the object, nearest the side away from the goal first: the first one
+        # clear of the wall and within the arm's reach, else the first clear of the wall.
+        options = []
         for k in range(12):
             ang = base + (k + 1) // 2 * (math.pi / 6) * (1 if k % 2 else -1)
             d = np.array([math.cos(ang), math.sin(ang)])
             d_O = R_O.T @ d
-            reach = float(np.min(half / np.maximum(np.abs(d_O), 1e-9)))
-            pre = p + (reach + self.start_gap) * d
+            pre = p + (float(np.min(half / np.maximum(np.abs(d_O), 1e-9))) + self.start_gap) * d
             if wall is None or (pre - wall.p_WF[:2]) @ wall.normal_W[:2] > 0.03:
-                break
+                options.append((d, pre))
+        if not options:
+            options = [(d, pre)]
+        d, pre = next((o for o in options if np.linalg.norm(o[1]) <= REACH), options[0])
         R = nearest_hand_yaw(hand_down(np.append(-d, 0.0)), backend.robot_state().X_WE.rotation)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = backend.robot_state().X_WE
