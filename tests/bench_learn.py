@@ -1,5 +1,6 @@
 """Benchmarks of the learned push (run with `python -m pytest tests/bench_learn.py -m benchmark -s`):
-env throughput, the shipped policy on the 200 held-out fingertip tasks (reproducing its metadata),
+env throughput, the shipped policy on the 200 held-out tasks with its floating effector (reproducing
+its metadata),
 and the Panda acceptance (7 standard objects x 20 goals, learned vs designed)."""
 
 from __future__ import annotations
@@ -12,15 +13,16 @@ import numpy as np
 import pytest
 
 from extretarget.learn.env import PushEnv
-from extretarget.learn.evaluate import fingertip_success, panda_table, panda_trial, panda_tasks, summarise
+from extretarget.learn.evaluate import floating_success, panda_table, panda_trial, panda_tasks, policy_effector, summarise
 from extretarget.learn.policy import Policy
 
 SHIPPED = Path(__file__).resolve().parents[1] / "policies" / "push.npz"
 pytestmark = pytest.mark.benchmark
 
 
-def test_env_throughput():
-    env = PushEnv(seed=0)
+@pytest.mark.parametrize("effector", ["fingertip", "hand"])
+def test_env_throughput(effector):
+    env = PushEnv(seed=0, effector=effector)
     rng = np.random.default_rng(0)
     env.reset()
     n, t = 2000, time.perf_counter()
@@ -30,16 +32,17 @@ def test_env_throughput():
             env.reset()
     rate = n / (time.perf_counter() - t)
     env.close()
-    print(f"\nfingertip env: {rate:,.0f} control steps/s on one core")
+    print(f"\n{effector} env: {rate:,.0f} control steps/s on one core")
     assert rate > 500
 
 
 @pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
-def test_shipped_policy_heldout_fingertip():
+def test_shipped_policy_heldout_floating():
     pol = Policy.load(SHIPPED)
-    res = summarise(fingertip_success(pol))
-    print("\nheld-out fingertip:", res)
-    recorded = pol.meta["evaluation"]["fingertip_heldout"]["success"]
+    res = summarise(floating_success(pol))
+    print(f"\nheld-out, floating {policy_effector(pol)}:", res)
+    ev = pol.meta["evaluation"]
+    recorded = (ev["heldout"] if "heldout" in ev else ev["fingertip_heldout"])["success"]
     # Deterministic policy and tasks; PyBullet's contact warm starts differ with the episode order.
     assert abs(res["success"] - recorded) <= 2.5
 

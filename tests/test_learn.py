@@ -288,3 +288,20 @@ def test_shipped_policy_metadata_and_inference():
     assert SHIPPED.stat().st_size < 1_000_000
     a = pol(np.zeros((4, pol.obs_dim)))
     assert a.shape == (4, 2) and np.all(np.abs(a) <= 1.0)
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--effector", "gripper"], "--effector must be one of fingertip, hand"),
+    (["--init", "nowhere.pt"], "--init: checkpoint not found: nowhere.pt"),
+    (["--max-dist", "0.02"], "--max-dist must exceed 0.05 m"),
+    (["-o", "push.pt"], "-o must name an .npz file"),
+])
+def test_train_push_bad_options_exit_2_in_one_line(args, says, tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from extretarget.cli import app
+
+    monkeypatch.chdir(tmp_path)
+    res = CliRunner().invoke(app, ["train-push", *args])
+    assert res.exit_code == 2 and says in res.output and "Traceback" not in res.output, res.output
+    assert list(tmp_path.iterdir()) == []          # nothing written (the default -o is policies/push.npz)

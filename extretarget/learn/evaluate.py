@@ -41,11 +41,16 @@ def run_episode(env: PushEnv, policy, task: PushTask) -> EpisodeResult:
     return EpisodeResult(bool(info["success"]), task.at_wall, info["pos_err"], info["rot_err"], env.t, dist)
 
 
-def fingertip_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None) -> list[EpisodeResult]:
-    """The policy on the fingertip tasks (default: the 200 fixed held-out tasks), in this process."""
+def policy_effector(policy: Policy) -> str:
+    """The floating effector a policy was trained on (policies before the hand: the fingertip)."""
+    return policy.meta.get("observation", {}).get("effector", "fingertip")
+
+
+def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None) -> list[EpisodeResult]:
+    """The policy on its floating effector (default: the 200 fixed held-out tasks), in this process."""
     tasks = heldout_tasks() if tasks is None else tasks
     own = env is None
-    env = PushEnv(seed=0) if own else env
+    env = PushEnv(seed=0, effector=policy_effector(policy)) if own else env
     try:
         return [run_episode(env, policy, t) for t in tasks]
     finally:
@@ -187,8 +192,9 @@ def main(argv=None) -> None:
 
     from rich.console import Console
 
-    ap = argparse.ArgumentParser(description="Learned push: held-out success on the fingertip and the Panda.")
-    ap.add_argument("what", choices=["fingertip", "panda", "table1"])
+    ap = argparse.ArgumentParser(description="Learned push: held-out success on the floating effector it was "
+                                             "trained on, on the Panda, and in Table I's tasks.")
+    ap.add_argument("what", choices=["floating", "panda", "table1"])
     ap.add_argument("--policy", type=Path, default=None, help="policy npz (default: policies/push.npz)")
     ap.add_argument("--controllers", nargs="*", default=["learned", "designed"], choices=["learned", "designed"])
     ap.add_argument("--per-object", type=int, default=20)
@@ -198,9 +204,9 @@ def main(argv=None) -> None:
     a = ap.parse_args(argv)
     console = Console()
     from .push_controller import DEFAULT_POLICY
-    policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "fingertip" else None
-    if a.what == "fingertip":
-        res = summarise(fingertip_success(policy))
+    policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
+    if a.what == "floating":
+        res = summarise(floating_success(policy)) | {"effector": policy_effector(policy)}
         console.print(res)
         if a.json:
             a.json.write_text(json.dumps(res, indent=1))
