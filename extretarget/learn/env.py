@@ -315,31 +315,32 @@ class PushEnv:
         object's centre; where its body (wider than the start clearance was drawn for) touches the
         object or the wall, it backs off along that line, else tries the line turned a quarter or
         half a turn about the object (deterministic: no random draws), else starts as drawn."""
-        c = self.client
         z = tip_height(task.obj)
         if self.effector == "fingertip":
-            self.hand_yaw, self._R_B = None, np.eye(2)
-            pb.resetBasePositionAndOrientation(self.tip, [0, 0, z], [0, 0, 0, 1], physicsClientId=c)
+            self._orient(None, z)
             self._place_tip(task.p_tip)
             return np.array(task.p_tip, dtype=float)
         p_obj = task.X_start.translation[:2]
         for turn in (0.0, 0.5 * math.pi, -0.5 * math.pi, math.pi):
             d = rot2(turn) @ (task.p_tip - p_obj)
-            yaw = math.atan2(-d[1], -d[0])
-            self.hand_yaw, self._R_B = yaw, rot2(yaw)
-            pb.resetBasePositionAndOrientation(self.tip, [0, 0, z], [0, 0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)],
-                                               physicsClientId=c)
+            self._orient(math.atan2(-d[1], -d[0]), z)
             for k in range(13):
                 p = p_obj + d * (1.0 + 0.01 * k / float(np.linalg.norm(d)))
                 self._place_tip(p)
                 if not self._touching():
                     return p
         d = task.p_tip - p_obj
-        self.hand_yaw, self._R_B = math.atan2(-d[1], -d[0]), rot2(math.atan2(-d[1], -d[0]))
-        pb.resetBasePositionAndOrientation(self.tip, [0, 0, z], [0, 0, math.sin(0.5 * self.hand_yaw),
-                                           math.cos(0.5 * self.hand_yaw)], physicsClientId=c)
+        self._orient(math.atan2(-d[1], -d[0]), z)
         self._place_tip(task.p_tip)
         return np.array(task.p_tip, dtype=float)
+
+    def _orient(self, yaw: float | None, z: float) -> None:
+        """The effector's base at height z, turned by the hand's yaw (None: the fingertip, unturned)."""
+        self.hand_yaw = yaw
+        yaw = 0.0 if yaw is None else yaw
+        self._R_B = rot2(yaw)
+        pb.resetBasePositionAndOrientation(self.tip, [0, 0, z], [0, 0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)],
+                                           physicsClientId=self.client)
 
     def _touching(self) -> bool:
         c = self.client
