@@ -12,8 +12,8 @@ def train_push(
     seed: int = typer.Option(0, "--seed", help="Seed of the policy, the envs and the updates."),
     workers: int = typer.Option(2, "--workers", help="Env worker processes (one per core)."),
     eval_every: float = typer.Option(2.5, "--eval-every", help="Minutes of training between held-out evaluations."),
-    effector: str = typer.Option("fingertip", "--effector", help="Floating end effector: fingertip or hand "
-                                 "(the Panda's hand and closed fingers)."),
+    effector: str = typer.Option("fingertip", "--effector", help="End effector: fingertip, hand (floating: "
+                                 "the Panda's hand and closed fingers) or panda (the simulated arm)."),
     max_dist: float = typer.Option(0.30, "--max-dist", help="Training starts at most this far from the goal (m)."),
     init: Path = typer.Option(None, "--init", help="Continue from this checkpoint.pt (e.g. fine-tune a "
                               "fingertip run on the hand)."),

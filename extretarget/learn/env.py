@@ -50,7 +50,7 @@ POS_TOL, ROT_TOL = 0.02, 0.25        # success: the authors' sim tolerance (m, r
 WALL_RANGE = 0.4                     # m; a wall farther from the goal is reported as absent
 OBS_DIM, ACT_DIM = 21, 2
 STANDARD = tuple(objects_of_class("standard"))
-EFFECTORS = ("fingertip", "hand")
+EFFECTORS = ("fingertip", "hand", "panda")     # panda: the simulated arm itself (`panda_env.py`)
 
 OBS_NAMES = ("box_x_G", "box_y_G", "sin_dyaw", "cos_dyaw", "tip_x_G", "tip_y_G", "tip_x_O", "tip_y_O",
              "box_vx_G", "box_vy_G", "box_wz", "half_x", "half_y", "tip_surface_dist",
@@ -59,7 +59,7 @@ HAND_OBS_NAMES = ("hand_sin2yaw_G", "hand_cos2yaw_G")
 
 
 def obs_names(effector: str) -> tuple[str, ...]:
-    return OBS_NAMES + (HAND_OBS_NAMES if effector == "hand" else ())
+    return OBS_NAMES + (HAND_OBS_NAMES if effector in ("hand", "panda") else ())
 
 
 def obs_dim(effector: str) -> int:
@@ -226,6 +226,38 @@ class Observer:
                                self.wall, prev_action, (np.linalg.norm(e),), self.hand]).astype(np.float32)
 
 
+# ----------------------------------------------------------------------------------- reward
+class Judge:
+    """Reward and episode end of a push (the same for every effector): progress toward the goal
+    (position in 10 cm, yaw in 0.4 rad) plus half the progress of the TCP toward the object's
+    outline, a small time cost, +10 on success, -5 on failure (object 50 cm off, tipped over, or
+    the TCP 30 cm from the object after 3 s)."""
+
+    def __init__(self, observer: Observer, X_WO: pin.SE3, p_tip: np.ndarray):
+        self.observer = observer
+        self.last = self._potential(X_WO, p_tip)
+
+    def _potential(self, X: pin.SE3, p_tip: np.ndarray) -> tuple[float, float]:
+        e, dyaw = self.observer.errors(X)
+        p, yaw = planar(X)
+        sd = surface_distance(rot2(yaw).T @ (p_tip - p), self.observer.half) - FINGER_RADIUS
+        return float(np.linalg.norm(e)) / 0.1 + abs(dyaw) / 0.4, min(max(sd, 0.0), 0.3) / 0.1
+
+    def __call__(self, X: pin.SE3, p_tip: np.ndarray, t: int) -> tuple[float, bool, bool, dict]:
+        """(reward, success, failed, info) after control step t, from the true object pose."""
+        goal_err, approach = self._potential(X, p_tip)
+        reward = (self.last[0] - goal_err) + 0.5 * (self.last[1] - approach) - 0.01
+        self.last = (goal_err, approach)
+        e, dyaw = self.observer.errors(X)
+        success = bool(np.linalg.norm(e) < POS_TOL and abs(dyaw) < ROT_TOL)
+        failed = bool(np.linalg.norm(e) > 0.5 or X.rotation[2, 2] < 0.9 or (approach >= 3.0 and t > 30))
+        if success:
+            reward += 10.0
+        elif failed:
+            reward -= 5.0
+        return reward, success, failed, {"success": success, "pos_err": float(np.linalg.norm(e)), "rot_err": abs(dyaw)}
+
+
 # ----------------------------------------------------------------------------------- env
 def _fingertip_shapes(c: int) -> tuple[int, int]:
     col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=FINGER_RADIUS, height=0.03, physicsClientId=c)
@@ -260,8 +292,8 @@ class PushEnv:
 
     def __init__(self, seed: int = 0, scene: Scene | None = None, effector: str = "fingertip",
                  max_dist: float = 0.30):
-        if effector not in EFFECTORS:
-            raise ValueError(f"unknown effector {effector!r}; expected one of {', '.join(EFFECTORS)}")
+        if effector not in ("fingertip", "hand"):
+            raise ValueError(f"PushEnv floats a fingertip or a hand, not {effector!r} (see make_env)")
         self.scene = training_scene() if scene is None else scene
         self.effector, self.max_dist = effector, max_dist
         self.rng = np.random.default_rng(seed)
@@ -358,7 +390,7 @@ class PushEnv:
         self._seen = deque([task.X_start] * (task.latency_steps + 1), maxlen=task.latency_steps + 1)
         self.t = 0
         self.action = np.zeros(2)
-        self._progress = self._potential(task.X_start, p_tip)
+        self.judge = Judge(self.observer, task.X_start, p_tip)
         return self.observer(self._observe(), p_tip, self.action)
 
     def _observe(self) -> pin.SE3:
@@ -368,12 +400,6 @@ class PushEnv:
             X = pin.SE3(pin.exp3(np.array([0.0, 0.0, self.rng.normal(0.0, sr)])) @ X.rotation,
                         X.translation + np.append(self.rng.normal(0.0, sp, 2), 0.0))
         return X
-
-    def _potential(self, X: pin.SE3, p_tip: np.ndarray) -> tuple[float, float]:
-        e, dyaw = self.observer.errors(X)
-        p, yaw = planar(X)
-        sd = surface_distance(rot2(yaw).T @ (p_tip - p), self.observer.half) - FINGER_RADIUS
-        return float(np.linalg.norm(e)) / 0.1 + abs(dyaw) / 0.4, min(max(sd, 0.0), 0.3) / 0.1
 
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:
         """One 10 Hz control step: (observation, reward, terminated, truncated, info)."""
@@ -397,21 +423,21 @@ class PushEnv:
         self._seen.append(X)
         self.action = a
         obs = self.observer(self._observe(), p_tip, a)
-        goal_err, approach = self._potential(X, p_tip)
-        reward = (self._progress[0] - goal_err) + 0.5 * (self._progress[1] - approach) - 0.01
-        self._progress = (goal_err, approach)
-        e, dyaw = self.observer.errors(X)
-        success = bool(np.linalg.norm(e) < POS_TOL and abs(dyaw) < ROT_TOL)
-        failed = bool(np.linalg.norm(e) > 0.5 or X.rotation[2, 2] < 0.9 or (approach >= 3.0 and self.t > 30))
-        if success:
-            reward += 10.0
-        elif failed:
-            reward -= 5.0
+        reward, success, failed, info = self.judge(X, p_tip, self.t)
         truncated = not (success or failed) and self.t >= EPISODE_STEPS
-        info = {"success": success, "pos_err": float(np.linalg.norm(e)), "rot_err": abs(dyaw)}
         return obs, float(reward), success or failed, truncated, info
 
 
-__all__ = ["PushEnv", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",
+def make_env(effector: str, seed: int = 0, max_dist: float = 0.30):
+    """The push env of an effector (one of `EFFECTORS`)."""
+    if effector == "panda":
+        from .panda_env import PandaPushEnv
+        return PandaPushEnv(seed=seed, max_dist=max_dist)
+    if effector not in EFFECTORS:
+        raise ValueError(f"unknown effector {effector!r}; expected one of {', '.join(EFFECTORS)}")
+    return PushEnv(seed=seed, effector=effector, max_dist=max_dist)
+
+
+__all__ = ["PushEnv", "make_env", "Judge", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",
            "training_scene", "obs_dim", "obs_names", "EFFECTORS", "OBS_DIM", "ACT_DIM", "OBS_NAMES",
            "MAX_SPEED", "CONTROL_DT"]

@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene
-from .env import (POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, sample_object, sample_task,
+from .env import (POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, make_env, sample_object, sample_task,
                   training_scene)
 from .policy import Policy
 
@@ -50,7 +50,7 @@ def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: P
     """The policy on its floating effector (default: the 200 fixed held-out tasks), in this process."""
     tasks = heldout_tasks() if tasks is None else tasks
     own = env is None
-    env = PushEnv(seed=0, effector=policy_effector(policy)) if own else env
+    env = make_env(policy_effector(policy)) if own else env
     try:
         return [run_episode(env, policy, t) for t in tasks]
     finally:

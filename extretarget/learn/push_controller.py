@@ -23,7 +23,8 @@ import pinocchio as pin
 
 from .. import geometry
 from ..primitives.base import Outcome, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
-from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_dim, planar, tip_height
+from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, planar, tip_height
+from .env import obs_dim as _obs_dim
 from .policy import Policy
 
 def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
@@ -44,79 +45,55 @@ def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -
 DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "push.npz"
 
 
-@dataclass
-class LearnedPushController:
-    policy: Policy | str | Path | None = None
-    stiffness: float = 1500.0
-    leash: float = 0.02             # m the TCP target may run ahead of the TCP
-    start_gap: float = 0.04         # m from the object's outline where the policy takes over
+class ArmPusher:
+    """The learned push's actuation on the arm, shared by the controller and the Panda training
+    env: the approach, then 10 Hz planar TCP velocity commands through Cartesian impedance, and the
+    policy's observation there."""
 
-    def __post_init__(self):
-        if not isinstance(self.policy, Policy):
-            self.policy = Policy.load(DEFAULT_POLICY if self.policy is None else self.policy)
-
-    def __call__(self, backend, task: Task) -> Outcome:
+    def __init__(self, backend, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
+                 start_gap: float = 0.04):
+        self.backend, self.task, self.leash, self.start_gap = backend, task, leash, start_gap
         obj, goal = task.scene.object, task.goal
-        K = np.array([self.stiffness] * 3 + [60.0] * 3)
-        z = push_height(obj, task.scene)
-        posture = task.posture
+        self.K = np.array([stiffness] * 3 + [60.0] * 3)
+        self.z = push_height(obj, task.scene)
         backend.command_gripper(0.0)
-        X = backend.observe_object()
-        R, posture = self._approach(backend, task, X, z, posture)
+        self.R, self.posture = self._approach(backend.observe_object(), task.posture)
         # A policy trained on the hand also sees the hand's yaw (held while pushing).
-        hand = math.atan2(R[1, 0], R[0, 0]) if self.policy.obs_dim == obs_dim("hand") else None
-        obs_fn = Observer(goal.X, obj, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand)
-        _, yaw_g = planar(goal.X)
-        c, s = math.cos(yaw_g), math.sin(yaw_g)
-        R_g = np.array([[c, -s], [s, c]])
-        ticks = max(1, round(CONTROL_DT / backend.control_dt))
-        target = backend.robot_state().X_WE.translation.copy()
-        target[2] = z
-        action = np.zeros(2)
-        t0 = backend.time()
-        while True:
-            X = backend.observe_object()
-            tcp = backend.robot_state().X_WE.translation
-            obs = obs_fn(X, tcp[:2], action)
-            if goal.contains(X):
-                # Hold still: done only if the object stays inside once it stops.
-                backend.command_cartesian(pin.SE3(R, np.append(tcp[:2], z)), stiffness=K, q_null=posture)
-                hold(backend, 0.25)
-                if goal.contains(backend.observe_object()):
-                    break
-                obs_fn.prev = None
-                continue
-            if backend.time() - t0 > task.time_limit:
-                e, dyaw = obs_fn.errors(X)
-                return Outcome(False, f"learned push did not reach G_i in {task.time_limit:.0f} s "
-                                      f"({np.linalg.norm(e) * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left)",
-                               {"pos_err": float(np.linalg.norm(e)), "rot_err_deg": math.degrees(abs(dyaw))})
-            action = self.policy(obs)
-            v = R_g @ (MAX_SPEED * action)
-            for _ in range(ticks):
-                tcp = backend.robot_state().X_WE.translation
-                target[:2] += v * backend.control_dt
-                ahead = target[:2] - tcp[:2]
-                n = float(np.linalg.norm(ahead))
-                if n > self.leash:
-                    target[:2] = tcp[:2] + ahead * (self.leash / n)
-                backend.command_cartesian(pin.SE3(R, target), stiffness=K, q_null=posture)
-                backend.step()
-        p_obj, _ = planar(backend.observe_object())
-        away = backend.robot_state().X_WE.translation[:2] - p_obj
-        away = 0.03 * away / max(float(np.linalg.norm(away)), 1e-6)
-        retreat(backend, up=0.06, back_W=np.append(away, 0.0), q_null=posture)
-        hold(backend, 0.3)
-        X = backend.observe_object()
-        pos = float(np.linalg.norm(X.translation - goal.X.translation))
-        rot = math.degrees(float(np.linalg.norm(pin.log3(goal.X.rotation.T @ X.rotation))))
-        detail = {"pos_err": pos, "rot_err_deg": rot}
-        if not goal.contains(X):
-            return Outcome(False, f"learned push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
-        return Outcome(True, None, detail)
+        hand = math.atan2(self.R[1, 0], self.R[0, 0]) if obs_dim == _obs_dim("hand") else None
+        self.observer = Observer(goal.X, obj, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand)
+        self.ticks = max(1, round(CONTROL_DT / backend.control_dt))
+        self.target = backend.robot_state().X_WE.translation.copy()
+        self.target[2] = self.z
 
-    def _approach(self, backend, task: Task, X: pin.SE3, z: float, posture):
+    def tcp_xy(self) -> np.ndarray:
+        return self.backend.robot_state().X_WE.translation[:2].copy()
+
+    def observe(self, X_WO: pin.SE3, action: np.ndarray) -> np.ndarray:
+        return self.observer(X_WO, self.tcp_xy(), action)
+
+    def command(self, action: np.ndarray) -> None:
+        """One control step: the target advances at the commanded velocity, leashed to the TCP."""
+        b = self.backend
+        v = self.observer.R_g @ (MAX_SPEED * np.asarray(action, dtype=float))
+        for _ in range(self.ticks):
+            tcp = b.robot_state().X_WE.translation
+            self.target[:2] += v * b.control_dt
+            ahead = self.target[:2] - tcp[:2]
+            n = float(np.linalg.norm(ahead))
+            if n > self.leash:
+                self.target[:2] = tcp[:2] + ahead * (self.leash / n)
+            b.command_cartesian(pin.SE3(self.R, self.target), stiffness=self.K, q_null=self.posture)
+            b.step()
+
+    def hold_still(self, seconds: float) -> None:
+        """Hold the TCP where it is (the velocity target stays where it was)."""
+        self.backend.command_cartesian(pin.SE3(self.R, np.append(self.tcp_xy(), self.z)), stiffness=self.K,
+                                       q_null=self.posture)
+        hold(self.backend, seconds)
+
+    def _approach(self, X: pin.SE3, posture):
         """TCP down beside the object, on the side away from the goal (clear of the wall)."""
+        backend, task, z = self.backend, self.task, self.z
         p, yaw = planar(X)
         half = 0.5 * np.asarray(task.scene.object.extents[:2], dtype=float)
         to_goal = task.goal.X.translation[:2] - p
@@ -152,3 +129,50 @@ class LearnedPushController:
         servo(backend, pin.SE3(R, np.append(pre, high)), tol=0.015, speed=0.3, max_time=0.5, q_null=posture)
         servo(backend, pin.SE3(R, np.append(pre, z)), tol=0.006, speed=0.2, max_time=0.5, q_null=posture)
         return R, posture
+
+
+@dataclass
+class LearnedPushController:
+    policy: Policy | str | Path | None = None
+    stiffness: float = 1500.0
+    leash: float = 0.02             # m the TCP target may run ahead of the TCP
+    start_gap: float = 0.04         # m from the object's outline where the policy takes over
+
+    def __post_init__(self):
+        if not isinstance(self.policy, Policy):
+            self.policy = Policy.load(DEFAULT_POLICY if self.policy is None else self.policy)
+
+    def __call__(self, backend, task: Task) -> Outcome:
+        goal = task.goal
+        arm = ArmPusher(backend, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap)
+        action = np.zeros(2)
+        t0 = backend.time()
+        while True:
+            X = backend.observe_object()
+            obs = arm.observe(X, action)
+            if goal.contains(X):
+                # Hold still: done only if the object stays inside once it stops.
+                arm.hold_still(0.25)
+                if goal.contains(backend.observe_object()):
+                    break
+                arm.observer.prev = None
+                continue
+            if backend.time() - t0 > task.time_limit:
+                e, dyaw = arm.observer.errors(X)
+                return Outcome(False, f"learned push did not reach G_i in {task.time_limit:.0f} s "
+                                      f"({np.linalg.norm(e) * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left)",
+                               {"pos_err": float(np.linalg.norm(e)), "rot_err_deg": math.degrees(abs(dyaw))})
+            action = self.policy(obs)
+            arm.command(action)
+        p_obj, _ = planar(backend.observe_object())
+        away = backend.robot_state().X_WE.translation[:2] - p_obj
+        away = 0.03 * away / max(float(np.linalg.norm(away)), 1e-6)
+        retreat(backend, up=0.06, back_W=np.append(away, 0.0), q_null=arm.posture)
+        hold(backend, 0.3)
+        X = backend.observe_object()
+        pos = float(np.linalg.norm(X.translation - goal.X.translation))
+        rot = math.degrees(float(np.linalg.norm(pin.log3(goal.X.rotation.T @ X.rotation))))
+        detail = {"pos_err": pos, "rot_err_deg": rot}
+        if not goal.contains(X):
+            return Outcome(False, f"learned push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
+        return Outcome(True, None, detail)

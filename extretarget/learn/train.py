@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, POS_TOL, ROT_TOL, PushEnv, heldout_tasks,
+from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, POS_TOL, ROT_TOL, heldout_tasks, make_env,
                   obs_names)
 from .evaluate import run_episode, summarise
 
@@ -41,8 +41,8 @@ HELDOUT_SEED = 10_000
 # ----------------------------------------------------------------------------------- workers
 def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
-    envs = [PushEnv(seed=seed * 1000 + i, effector=effector, max_dist=max_dist) for i in range(n_envs)]
-    eval_env = PushEnv(seed=seed, effector=effector)
+    envs = [make_env(effector, seed * 1000 + i, max_dist) for i in range(n_envs)]
+    eval_env = make_env(effector, seed)
     tasks = {}
     try:
         while True:
