@@ -50,12 +50,14 @@ class _Failed(Exception):
 def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int = 0,
               retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
-              gui: bool = False, start_jitter: tuple[float, float] = (0.0, 0.0)) -> TrialResult:
+              gui: bool = False, start_jitter: tuple[float, float] = (0.0, 0.0),
+              push_policy: Path | None = None) -> TrialResult:
     """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring).
 
     start_jitter (m, deg): the object is placed up to this far (uniformly, in x and y) and turned up
     to this much from the scene's initial pose, drawn from `seed` (like a person putting the object
-    down for each hardware trial); 0 keeps the scene's pose exactly."""
+    down for each hardware trial); 0 keeps the scene's pose exactly. push_policy: the learned push's
+    policy file (default: the shipped one)."""
     from .backends.sim import ObjectKnockedOff, SimBackend
     from .retarget.plan import Infeasible, build_plan
 
@@ -90,7 +92,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
             from .render import Recorder
             recorder = Recorder(backend)
         try:
-            _execute(backend, scene_m, plan_m, seed, result, push)
+            _execute(backend, scene_m, plan_m, seed, result, push, push_policy)
             result.success, reason = _task_success(backend, scene_m, plan_m)
             if not result.success:
                 result.failure_reason = reason
@@ -109,7 +111,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     return result
 
 
-def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed") -> None:
+def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
+             push_policy: Path | None = None) -> None:
     from .retarget.robot_ik import RobotIK
 
     ik = RobotIK(scene)
@@ -140,7 +143,7 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
                     time_limit=TIME_LIMITS.get(step.primitive, 20.0),
                     posture_at=ik_posture(scene, seed, ik))
         try:
-            controller = push_controller(push) if step.primitive == "push" else prim.controller()
+            controller = push_controller(push, push_policy) if step.primitive == "push" else prim.controller()
             out = controller(backend, task)
         except PrimitiveFailed as e:
             out = None

@@ -52,3 +52,13 @@ def test_panda_env_runs_the_learned_push_on_the_arm():
         assert np.linalg.norm(env.backend.object_pose().translation - X0.translation) < 0.005
     finally:
         env.close()
+
+
+def test_trials_run_the_policy_they_are_given(tmp_path):
+    from extretarget.execute import run_trial
+    from extretarget.learn.policy import PolicyError
+
+    root = Path(__file__).resolve().parents[1]
+    with pytest.raises(PolicyError, match="none.npz"):
+        run_trial(root / "demos/grasping.yaml", root / "scenes/grasping_test.yaml", push="learned",
+                  push_policy=tmp_path / "none.npz")

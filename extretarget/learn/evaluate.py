@@ -165,9 +165,9 @@ TABLE1 = {"avoidance": ("demos/avoidance.yaml", "scenes/avoidance_test.yaml"),
 def _table1_job(args) -> dict:
     from ..execute import run_trial
 
-    task, obj, push, seed = args
+    task, obj, push, seed, policy = args
     demo, scene = TABLE1[task]
-    r = run_trial(ROOT / demo, ROOT / scene, object=obj, seed=seed, push=push)
+    r = run_trial(ROOT / demo, ROOT / scene, object=obj, seed=seed, push=push, push_policy=policy)
     return {"task": task, "object": obj, "push": push, "success": r.success, "reason": r.failure_reason,
             "failed_primitive": r.failed_primitive, "sim_time": r.sim_time, "wall_time": r.wall_time}
 
@@ -212,7 +212,7 @@ def main(argv=None) -> None:
             a.json.write_text(json.dumps(res, indent=1))
         return
     if a.what == "table1":
-        jobs = [(t, o, c, 0) for t in TABLE1 for o in a.objects for c in a.controllers]
+        jobs = [(t, o, c, 0, a.policy) for t in TABLE1 for o in a.objects for c in a.controllers]
         rows = []
         with mp.get_context("spawn").Pool(a.workers) as pool:
             for r in pool.imap(_table1_job, jobs):

@@ -324,12 +324,12 @@ PUSH = Primitive(
 PUSH_KINDS = ("designed", "learned")
 
 
-def push_controller(kind: str = "designed"):
+def push_controller(kind: str = "designed", policy=None):
     """The push primitive's controller by name: "designed" (above; the fallback and the baseline) or
-    "learned" (the shipped PPO policy policies/push.npz, `learn.push_controller`)."""
+    "learned" (a PPO policy, by default the shipped policies/push.npz, `learn.push_controller`)."""
     if kind == "learned":
         from ..learn.push_controller import LearnedPushController
-        return LearnedPushController()
+        return LearnedPushController(policy)
     if kind == "designed":
         return PushController()
     raise ValueError(f"push controller {kind!r} is not available (available: {', '.join(PUSH_KINDS)})")
