@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from extretarget.learn.env import PushEnv
+from extretarget.learn.env import make_env
 from extretarget.learn.evaluate import floating_success, panda_table, panda_trial, panda_tasks, policy_effector, summarise
 from extretarget.learn.policy import Policy
 
@@ -20,9 +20,9 @@ SHIPPED = Path(__file__).resolve().parents[1] / "policies" / "push.npz"
 pytestmark = pytest.mark.benchmark
 
 
-@pytest.mark.parametrize("effector", ["fingertip", "hand"])
-def test_env_throughput(effector):
-    env = PushEnv(seed=0, effector=effector)
+@pytest.mark.parametrize("effector, floor", [("fingertip", 500), ("hand", 500), ("panda", 100)])
+def test_env_throughput(effector, floor):
+    env = make_env(effector, seed=0)
     rng = np.random.default_rng(0)
     env.reset()
     n, t = 2000, time.perf_counter()
@@ -32,8 +32,8 @@ def test_env_throughput(effector):
             env.reset()
     rate = n / (time.perf_counter() - t)
     env.close()
-    print(f"\n{effector} env: {rate:,.0f} control steps/s on one core")
-    assert rate > 500
+    print(f"\n{effector} env: {rate:,.0f} control steps/s on one core (resets included)")
+    assert rate > floor
 
 
 @pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
