@@ -15,8 +15,9 @@ def train_push(
     effector: str = typer.Option("fingertip", "--effector", help="End effector: fingertip, hand (floating: "
                                  "the Panda's hand and closed fingers) or panda (the simulated arm)."),
     max_dist: float = typer.Option(0.30, "--max-dist", help="Training starts at most this far from the goal (m)."),
-    init: Path = typer.Option(None, "--init", help="Continue from this checkpoint.pt (e.g. fine-tune a "
-                              "fingertip run on the hand)."),
+    init: Path = typer.Option(None, "--init", help="Continue from this checkpoint.pt, or start from a "
+                              "policy .npz (actor only; its critic is learned first), e.g. to fine-tune on the hand."),
+    init_std: float = typer.Option(0.09, "--init-std", help="Action std when starting from a policy .npz."),
     lr: float = typer.Option(None, "--lr", help="Initial learning rate (default 3e-4; decays to 3e-5)."),
     output: Path = typer.Option(Path("policies/push.npz"), "-o", "--output",
                                 help="Policy weights (.npz); metadata goes next to it (.json)."),
@@ -29,8 +30,8 @@ def train_push(
     from .env import EFFECTORS
     if effector not in EFFECTORS:
         fail(f"--effector must be one of {', '.join(EFFECTORS)}, got {effector!r}")
-    if max_dist <= 0.05 or (lr is not None and lr <= 0):
-        fail("--max-dist must exceed 0.05 m and --lr be positive")
+    if max_dist <= 0.05 or (lr is not None and lr <= 0) or init_std <= 0:
+        fail("--max-dist must exceed 0.05 m and --lr and --init-std be positive")
     if init is not None and not init.is_file():
         fail(f"--init: checkpoint not found: {init}")
     if output.suffix != ".npz":
@@ -42,7 +43,7 @@ def train_push(
     from .train import TrainConfig, ppo_config, train
 
     cfg = TrainConfig(minutes=minutes, seed=seed, workers=workers, eval_every=eval_every, effector=effector,
-                      max_dist=max_dist, init=None if init is None else str(init))
+                      max_dist=max_dist, init=None if init is None else str(init), init_std=init_std)
     meta = train(output, cfg, ppo_config(lr), console=console)
     ev = meta["evaluation"]
     console.print(f"wrote {output} and {output.with_suffix('.json')}: held-out {effector} success "

@@ -121,8 +121,9 @@ def gae(rewards, values, dones, last_value, gamma: float, lam: float) -> tuple[n
 
 
 def update(model: ActorCritic, opt: torch.optim.Optimizer, batch: dict, cfg: PPOConfig,
-           rng: np.random.Generator) -> dict:
-    """PPO epochs over one rollout; returns mean losses and the last approximate KL."""
+           rng: np.random.Generator, actor: bool = True) -> dict:
+    """PPO epochs over one rollout; returns mean losses and the last approximate KL. With
+    actor=False only the critic learns (warming up a new critic under a given policy)."""
     obs = torch.as_tensor(batch["obs"])
     act = torch.as_tensor(batch["act"])
     old_logp = torch.as_tensor(batch["logp"])
@@ -141,7 +142,9 @@ def update(model: ActorCritic, opt: torch.optim.Optimizer, batch: dict, cfg: PPO
             a = (a - a.mean()) / (a.std() + 1e-8)
             pi_loss = -torch.min(ratio * a, ratio.clamp(1 - cfg.clip, 1 + cfg.clip) * a).mean()
             v_loss = 0.5 * (model.value(obs[idx]) - ret[idx]).pow(2).mean()
-            loss = pi_loss + cfg.vf_coef * v_loss - cfg.ent_coef * d.entropy().sum(-1).mean()
+            loss = cfg.vf_coef * v_loss
+            if actor:
+                loss = loss + pi_loss - cfg.ent_coef * d.entropy().sum(-1).mean()
             opt.zero_grad()
             loss.backward()
             nn.utils.clip_grad_norm_(model.parameters(), cfg.max_grad_norm)

@@ -128,7 +128,9 @@ class TrainConfig:
     n_heldout: int = 200
     effector: str = "fingertip"      # one of env.EFFECTORS
     max_dist: float = 0.30           # m, training starts at most this far from the goal
-    init: str | None = None          # checkpoint.pt to continue from
+    init: str | None = None          # checkpoint.pt to continue from, or a policy .npz (actor only)
+    init_std: float = 0.09           # action std when starting from a policy .npz (it stores none)
+    critic_warmup: int = 10          # PPO updates of the critic alone after a policy .npz start
 
     def __post_init__(self):
         if self.effector not in EFFECTORS:
@@ -165,6 +167,29 @@ def load_checkpoint(path, model, obs_rms, ret_rms) -> None:
     ret_rms.count = 1e6
 
 
+def load_policy(path, model, obs_rms, std: float) -> None:
+    """Start from a shipped policy (.npz: the actor and its observation statistics, no critic):
+    the actor's weights (inputs beyond the policy's at zero weight), the statistics, and `std`."""
+    import torch
+
+    from .policy import Policy
+    pol = Policy.load(path)
+    lin = [m for m in model.actor if isinstance(m, torch.nn.Linear)]
+    with torch.no_grad():
+        for m, W, b in zip(lin, pol.W, pol.b):
+            if W.shape[0] > m.weight.shape[1]:
+                raise ValueError(f"{path}: the policy has {W.shape[0]} inputs, the effector's observation "
+                                 f"only {m.weight.shape[1]}")
+            m.weight.zero_()
+            m.weight[:, :W.shape[0]] = torch.as_tensor(W.T, dtype=m.weight.dtype)
+            m.bias.copy_(torch.as_tensor(b))
+        model.log_std.fill_(float(np.log(std)))
+    n = pol.obs_dim
+    obs_rms.mean[:n], obs_rms.var[:n] = pol.mean, 1.0 / pol.inv_std ** 2 - 1e-8
+    obs_rms.var[n:] = 0.5
+    obs_rms.count = 1e6
+
+
 def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=None) -> dict:
     import torch
     from rich.console import Console
@@ -187,7 +212,11 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
     model = ppo.ActorCritic(n_obs, ACT_DIM, ppo_cfg)
     opt = torch.optim.Adam(model.parameters(), lr=ppo_cfg.lr, eps=1e-5)
     obs_rms, ret_rms = ppo.RunningMeanStd((n_obs,)), ppo.RunningMeanStd()
-    if cfg.init is not None:
+    warmup = 0
+    if cfg.init is not None and str(cfg.init).endswith(".npz"):
+        load_policy(cfg.init, model, obs_rms, cfg.init_std)
+        warmup = cfg.critic_warmup      # a fresh critic first learns the policy's values
+    elif cfg.init is not None:
         load_checkpoint(cfg.init, model, obs_rms, ret_rms)
     venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed, cfg.effector, cfg.max_dist)
     N, T = venv.n, ppo_cfg.horizon
@@ -289,7 +318,8 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
                 batch = {"obs": buf["obs"].reshape(T * N, -1), "act": buf["act"].reshape(T * N, -1),
                          "logp": buf["logp"].reshape(-1), "adv": adv.reshape(-1).astype(np.float32),
                          "ret": ret.reshape(-1).astype(np.float32)}
-                stats = ppo.update(model, opt, batch, ppo_cfg, rng)
+                stats = ppo.update(model, opt, batch, ppo_cfg, rng, actor=warmup <= 0)
+                warmup -= 1
                 steps += T * N
                 dt = time.perf_counter() - t0
                 train_time += dt
@@ -356,10 +386,12 @@ def main(argv=None) -> None:
     p.add_argument("--max-dist", type=float, default=0.30)
     p.add_argument("--init", default=None)
     p.add_argument("--lr", type=float, default=None)
+    p.add_argument("--init-std", type=float, default=0.09)
     p.add_argument("-o", "--output", type=Path, default=Path("policies/push.npz"))
     a = p.parse_args(argv)
     train(a.output, TrainConfig(minutes=a.minutes, seed=a.seed, workers=a.workers, eval_every=a.eval_every,
-                                effector=a.effector, max_dist=a.max_dist, init=a.init), ppo_config(a.lr))
+                                effector=a.effector, max_dist=a.max_dist, init=a.init, init_std=a.init_std),
+          ppo_config(a.lr))
 
 
 def ppo_config(lr: float | None):
