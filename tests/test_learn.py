@@ -278,6 +278,41 @@ def test_fine_tuning_starts_from_the_checkpoints_policy(tmp_path):
         load_checkpoint(tmp_path / "hand.pt", finger, ppo.RunningMeanStd((OBS_DIM,)), ret_rms)
 
 
+def test_starting_from_a_policy_file_keeps_its_actions_and_warms_the_critic_alone(tmp_path):
+    pytest.importorskip("torch")
+    import torch
+
+    from extretarget.learn import ppo
+    from extretarget.learn.train import export, load_policy
+
+    torch.manual_seed(1)
+    cfg = ppo.PPOConfig(minibatch=8)
+    finger = ppo.ActorCritic(OBS_DIM, 2, cfg)
+    for p in finger.actor.parameters():
+        torch.nn.init.normal_(p, std=0.2)
+    rms = ppo.RunningMeanStd((OBS_DIM,))
+    rms.update(np.random.default_rng(2).normal(0.3, 1.5, (50, OBS_DIM)))
+    export(tmp_path / "p.npz", finger, rms, {})
+    hand = ppo.ActorCritic(obs_dim("hand"), 2, cfg)
+    hand_rms = ppo.RunningMeanStd((obs_dim("hand"),))
+    load_policy(tmp_path / "p.npz", hand, hand_rms, std=0.09)
+    obs = np.random.default_rng(3).normal(0.3, 1.5, (8, obs_dim("hand")))
+    want = Policy.load(tmp_path / "p.npz")(obs[:, :OBS_DIM])
+    with torch.no_grad():
+        got = hand.actor(torch.as_tensor(hand_rms.normalise(obs))).numpy().clip(-1, 1)
+    assert np.allclose(got, want, atol=1e-5)
+    assert float(hand.log_std.detach().exp().mean()) == pytest.approx(0.09)
+    # Critic warm-up: one update with actor=False moves the critic only.
+    before = [p.detach().clone() for p in hand.actor.parameters()] + [hand.log_std.detach().clone()]
+    critic0 = [p.detach().clone() for p in hand.critic.parameters()]
+    batch = {"obs": hand_rms.normalise(obs), "act": np.zeros((8, 2), np.float32), "logp": np.zeros(8, np.float32),
+             "adv": np.linspace(-1, 1, 8).astype(np.float32), "ret": np.ones(8, np.float32)}
+    ppo.update(hand, torch.optim.Adam(hand.parameters(), lr=1e-3), batch, cfg, np.random.default_rng(0), actor=False)
+    after = list(hand.actor.parameters()) + [hand.log_std]
+    assert all(torch.equal(a, b) for a, b in zip(before, after))
+    assert not all(torch.equal(a, b) for a, b in zip(critic0, hand.critic.parameters()))
+
+
 @pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
 def test_shipped_policy_metadata_and_inference():
     pol = Policy.load(SHIPPED)
