@@ -1,4 +1,5 @@
-"""`extretarget train-push`: train the learned push from scratch and ship it (npz + json)."""
+"""`extretarget train-push`: train the learned push (from scratch or from a checkpoint or policy) and
+ship it (npz + json)."""
 
 from __future__ import annotations
 
@@ -22,7 +23,8 @@ def train_push(
     output: Path = typer.Option(Path("policies/push.npz"), "-o", "--output",
                                 help="Policy weights (.npz); metadata goes next to it (.json)."),
 ):
-    """Train the push policy with PPO on a floating end effector (needs the `train` extra: torch CPU)."""
+    """Train the push policy with PPO on a floating end effector or the simulated arm (needs the `train`
+    extra: torch CPU)."""
     from ..cli import console, fail
 
     if minutes <= 0 or workers < 1 or eval_every <= 0:
