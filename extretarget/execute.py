@@ -29,7 +29,7 @@ from . import geometry
 from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
                       load_plan, load_scene)
 from .primitives import REGISTRY
-from .primitives.push import push_controller
+from .primitives.push import PUSH_KINDS, push_controller
 from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
                               observe_mean, pre_contact, retreat)
 
@@ -38,7 +38,6 @@ log = logging.getLogger(__name__)
 #: Simulated-time budget of each primitive, s. The designed push is slow near walls and obstacles
 #: (it re-contacts carefully) but keeps progressing: 30 s ended 2-4 cm short in a third of avoidance runs.
 TIME_LIMITS = {"push": 60.0, "pull": 20.0, "pivot": 20.0, "grasp": 15.0}
-PUSH_CONTROLLERS = ("designed", "learned")     # primitives.push.push_controller
 
 
 class _Failed(Exception):
@@ -61,9 +60,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     from .backends.sim import ObjectKnockedOff, SimBackend
     from .retarget.plan import Infeasible, build_plan
 
-    if push not in PUSH_CONTROLLERS:
-        raise ValueError(f"push controller {push!r} is not available (available: "
-                         f"{', '.join(PUSH_CONTROLLERS)})")
+    if push not in PUSH_KINDS:
+        raise ValueError(f"push controller {push!r} is not available (available: {', '.join(PUSH_KINDS)})")
     t_wall = time.perf_counter()
     demo_m = load_demo(demo)
     scene_m = load_scene(scene)

@@ -28,6 +28,7 @@ class World:
     fixtures: list[int]
     object: int
     p_OI: np.ndarray
+    spec: ObjectSpec                 # the object the body was built from
 
     def object_pose(self) -> pin.SE3:
         p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
@@ -41,9 +42,13 @@ class World:
         pb.resetBaseVelocity(self.object, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
 
     def replace_object(self, obj: ObjectSpec) -> None:
-        """Another object in place of the current one (the rest of the world stays)."""
+        """Another object in place of the current one (the rest of the world stays); the same one
+        again is kept as it is."""
+        if obj is self.spec:
+            return
         pb.removeBody(self.object, physicsClientId=self.client)
         self.object, self.p_OI = make_object(self.client, obj)
+        self.spec = obj
 
 
 def build_world(client: int, scene: Scene, *, dt: float, substeps: int = 1,
@@ -63,7 +68,7 @@ def build_world(client: int, scene: Scene, *, dt: float, substeps: int = 1,
     for ob in scene.obstacles:
         fixtures.append(make_box(client, ob.size, ob.X_WB, 0.0, ob.friction, OBSTACLE_RGBA))
     body, p_OI = make_object(client, scene.object)
-    world = World(client, ground, fixtures, body, p_OI)
+    world = World(client, ground, fixtures, body, p_OI, scene.object)
     world.set_object_pose(scene.initial_pose.X)
     return world
 

@@ -318,7 +318,6 @@ class PushEnv:
             pb.changeDynamics(self.tip, j, jointDamping=0.0, linearDamping=0.0, physicsClientId=c)
         self._R_B = np.eye(2)       # base yaw: slide coordinates -> world xy
         self.hand_yaw: float | None = None
-        self._obj_spec = self.scene.object
         self.task: PushTask | None = None
 
     def close(self) -> None:
@@ -327,11 +326,6 @@ class PushEnv:
 
     def sample(self) -> PushTask:
         return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist)
-
-    def _set_object(self, obj: ObjectSpec) -> None:
-        if obj is not self._obj_spec:
-            self.world.replace_object(obj)
-            self._obj_spec = obj
 
     def tip_xy(self) -> np.ndarray:
         s = pb.getJointStates(self.tip, (0, 1), physicsClientId=self.client)
@@ -382,7 +376,7 @@ class PushEnv:
     def reset(self, task: PushTask | None = None) -> np.ndarray:
         task = self.sample() if task is None else task
         self.task = task
-        self._set_object(task.obj)
+        self.world.replace_object(task.obj)
         self.world.set_object_pose(task.X_start)
         p_tip = self._place(task)
         self.observer = Observer(task.X_goal, task.obj, self.scene.wall, hand_yaw=self.hand_yaw)

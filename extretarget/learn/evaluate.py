@@ -42,7 +42,7 @@ def run_episode(env: PushEnv, policy, task: PushTask) -> EpisodeResult:
 
 
 def policy_effector(policy: Policy) -> str:
-    """The floating effector a policy was trained on (policies before the hand: the fingertip)."""
+    """The effector a policy was trained on (policies from before the hand: the fingertip)."""
     return policy.meta.get("observation", {}).get("effector", "fingertip")
 
 

@@ -15,7 +15,8 @@ import numpy as np
 
 from ..formats import GoalBall, Pose
 from ..primitives.base import Task, ik_posture
-from .env import EPISODE_STEPS, POS_TOL, ROT_TOL, Judge, PushTask, sample_object, sample_task, training_scene
+from .env import (EPISODE_STEPS, POS_TOL, ROT_TOL, Judge, PushTask, obs_dim, sample_object, sample_task,
+                  training_scene)
 
 
 class PandaPushEnv:
@@ -23,18 +24,14 @@ class PandaPushEnv:
 
     effector = "panda"
 
-    def __init__(self, seed: int = 0, scene=None, max_dist: float = 0.30, obs_dim: int | None = None):
+    def __init__(self, seed: int = 0, scene=None, max_dist: float = 0.30):
         from ..backends.sim import SimBackend
-        from .env import obs_dim as dim_of
 
         self.scene = training_scene() if scene is None else scene
         self.max_dist = max_dist
-        self.obs_dim = dim_of("hand") if obs_dim is None else obs_dim
         self.rng = np.random.default_rng(seed)
-        self.seed = seed
         self.backend = SimBackend(self.scene, seed=seed)
         self.posture_at = ik_posture(self.scene, seed)      # one IK (and collision world) per env
-        self._obj_spec = self.scene.object
         self.task: PushTask | None = None
 
     def close(self) -> None:
@@ -52,15 +49,13 @@ class PandaPushEnv:
         task = self.sample() if task is None else task
         self.task = task
         b = self.backend
-        if task.obj is not self._obj_spec:
-            b.world.replace_object(task.obj)
-            self._obj_spec = task.obj
+        b.world.replace_object(task.obj)
         b.reset(X_WO=task.X_start, width=0.0)
         scene = self.scene.model_copy(update={"object": task.obj})
         goal = GoalBall(**Pose.from_se3(task.X_goal).model_dump(), pos_tol=POS_TOL,
                         rot_tol_deg=float(np.degrees(ROT_TOL)))
         self.arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=EPISODE_STEPS / 10.0,
-                                     posture_at=self.posture_at), self.obs_dim)
+                                     posture_at=self.posture_at), obs_dim(self.effector))
         self.t = 0
         self.action = np.zeros(2)
         X = b.object_pose()

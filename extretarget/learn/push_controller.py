@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from .. import geometry
 from ..primitives.base import Outcome, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
-from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, planar, tip_height
+from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, planar, rot2, tip_height
 from .env import obs_dim as _obs_dim
 from .policy import Policy
 
@@ -99,8 +99,7 @@ class ArmPusher:
         to_goal = task.goal.X.translation[:2] - p
         base = math.atan2(to_goal[1], to_goal[0]) + math.pi if np.linalg.norm(to_goal) > 1e-3 else yaw
         wall = task.scene.wall
-        c, s = math.cos(yaw), math.sin(yaw)
-        R_O = np.array([[c, -s], [s, c]])
+        R_O = rot2(yaw)
         # Candidates around the object, nearest the side away from the goal first: the first one
         # clear of the wall and within the arm's reach, else the first clear of the wall.
         options = []

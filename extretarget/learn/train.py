@@ -1,7 +1,6 @@
 """Train the push policy: PPO over push envs in worker processes, for a wall-clock budget.
 
-    python -m extretarget.learn.train --minutes 60 --seed 0 --workers 2 -o policies/push.npz
-    (or `extretarget train-push ...`)
+    extretarget train-push --minutes 60 --seed 0 --workers 2 -o policies/push.npz
 
 Each worker process steps `envs_per_worker` envs; the main process batches the policy (torch, one
 thread per process: more threads starved the workers in the probe) and runs the PPO updates.
@@ -143,26 +142,37 @@ def export(path: Path, model, obs_rms, meta: dict) -> None:
     path.with_suffix(".json").write_text(json.dumps(meta, indent=2) + "\n")
 
 
+def _into(dst, src, path) -> None:
+    """Copy weights `src` into `dst`; inputs `dst` has beyond `src`'s get zero weight."""
+    if src.shape[1] > dst.shape[1]:
+        raise ValueError(f"{path}: the policy has {src.shape[1]} inputs, the effector's observation "
+                         f"only {dst.shape[1]}")
+    dst.zero_()
+    dst[:, :src.shape[1]] = src
+
+
+def _obs_stats_into(obs_rms, mean, var, count: float) -> None:
+    """Observation statistics for the first len(mean) inputs; the rest (the hand's yaw, sin and cos
+    of a uniform angle) mean 0, variance 0.5."""
+    n = len(mean)
+    obs_rms.mean[:n], obs_rms.var[:n] = mean, var
+    obs_rms.var[n:] = 0.5
+    obs_rms.count = count
+
+
 def load_checkpoint(path, model, obs_rms, ret_rms) -> None:
     """Continue from a checkpoint.pt (weights only): actor, critic, log std and the running
-    statistics; observation inputs beyond the checkpoint's get zero weights and unit statistics."""
+    statistics; observation inputs beyond the checkpoint's get zero weight."""
     import torch
     ck = torch.load(path, map_location="cpu", weights_only=True)
     state = model.state_dict()
-    for k, v in ck["model"].items():
-        if state[k].shape != v.shape:       # first layers: the new inputs' columns stay zero
-            if v.shape[1] > state[k].shape[1]:
-                raise ValueError(f"{path}: the checkpoint has {v.shape[1]} inputs, the effector's "
-                                 f"observation only {state[k].shape[1]}")
-            w = torch.zeros_like(state[k])
-            w[:, :v.shape[1]] = v
-            v = w
-        state[k] = v
-    model.load_state_dict(state)
-    n = len(ck["obs_mean"])
-    obs_rms.mean[:n], obs_rms.var[:n] = ck["obs_mean"].numpy(), ck["obs_var"].numpy()
-    obs_rms.var[n:] = 0.5                    # sin/cos of a uniform angle
-    obs_rms.count = float(ck.get("obs_count", 1e6))
+    with torch.no_grad():
+        for k, v in ck["model"].items():
+            if state[k].shape == v.shape:
+                state[k].copy_(v)
+            else:                           # first layers: the new inputs' columns stay zero
+                _into(state[k], v, path)
+    _obs_stats_into(obs_rms, ck["obs_mean"].numpy(), ck["obs_var"].numpy(), float(ck.get("obs_count", 1e6)))
     ret_rms.var = ck["ret_var"].numpy()
     ret_rms.count = 1e6
 
@@ -177,17 +187,10 @@ def load_policy(path, model, obs_rms, std: float) -> None:
     lin = [m for m in model.actor if isinstance(m, torch.nn.Linear)]
     with torch.no_grad():
         for m, W, b in zip(lin, pol.W, pol.b):
-            if W.shape[0] > m.weight.shape[1]:
-                raise ValueError(f"{path}: the policy has {W.shape[0]} inputs, the effector's observation "
-                                 f"only {m.weight.shape[1]}")
-            m.weight.zero_()
-            m.weight[:, :W.shape[0]] = torch.as_tensor(W.T, dtype=m.weight.dtype)
+            _into(m.weight, torch.as_tensor(W.T, dtype=m.weight.dtype), path)
             m.bias.copy_(torch.as_tensor(b))
         model.log_std.fill_(float(np.log(std)))
-    n = pol.obs_dim
-    obs_rms.mean[:n], obs_rms.var[:n] = pol.mean, 1.0 / pol.inv_std ** 2 - 1e-8
-    obs_rms.var[n:] = 0.5
-    obs_rms.count = 1e6
+    _obs_stats_into(obs_rms, pol.mean, 1.0 / pol.inv_std ** 2 - 1e-8, 1e6)
 
 
 def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=None) -> dict:
@@ -375,30 +378,7 @@ def plot_curve(curve: list[dict], path: Path, title: str = "Learned push, floati
     plt.close(fig)
 
 
-def main(argv=None) -> None:
-    import argparse
-    p = argparse.ArgumentParser(description="Train the push policy (PPO, floating fingertip).")
-    p.add_argument("--minutes", type=float, default=60.0)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--workers", type=int, default=2)
-    p.add_argument("--eval-every", type=float, default=2.5)
-    p.add_argument("--effector", choices=EFFECTORS, default="fingertip")
-    p.add_argument("--max-dist", type=float, default=0.30)
-    p.add_argument("--init", default=None)
-    p.add_argument("--lr", type=float, default=None)
-    p.add_argument("--init-std", type=float, default=0.09)
-    p.add_argument("-o", "--output", type=Path, default=Path("policies/push.npz"))
-    a = p.parse_args(argv)
-    train(a.output, TrainConfig(minutes=a.minutes, seed=a.seed, workers=a.workers, eval_every=a.eval_every,
-                                effector=a.effector, max_dist=a.max_dist, init=a.init, init_std=a.init_std),
-          ppo_config(a.lr))
-
-
 def ppo_config(lr: float | None):
     """PPO settings, with the initial learning rate overridden (fine-tuning starts lower)."""
     from . import ppo
     return ppo.PPOConfig() if lr is None else ppo.PPOConfig(lr=lr)
-
-
-if __name__ == "__main__":
-    main()
