@@ -259,7 +259,7 @@ def test_fine_tuning_starts_from_the_checkpoints_policy(tmp_path):
                tmp_path / "checkpoint.pt")
     hand = ppo.ActorCritic(obs_dim("hand"), 2, cfg)
     obs_rms, ret_rms = ppo.RunningMeanStd((obs_dim("hand"),)), ppo.RunningMeanStd()
-    load_checkpoint(tmp_path / "checkpoint.pt", hand, obs_rms, ret_rms)
+    assert load_checkpoint(tmp_path / "checkpoint.pt", hand, obs_rms, ret_rms, obs_names("hand")) == OBS_DIM
     obs = rng.normal(size=(8, obs_dim("hand")))
     with torch.no_grad():
         old = finger.actor(torch.as_tensor((obs[:, :OBS_DIM] - obs_rms.mean[:OBS_DIM])
@@ -273,9 +273,14 @@ def test_fine_tuning_starts_from_the_checkpoints_policy(tmp_path):
     assert float(ret_rms.var) == pytest.approx(3.0)
     # A hand checkpoint cannot seed a fingertip policy (it would drop inputs).
     torch.save({"model": hand.state_dict(), "obs_mean": torch.zeros(obs_dim("hand")),
-                "obs_var": torch.ones(obs_dim("hand")), "ret_var": torch.tensor(1.0)}, tmp_path / "hand.pt")
+                "obs_var": torch.ones(obs_dim("hand")), "ret_var": torch.tensor(1.0), "effector": "hand"},
+               tmp_path / "hand.pt")
     with pytest.raises(ValueError, match="inputs"):
-        load_checkpoint(tmp_path / "hand.pt", finger, ppo.RunningMeanStd((OBS_DIM,)), ret_rms)
+        load_checkpoint(tmp_path / "hand.pt", finger, ppo.RunningMeanStd((OBS_DIM,)), ret_rms, obs_names("fingertip"))
+    # Nor a fingertip policy with obstacles (its 22nd input would be an obstacle's, not the hand's yaw).
+    with pytest.raises(ValueError, match="do not begin the new observation"):
+        load_checkpoint(tmp_path / "hand.pt", ppo.ActorCritic(obs_dim("fingertip", True), 2, cfg),
+                        ppo.RunningMeanStd((obs_dim("fingertip", True),)), ret_rms, obs_names("fingertip", True))
 
 
 def test_starting_from_a_policy_file_keeps_its_actions_and_warms_the_critic_alone(tmp_path):
@@ -295,7 +300,7 @@ def test_starting_from_a_policy_file_keeps_its_actions_and_warms_the_critic_alon
     export(tmp_path / "p.npz", finger, rms, {})
     hand = ppo.ActorCritic(obs_dim("hand"), 2, cfg)
     hand_rms = ppo.RunningMeanStd((obs_dim("hand"),))
-    load_policy(tmp_path / "p.npz", hand, hand_rms, std=0.09)
+    assert load_policy(tmp_path / "p.npz", hand, hand_rms, std=0.09, names=obs_names("hand")) == OBS_DIM
     obs = np.random.default_rng(3).normal(0.3, 1.5, (8, obs_dim("hand")))
     want = Policy.load(tmp_path / "p.npz")(obs[:, :OBS_DIM])
     with torch.no_grad():
@@ -318,8 +323,9 @@ def test_shipped_policy_metadata_and_inference():
     pol = Policy.load(SHIPPED)
     meta = json.loads(SHIPPED.with_suffix(".json").read_text())
     effector = meta["observation"].get("effector", "fingertip")
-    assert pol.obs_dim == meta["observation"]["dim"] == obs_dim(effector)
-    assert meta["observation"]["names"] == list(obs_names(effector))
+    obstacles = meta["observation"].get("obstacles", False)
+    assert pol.obs_dim == meta["observation"]["dim"] == obs_dim(effector, obstacles)
+    assert meta["observation"]["names"] == list(obs_names(effector, obstacles))
     assert SHIPPED.stat().st_size < 1_000_000
     a = pol(np.zeros((4, pol.obs_dim)))
     assert a.shape == (4, 2) and np.all(np.abs(a) <= 1.0)

@@ -19,6 +19,8 @@ def train_push(
     init: Path = typer.Option(None, "--init", help="Continue from this checkpoint.pt, or start from a "
                               "policy .npz (actor only; its critic is learned first), e.g. to fine-tune on the hand."),
     init_std: float = typer.Option(0.09, "--init-std", help="Action std when starting from a policy .npz."),
+    obstacles: bool = typer.Option(False, "--obstacles", help="Tasks with a box obstacle beside the path (60%), "
+                                   "which the policy sees (8 more inputs); floating effectors only."),
     lr: float = typer.Option(None, "--lr", help="Initial learning rate (default 3e-4; decays to 3e-5)."),
     output: Path = typer.Option(Path("policies/push.npz"), "-o", "--output",
                                 help="Policy weights (.npz); metadata goes next to it (.json)."),
@@ -32,6 +34,8 @@ def train_push(
     from .env import EFFECTORS
     if effector not in EFFECTORS:
         fail(f"--effector must be one of {', '.join(EFFECTORS)}, got {effector!r}")
+    if obstacles and effector == "panda":
+        fail("--obstacles trains on a floating effector (fingertip or hand), not on the panda")
     if max_dist <= 0.05 or (lr is not None and lr <= 0) or init_std <= 0:
         fail("--max-dist must exceed 0.05 m and --lr and --init-std be positive")
     if init is not None and not init.is_file():
@@ -45,8 +49,12 @@ def train_push(
     from .train import TrainConfig, ppo_config, train
 
     cfg = TrainConfig(minutes=minutes, seed=seed, workers=workers, eval_every=eval_every, effector=effector,
-                      max_dist=max_dist, init=None if init is None else str(init), init_std=init_std)
-    meta = train(output, cfg, ppo_config(lr), console=console)
+                      max_dist=max_dist, init=None if init is None else str(init), init_std=init_std,
+                      obstacles=obstacles)
+    try:
+        meta = train(output, cfg, ppo_config(lr), console=console)
+    except ValueError as e:                 # e.g. --init's inputs do not begin this observation
+        fail(str(e))
     ev = meta["evaluation"]
     console.print(f"wrote {output} and {output.with_suffix('.json')}: held-out {effector} success "
                   f"{ev['heldout']['success']}% after {ev['minutes']} min "

@@ -15,9 +15,11 @@ one motor command per control step.
 Tasks: goals 5-30 cm (training on the hand: 5-40 cm) from the start with a yaw change up to +-45 deg; 40% flush (0-1 cm) against
 the wall with a face parallel to it. Domain randomisation: a standard catalogue object with every
 extent scaled by 0.8-1.2, mass 0.12-0.6 kg, friction 0.35-0.65, tracker noise and 0-1 control step
-of latency. The observation (`Observer`) holds no object identity: poses in the goal frame, the
-object's size, the wall, the last action; with the hand also its yaw in the goal frame (doubled: the hand is
-symmetric under a half turn).
+of latency. Optionally (`obstacles`) 60% of the tasks have a box obstacle (the Table I scenes' sizes
+and two others) beside the start-goal line. The observation (`Observer`) holds no object identity:
+poses in the goal frame, the object's size, the wall, the last action; with the hand also its yaw
+in the goal frame (doubled: the hand is symmetric under a half turn); with obstacles the one
+nearest the object (centre, yaw, size, distance to the fingertip).
 """
 
 from __future__ import annotations
@@ -26,14 +28,16 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 import pinocchio as pin
 import pybullet as pb
 
 from .. import geometry
 from ..backends.sim import Physics
-from ..backends.world import build_world
+from ..backends.world import OBSTACLE_RGBA, build_world, make_box
 from ..formats import ObjectSpec, Pose, Scene, Wall
+from ..formats.models import Obstacle
 from ..formats.catalogue import catalogue_entry, objects_of_class
 from ..robot import PANDA_DIR
 
@@ -56,14 +60,33 @@ OBS_NAMES = ("box_x_G", "box_y_G", "sin_dyaw", "cos_dyaw", "tip_x_G", "tip_y_G",
              "box_vx_G", "box_vy_G", "box_wz", "half_x", "half_y", "tip_surface_dist",
              "wall_near", "wall_dist_G", "wall_nx_G", "wall_ny_G", "prev_ax", "prev_ay", "box_dist")
 HAND_OBS_NAMES = ("hand_sin2yaw_G", "hand_cos2yaw_G")
+#: The obstacle nearest the object (within OBSTACLE_RANGE): its centre, yaw (doubled: a box is
+#: symmetric under a half turn) and half size in the goal frame, and its distance to the fingertip.
+OBSTACLE_OBS_NAMES = ("obst_near", "obst_x_G", "obst_y_G", "obst_sin2yaw_G", "obst_cos2yaw_G", "obst_half_x",
+                      "obst_half_y", "tip_obst_dist")
+OBSTACLE_RANGE = 0.3                 # m from the object's centre; a farther obstacle is reported as absent
+#: Obstacle sizes of the training tasks (m): the three of the paper's Table I scenes and two others.
+OBSTACLE_SIZES = ((0.258, 0.308, 0.077), (0.185, 0.235, 0.140), (0.210, 0.255, 0.163), (0.12, 0.16, 0.10),
+                  (0.08, 0.30, 0.12))
+P_OBSTACLE = 0.6                     # fraction of the training tasks with an obstacle beside the path
 
 
-def obs_names(effector: str) -> tuple[str, ...]:
-    return OBS_NAMES + (HAND_OBS_NAMES if effector in ("hand", "panda") else ())
+def obs_names(effector: str, obstacles: bool = False) -> tuple[str, ...]:
+    return OBS_NAMES + (HAND_OBS_NAMES if effector in ("hand", "panda") else ()) + \
+        (OBSTACLE_OBS_NAMES if obstacles else ())
 
 
-def obs_dim(effector: str) -> int:
-    return len(obs_names(effector))
+def obs_dim(effector: str, obstacles: bool = False) -> int:
+    return len(obs_names(effector, obstacles))
+
+
+def obs_layout(dim: int) -> tuple[bool, bool]:
+    """(sees the hand's yaw, sees obstacles) of a policy with `dim` inputs."""
+    for hand in (False, True):
+        for obstacles in (False, True):
+            if obs_dim("hand" if hand else "fingertip", obstacles) == dim:
+                return hand, obstacles
+    raise ValueError(f"a push policy with {dim} inputs matches no observation layout")
 
 
 def training_scene() -> Scene:
@@ -108,6 +131,7 @@ class PushTask:
     p_tip: np.ndarray                # fingertip start (world xy; the floating fingertip only)
     pose_noise: tuple[float, float] = (0.0, 0.0)   # tracker noise std (m, rad)
     latency_steps: int = 0           # control steps the observed pose lags
+    obstacles: tuple[Obstacle, ...] = ()
 
 
 def _rest(obj: ObjectSpec, xy, yaw: float) -> pin.SE3:
@@ -124,9 +148,11 @@ def sample_object(rng: np.random.Generator, name: str | None = None, randomise: 
 
 
 def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_wall: bool | None = None,
-                noise: bool = True, max_dist: float = 0.30) -> PushTask:
+                noise: bool = True, max_dist: float = 0.30,
+                obstacle_rng: np.random.Generator | None = None) -> PushTask:
     """A start and goal for `obj` in `scene` within the Panda's reach (x 0.28-0.72 m, |y| < 0.35 m),
-    the start 5 cm to `max_dist` from the goal."""
+    the start 5 cm to `max_dist` from the goal; with `obstacle_rng`, P_OBSTACLE of the tasks get an
+    obstacle beside the path (drawn from it, so the tasks are otherwise those drawn without)."""
     wall = scene.wall
     if at_wall is None:
         at_wall = wall is not None and rng.random() < 0.4
@@ -159,8 +185,57 @@ def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_w
         # differencing) a first run learned far slower than the noise-free probe (20% at 20 min).
         pose_noise = (float(rng.uniform(0, 0.0015)), float(rng.uniform(0, 0.01))) if noise else (0.0, 0.0)
         latency = int(rng.random() < 0.2) if noise else 0
-        return PushTask(obj, X_s, X_g, bool(at_wall), p_tip, pose_noise, latency)
+        obstacles = ()
+        if obstacle_rng is not None and obstacle_rng.random() < P_OBSTACLE:
+            ob = _sample_obstacle(obstacle_rng, scene, obj, X_s, X_g, p_tip)
+            obstacles = () if ob is None else (ob,)
+        return PushTask(obj, X_s, X_g, bool(at_wall), p_tip, pose_noise, latency, obstacles)
     raise ValueError("no push task fits the scene")
+
+
+def _box_distance(size_a, X_a: pin.SE3, size_b, X_b: pin.SE3) -> float:
+    """Distance between two boxes (centred frames), negative when they overlap (coal)."""
+    res = coal.DistanceResult()
+    return float(coal.distance(coal.Box(*size_a), coal.Transform3s(X_a.rotation, X_a.translation),
+                               coal.Box(*size_b), coal.Transform3s(X_b.rotation, X_b.translation),
+                               coal.DistanceRequest(), res))
+
+
+def _sample_obstacle(rng, scene: Scene, obj: ObjectSpec, X_s: pin.SE3, X_g: pin.SE3, p_tip) -> Obstacle | None:
+    """A box obstacle beside the start-goal line (as in the avoidance and retrieval scenes): at
+    least 3 cm from the object at start and goal (room for the fingers), within 6 cm of it somewhere
+    on the straight line between (else it is no obstacle), clear of the fingertip's start and of the
+    wall; None if 100 draws found no place."""
+    p_s, p_g = X_s.translation[:2], X_g.translation[:2]
+    seg = p_g - p_s
+    perp = np.array([-seg[1], seg[0]]) / max(float(np.linalg.norm(seg)), 1e-9)
+    r_obj = 0.5 * float(np.linalg.norm(obj.extents[:2]))
+    c_O = np.asarray(obj.center_O, dtype=float)
+    dyaw = wrap(planar(X_g)[1] - planar(X_s)[1])
+    # The object along the straight line start -> goal (position and yaw interpolated).
+    line = [pin.SE3(geometry.yaw_rotation(u * dyaw) @ X_s.rotation, X_s.act(c_O) + u * (X_g.act(c_O) - X_s.act(c_O)))
+            for u in np.linspace(0.0, 1.0, 6)]
+    for _ in range(100):
+        size = OBSTACLE_SIZES[int(rng.integers(len(OBSTACLE_SIZES)))]
+        side = float(rng.choice((-1.0, 1.0)))
+        xy = p_s + rng.uniform(0.0, 1.0) * seg + \
+            side * rng.uniform(0.5 * min(size[:2]), r_obj + 0.5 * max(size[:2]) + 0.03) * perp
+        ob = Obstacle(size=list(size), xy=xy.tolist(), yaw_deg=float(rng.uniform(-180.0, 180.0)))
+        X_B = ob.X_WB
+        gaps = [_box_distance(obj.extents, X, size, X_B) for X in line]
+        if min(gaps[0], gaps[-1]) < 0.03 or min(gaps) > 0.06:
+            continue
+        p_tip_B = X_B.rotation[:2, :2].T @ (np.asarray(p_tip) - X_B.translation[:2])
+        if surface_distance(p_tip_B, 0.5 * np.asarray(size[:2])) < FINGER_RADIUS + 0.01:
+            continue
+        wall = scene.wall
+        if wall is not None:
+            corners = X_B.translation + (np.array([[sx, sy, 0.0] for sx in (-1, 1) for sy in (-1, 1)])
+                                         * (0.5 * np.asarray(size))) @ X_B.rotation.T
+            if float(np.min((corners - wall.p_WF) @ wall.normal_W)) < 0.0:
+                continue
+        return ob
+    return None
 
 
 def _tip_start(rng, X_s: pin.SE3, obj: ObjectSpec, wall: Wall | None):
@@ -177,11 +252,14 @@ def _tip_start(rng, X_s: pin.SE3, obj: ObjectSpec, wall: Wall | None):
     return None
 
 
-def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None) -> list[PushTask]:
-    """The fixed held-out fingertip tasks: randomised objects, no tracker noise (as the probe)."""
+def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None,
+                  obstacles: bool = False) -> list[PushTask]:
+    """The fixed held-out fingertip tasks: randomised objects, no tracker noise (as the probe); with
+    `obstacles`, the same tasks with an obstacle beside the path in P_OBSTACLE of them."""
     rng = np.random.default_rng(seed)
+    obstacle_rng = np.random.default_rng(seed + 1) if obstacles else None
     scene = training_scene() if scene is None else scene
-    return [sample_task(rng, scene, sample_object(rng), noise=False) for _ in range(n)]
+    return [sample_task(rng, scene, sample_object(rng), noise=False, obstacle_rng=obstacle_rng) for _ in range(n)]
 
 
 # ----------------------------------------------------------------------------------- observation
@@ -190,8 +268,12 @@ class Observer:
     The same code runs in training and on the Panda (`push_controller.py`)."""
 
     def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT,
-                 hand_yaw: float | None = None):
+                 hand_yaw: float | None = None, obstacles=None):
         self.p_g, self.yaw_g = planar(X_WG)
+        # The obstacles' inputs (None: a policy without them): centre, yaw and half size per obstacle.
+        self.obstacles = None if obstacles is None else [
+            (np.asarray(ob.xy, dtype=float), math.radians(ob.yaw_deg), 0.5 * np.asarray(ob.size[:2], dtype=float))
+            for ob in obstacles]
         # The hand effector's extra inputs; a fingertip (None) has no orientation.
         self.hand = () if hand_yaw is None else (math.sin(2.0 * (hand_yaw - self.yaw_g)),
                                                  math.cos(2.0 * (hand_yaw - self.yaw_g)))
@@ -223,7 +305,23 @@ class Observer:
         self.prev = (e, dyaw)
         return np.concatenate([e, (math.sin(dyaw), math.cos(dyaw)), self.R_g.T @ (p_tip_W - self.p_g), tip_O,
                                vel, self.half, (surface_distance(tip_O, self.half) - FINGER_RADIUS,),
-                               self.wall, prev_action, (np.linalg.norm(e),), self.hand]).astype(np.float32)
+                               self.wall, prev_action, (np.linalg.norm(e),), self.hand,
+                               self._obstacle(p, p_tip_W)]).astype(np.float32)
+
+    def _obstacle(self, p_obj_W: np.ndarray, p_tip_W: np.ndarray) -> tuple[float, ...]:
+        if self.obstacles is None:
+            return ()
+        best, near = None, OBSTACLE_RANGE
+        for c, yaw, half in self.obstacles:
+            d = surface_distance(rot2(yaw).T @ (p_obj_W - c), half)
+            if d < near:
+                best, near = (c, yaw, half), d
+        if best is None:
+            return (0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, OBSTACLE_RANGE)
+        c, yaw, half = best
+        tip = surface_distance(rot2(yaw).T @ (p_tip_W - c), half) - FINGER_RADIUS
+        a = 2.0 * (yaw - self.yaw_g)
+        return (1.0, *(self.R_g.T @ (c - self.p_g)), math.sin(a), math.cos(a), *half, min(tip, OBSTACLE_RANGE))
 
 
 # ----------------------------------------------------------------------------------- reward
@@ -288,14 +386,17 @@ def _hand_shapes(c: int) -> tuple[int, int]:
 
 class PushEnv:
     """Pushing in the sim backend's world with the end effector `effector` (one of `EFFECTORS`).
-    `reset(task)` / `step(action)` (gym-like). Training tasks start up to `max_dist` from the goal."""
+    `reset(task)` / `step(action)` (gym-like). Training tasks start up to `max_dist` from the goal;
+    with `obstacles`, P_OBSTACLE of them have a box obstacle beside the path, which the policy sees
+    unless `observe_obstacles` is False (a policy trained without them, on the same tasks)."""
 
     def __init__(self, seed: int = 0, scene: Scene | None = None, effector: str = "fingertip",
-                 max_dist: float = 0.30):
+                 max_dist: float = 0.30, obstacles: bool = False, observe_obstacles: bool | None = None):
         if effector not in ("fingertip", "hand"):
             raise ValueError(f"PushEnv floats a fingertip or a hand, not {effector!r} (see make_env)")
         self.scene = training_scene() if scene is None else scene
-        self.effector, self.max_dist = effector, max_dist
+        self.effector, self.max_dist, self.obstacles = effector, max_dist, obstacles
+        self.observe_obstacles = obstacles if observe_obstacles is None else observe_obstacles
         self.rng = np.random.default_rng(seed)
         self.client = c = pb.connect(pb.DIRECT)
         # One stepSimulation call per control step (no per-substep Python).
@@ -319,13 +420,34 @@ class PushEnv:
         self._R_B = np.eye(2)       # base yaw: slide coordinates -> world xy
         self.hand_yaw: float | None = None
         self.task: PushTask | None = None
+        # One body per obstacle size, built once and parked out of the workspace when unused.
+        self._parked = {tuple(size): pin.SE3(np.eye(3), np.array([10.0 + i, 10.0, 0.5 * size[2]]))
+                        for i, size in enumerate(OBSTACLE_SIZES)}
+        self._obstacle_bodies = {size: make_box(c, size, X, 0.0, 0.5, OBSTACLE_RGBA)
+                                 for size, X in self._parked.items()} if obstacles else {}
+        self._active: list[int] = []
 
     def close(self) -> None:
         if pb.isConnected(self.client):
             pb.disconnect(self.client)
 
     def sample(self) -> PushTask:
-        return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist)
+        return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist,
+                           obstacle_rng=self.rng if self.obstacles else None)
+
+    def _place_obstacles(self, obstacles) -> None:
+        c = self.client
+        for size, body in self._obstacle_bodies.items():
+            p, q = geometry.xyz_quat(self._parked[size])
+            pb.resetBasePositionAndOrientation(body, p.tolist(), q.tolist(), physicsClientId=c)
+        self._active = []
+        for ob in obstacles:
+            body = self._obstacle_bodies.get(tuple(ob.size))
+            if body is None:
+                raise ValueError(f"the push env has no obstacle of size {ob.size} (sizes: {OBSTACLE_SIZES})")
+            p, q = geometry.xyz_quat(ob.X_WB)
+            pb.resetBasePositionAndOrientation(body, p.tolist(), q.tolist(), physicsClientId=c)
+            self._active.append(body)
 
     def tip_xy(self) -> np.ndarray:
         s = pb.getJointStates(self.tip, (0, 1), physicsClientId=self.client)
@@ -371,15 +493,20 @@ class PushEnv:
     def _touching(self) -> bool:
         c = self.client
         return any(pb.getClosestPoints(self.tip, body, 0.004, physicsClientId=c)
-                   for body in (self.world.object, *self.world.fixtures))
+                   for body in (self.world.object, *self.world.fixtures, *self._active))
 
     def reset(self, task: PushTask | None = None) -> np.ndarray:
         task = self.sample() if task is None else task
         self.task = task
         self.world.replace_object(task.obj)
         self.world.set_object_pose(task.X_start)
+        if task.obstacles and not self.obstacles:
+            raise ValueError("a task with obstacles needs PushEnv(obstacles=True)")
+        if self.obstacles:
+            self._place_obstacles(task.obstacles)
         p_tip = self._place(task)
-        self.observer = Observer(task.X_goal, task.obj, self.scene.wall, hand_yaw=self.hand_yaw)
+        self.observer = Observer(task.X_goal, task.obj, self.scene.wall, hand_yaw=self.hand_yaw,
+                                 obstacles=task.obstacles if self.observe_obstacles else None)
         self._R_g = self.observer.R_g
         self._seen = deque([task.X_start] * (task.latency_steps + 1), maxlen=task.latency_steps + 1)
         self.t = 0
@@ -422,16 +549,18 @@ class PushEnv:
         return obs, float(reward), success or failed, truncated, info
 
 
-def make_env(effector: str, seed: int = 0, max_dist: float = 0.30):
-    """The push env of an effector (one of `EFFECTORS`)."""
+def make_env(effector: str, seed: int = 0, max_dist: float = 0.30, obstacles: bool = False):
+    """The push env of an effector (one of `EFFECTORS`), with obstacles or without."""
     if effector == "panda":
+        if obstacles:
+            raise ValueError("the Panda push env has no obstacles (train with them on a floating effector)")
         from .panda_env import PandaPushEnv
         return PandaPushEnv(seed=seed, max_dist=max_dist)
     if effector not in EFFECTORS:
         raise ValueError(f"unknown effector {effector!r}; expected one of {', '.join(EFFECTORS)}")
-    return PushEnv(seed=seed, effector=effector, max_dist=max_dist)
+    return PushEnv(seed=seed, effector=effector, max_dist=max_dist, obstacles=obstacles)
 
 
 __all__ = ["PushEnv", "make_env", "Judge", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",
-           "training_scene", "obs_dim", "obs_names", "EFFECTORS", "OBS_DIM", "ACT_DIM", "OBS_NAMES",
+           "training_scene", "obs_dim", "obs_names", "obs_layout", "EFFECTORS", "OBS_DIM", "ACT_DIM", "OBS_NAMES",
            "MAX_SPEED", "CONTROL_DT"]

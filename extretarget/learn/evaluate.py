@@ -15,8 +15,8 @@ import numpy as np
 
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene
-from .env import (POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, make_env, sample_object, sample_task,
-                  training_scene)
+from .env import (POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, make_env, obs_layout, sample_object,
+                  sample_task, training_scene)
 from .policy import Policy
 
 
@@ -46,11 +46,17 @@ def policy_effector(policy: Policy) -> str:
     return policy.meta.get("observation", {}).get("effector", "fingertip")
 
 
-def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None) -> list[EpisodeResult]:
-    """The policy on its floating effector (default: the 200 fixed held-out tasks), in this process."""
-    tasks = heldout_tasks() if tasks is None else tasks
+def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None,
+                     obstacles: bool = False) -> list[EpisodeResult]:
+    """The policy on its floating effector (default: the 200 fixed held-out tasks, with `obstacles`
+    the same with an obstacle beside the path in 60% of them), in this process."""
+    tasks = heldout_tasks(obstacles=obstacles) if tasks is None else tasks
     own = env is None
-    env = make_env(policy_effector(policy)) if own else env
+    obstacles = obstacles or any(t.obstacles for t in tasks)
+    effector = policy_effector(policy)
+    if own:
+        env = make_env(effector) if effector == "panda" else \
+            PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=obs_layout(policy.obs_dim)[1])
     try:
         return [run_episode(env, policy, t) for t in tasks]
     finally:
@@ -70,7 +76,10 @@ def summarise(results: list[EpisodeResult]) -> dict:
 
 
 # ----------------------------------------------------------------------------------- Panda
-def panda_tasks(per_object: int = 20, seed: int = 30_000, objects=STANDARD) -> list[tuple[str, PushTask]]:
+PANDA_SEED = 30_000
+
+
+def panda_tasks(per_object: int = 20, seed: int = PANDA_SEED, objects=STANDARD) -> list[tuple[str, PushTask]]:
     """Held-out Panda goals: per standard object (catalogue size and mass), half flush against the
     wall, from seeds the training never draws."""
     scene = training_scene()
@@ -198,15 +207,22 @@ def main(argv=None) -> None:
     ap.add_argument("--policy", type=Path, default=None, help="policy npz (default: policies/push.npz)")
     ap.add_argument("--controllers", nargs="*", default=["learned", "designed"], choices=["learned", "designed"])
     ap.add_argument("--per-object", type=int, default=20)
+    ap.add_argument("--task-seed", type=int, default=PANDA_SEED,
+                    help=f"panda: seed of the goals ({PANDA_SEED}: the acceptance set; another: a validation set)")
     ap.add_argument("--objects", nargs="*", default=list(STANDARD))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", type=Path, default=None)
+    ap.add_argument("--obstacles", action="store_true", help="floating: the held-out tasks with obstacles")
     a = ap.parse_args(argv)
     console = Console()
     from .push_controller import DEFAULT_POLICY
     policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
     if a.what == "floating":
-        res = summarise(floating_success(policy)) | {"effector": policy_effector(policy)}
+        results = floating_success(policy, obstacles=a.obstacles)
+        res = summarise(results) | {"effector": policy_effector(policy), "obstacles": a.obstacles}
+        if a.obstacles:
+            tasks = heldout_tasks(obstacles=True)
+            res["with_obstacle"] = summarise([r for r, t in zip(results, tasks) if t.obstacles])
         console.print(res)
         if a.json:
             a.json.write_text(json.dumps(res, indent=1))
@@ -225,7 +241,7 @@ def main(argv=None) -> None:
         console.print(table1_table(rows), highlight=False)
         return
     jobs = [(n, t, c, i, policy) for c in a.controllers
-            for i, (n, t) in enumerate(panda_tasks(a.per_object, objects=a.objects))]
+            for i, (n, t) in enumerate(panda_tasks(a.per_object, seed=a.task_seed, objects=a.objects))]
     results = []
     with mp.get_context("spawn").Pool(a.workers) as pool:
         for r in pool.imap(_panda_job, jobs):

@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, POS_TOL, ROT_TOL, heldout_tasks, make_env,
-                  obs_names)
+from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, OBS_NAMES, POS_TOL, ROT_TOL, heldout_tasks,
+                  make_env, obs_names)
 from .evaluate import run_episode, summarise
 
 VALIDATION_SEED = 20_000
@@ -38,10 +38,10 @@ HELDOUT_SEED = 10_000
 
 
 # ----------------------------------------------------------------------------------- workers
-def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float) -> None:
+def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float, obstacles: bool) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
-    envs = [make_env(effector, seed * 1000 + i, max_dist) for i in range(n_envs)]
-    eval_env = make_env(effector, seed)
+    envs = [make_env(effector, seed * 1000 + i, max_dist, obstacles) for i in range(n_envs)]
+    eval_env = make_env(effector, seed, obstacles=obstacles)
     tasks = {}
     try:
         while True:
@@ -63,7 +63,7 @@ def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float) -> Non
                 weights, mean, var, seed_, n, part, parts = arg
                 key = (seed_, n)
                 if key not in tasks:
-                    tasks[key] = heldout_tasks(n, seed_)[part::parts]
+                    tasks[key] = heldout_tasks(n, seed_, obstacles=obstacles)[part::parts]
                 policy = Policy(weights, mean, var)
                 conn.send([run_episode(eval_env, policy, t) for t in tasks[key]])
             elif cmd == "close":
@@ -76,12 +76,12 @@ def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float) -> Non
 
 class VecEnv:
     def __init__(self, workers: int, envs_per_worker: int, seed: int, effector: str = "fingertip",
-                 max_dist: float = 0.30):
+                 max_dist: float = 0.30, obstacles: bool = False):
         ctx = mp.get_context("spawn")
         self.pipes, self.procs = [], []
         for w in range(workers):
             a, b = ctx.Pipe()
-            p = ctx.Process(target=_worker, args=(b, seed * 100 + w, envs_per_worker, effector, max_dist), daemon=True)
+            p = ctx.Process(target=_worker, args=(b, seed * 100 + w, envs_per_worker, effector, max_dist, obstacles), daemon=True)
             p.start()
             self.pipes.append(a)
             self.procs.append(p)
@@ -130,10 +130,13 @@ class TrainConfig:
     init: str | None = None          # checkpoint.pt to continue from, or a policy .npz (actor only)
     init_std: float = 0.09           # action std when starting from a policy .npz (it stores none)
     critic_warmup: int = 10          # PPO updates of the critic alone after a policy .npz start
+    obstacles: bool = False          # tasks with an obstacle beside the path, which the policy sees
 
     def __post_init__(self):
         if self.effector not in EFFECTORS:
             raise ValueError(f"unknown effector {self.effector!r}; expected one of {', '.join(EFFECTORS)}")
+        if self.obstacles and self.effector == "panda":
+            raise ValueError("obstacles are trained on a floating effector, not on the Panda")
 
 
 def export(path: Path, model, obs_rms, meta: dict) -> None:
@@ -151,20 +154,37 @@ def _into(dst, src, path) -> None:
     dst[:, :src.shape[1]] = src
 
 
-def _obs_stats_into(obs_rms, mean, var, count: float) -> None:
-    """Observation statistics for the first len(mean) inputs; the rest (the hand's yaw, sin and cos
-    of a uniform angle) mean 0, variance 0.5."""
+def _obs_stats_into(obs_rms, mean, var, count: float) -> int:
+    """Observation statistics for the first len(mean) inputs (the rest are estimated from the first
+    observations, `_new_input_stats`); returns len(mean)."""
     n = len(mean)
     obs_rms.mean[:n], obs_rms.var[:n] = mean, var
-    obs_rms.var[n:] = 0.5
     obs_rms.count = count
+    return n
 
 
-def load_checkpoint(path, model, obs_rms, ret_rms) -> None:
+def _new_input_stats(obs_rms, n_old: int, seen: np.ndarray) -> None:
+    """Statistics of the inputs a started-from policy lacks, from observations `seen` (their weights
+    start at zero, so this changes no action; it scales what they learn)."""
+    new = seen[:, n_old:]
+    obs_rms.mean[n_old:], obs_rms.var[n_old:] = new.mean(0), np.maximum(new.var(0), 1e-2)
+
+
+def _check_inputs(path, names_from: tuple[str, ...], names: tuple[str, ...]) -> None:
+    """A started-from policy's inputs must be the first ones of the new observation."""
+    if tuple(names[:len(names_from)]) != tuple(names_from):
+        extra = ", ".join(names_from[len(OBS_NAMES):]) or "the fingertip's only"
+        raise ValueError(f"{path}: its inputs ({extra}) do not begin the new observation "
+                         f"({', '.join(names[len(OBS_NAMES):])})")
+
+
+def load_checkpoint(path, model, obs_rms, ret_rms, names: tuple[str, ...]) -> int:
     """Continue from a checkpoint.pt (weights only): actor, critic, log std and the running
-    statistics; observation inputs beyond the checkpoint's get zero weight."""
+    statistics; observation inputs beyond the checkpoint's get zero weight. Returns the number of
+    inputs the checkpoint had."""
     import torch
     ck = torch.load(path, map_location="cpu", weights_only=True)
+    _check_inputs(path, obs_names(ck.get("effector", "fingertip"), bool(ck.get("obstacles", False))), names)
     state = model.state_dict()
     with torch.no_grad():
         for k, v in ck["model"].items():
@@ -172,25 +192,27 @@ def load_checkpoint(path, model, obs_rms, ret_rms) -> None:
                 state[k].copy_(v)
             else:                           # first layers: the new inputs' columns stay zero
                 _into(state[k], v, path)
-    _obs_stats_into(obs_rms, ck["obs_mean"].numpy(), ck["obs_var"].numpy(), float(ck.get("obs_count", 1e6)))
     ret_rms.var = ck["ret_var"].numpy()
     ret_rms.count = 1e6
+    return _obs_stats_into(obs_rms, ck["obs_mean"].numpy(), ck["obs_var"].numpy(), float(ck.get("obs_count", 1e6)))
 
 
-def load_policy(path, model, obs_rms, std: float) -> None:
+def load_policy(path, model, obs_rms, std: float, names: tuple[str, ...]) -> int:
     """Start from a shipped policy (.npz: the actor and its observation statistics, no critic):
-    the actor's weights (inputs beyond the policy's at zero weight), the statistics, and `std`."""
+    the actor's weights (inputs beyond the policy's at zero weight), the statistics, and `std`.
+    Returns the number of inputs the policy had."""
     import torch
 
     from .policy import Policy
     pol = Policy.load(path)
+    _check_inputs(path, tuple(pol.meta.get("observation", {}).get("names", OBS_NAMES)), names)
     lin = [m for m in model.actor if isinstance(m, torch.nn.Linear)]
     with torch.no_grad():
         for m, W, b in zip(lin, pol.W, pol.b):
             _into(m.weight, torch.as_tensor(W.T, dtype=m.weight.dtype), path)
             m.bias.copy_(torch.as_tensor(b))
         model.log_std.fill_(float(np.log(std)))
-    _obs_stats_into(obs_rms, pol.mean, 1.0 / pol.inv_std ** 2 - 1e-8, 1e6)
+    return _obs_stats_into(obs_rms, pol.mean, 1.0 / pol.inv_std ** 2 - 1e-8, 1e6)
 
 
 def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=None) -> dict:
@@ -210,23 +232,24 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
     run_dir = output.parent / f"{output.stem}_train"
     run_dir.mkdir(exist_ok=True)
 
-    names = obs_names(cfg.effector)
+    names = obs_names(cfg.effector, cfg.obstacles)
     n_obs = len(names)
     model = ppo.ActorCritic(n_obs, ACT_DIM, ppo_cfg)
     opt = torch.optim.Adam(model.parameters(), lr=ppo_cfg.lr, eps=1e-5)
     obs_rms, ret_rms = ppo.RunningMeanStd((n_obs,)), ppo.RunningMeanStd()
-    warmup = 0
+    warmup, n_old = 0, n_obs
     if cfg.init is not None and str(cfg.init).endswith(".npz"):
-        load_policy(cfg.init, model, obs_rms, cfg.init_std)
+        n_old = load_policy(cfg.init, model, obs_rms, cfg.init_std, names)
         warmup = cfg.critic_warmup      # a fresh critic first learns the policy's values
     elif cfg.init is not None:
-        load_checkpoint(cfg.init, model, obs_rms, ret_rms)
-    venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed, cfg.effector, cfg.max_dist)
+        n_old = load_checkpoint(cfg.init, model, obs_rms, ret_rms, names)
+    venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed, cfg.effector, cfg.max_dist, cfg.obstacles)
     N, T = venv.n, ppo_cfg.horizon
     meta = {
         "kind": "extretarget push policy", "format": "npz: W0,b0,W1,b1,W2,b2 (x @ W + b, tanh hidden), "
         "obs_mean, obs_var (x = clip((obs - mean) / sqrt(var + 1e-8), -10, 10))",
-        "observation": {"dim": n_obs, "names": list(names), "effector": cfg.effector, "frames": "G: goal frame (planar), "
+        "observation": {"dim": n_obs, "names": list(names), "effector": cfg.effector,
+                        "obstacles": cfg.obstacles, "frames": "G: goal frame (planar), "
                         "O: object frame; poses from the tracker, velocities by differencing it"},
         "action": {"dim": ACT_DIM, "meaning": "planar fingertip (TCP) velocity in the goal frame",
                    "scale_m_s": MAX_SPEED, "range": [-1, 1], "control_hz": CONTROL_HZ},
@@ -246,6 +269,9 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
     budget = 60.0 * cfg.minutes
     train_time, next_eval, steps, episodes = 0.0, 60.0 * cfg.eval_every, 0, 0
     obs = venv.reset()
+    if n_old < n_obs:
+        seen = [obs] + [np.stack([x[0] for x in venv.step(np.zeros((N, ACT_DIM)))]) for _ in range(16)]
+        _new_input_stats(obs_rms, n_old, np.concatenate(seen))
     ret_acc = np.zeros(N)
     recent: list[bool] = []
 
@@ -273,7 +299,8 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
         torch.save({"model": model.state_dict(), "opt": opt.state_dict(),
                     "obs_mean": torch.as_tensor(obs_rms.mean), "obs_var": torch.as_tensor(obs_rms.var),
                     "ret_var": torch.as_tensor(ret_rms.var), "obs_count": obs_rms.count,
-                    "minutes": train_time / 60.0, "steps": steps, "effector": cfg.effector},
+                    "minutes": train_time / 60.0, "steps": steps, "effector": cfg.effector,
+                    "obstacles": cfg.obstacles},
                    run_dir / "checkpoint.pt")
 
     buf = {k: np.zeros((T, N) + s, dtype=np.float32) for k, s in
