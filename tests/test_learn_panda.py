@@ -62,3 +62,64 @@ def test_trials_run_the_policy_they_are_given(tmp_path):
     with pytest.raises(PolicyError, match="none.npz"):
         run_trial(root / "demos/grasping.yaml", root / "scenes/grasping_test.yaml", push="learned",
                   push_policy=tmp_path / "none.npz")
+
+
+def _arm_scene(xy, yaw_deg: float, obj: str = "seasoning"):
+    from extretarget.formats import Scene
+
+    return Scene.model_validate({"name": "t", "wall": {"x": 0.75}, "object": obj,
+                                 "initial_pose": {"xyz": [xy[0], xy[1], 0.025], "rpy_deg": [0, 0, yaw_deg]}})
+
+
+def test_approach_next_to_the_wall_keeps_the_hand_body_off_it():
+    """The object 2 cm from the wall, its goal away from it: the side behind the object is the wall's,
+    where the hand body (20 cm long) would land on the wall's top; the approach comes down clear of
+    the wall with the fingers at the pushing height."""
+    import numpy as np
+
+    from extretarget.backends.sim import SimBackend
+    from extretarget.formats import GoalBall
+    from extretarget.learn.env import OBS_DIM
+    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.base import Task
+
+    scene = _arm_scene((0.636, -0.087), -23.5)
+    goal = GoalBall(xyz=[0.41, -0.16, 0.025], rpy_deg=[0, 0, -32.0], pos_tol=0.02, rot_tol_deg=14.0)
+    with SimBackend(scene) as b:
+        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        assert not b.robot_touches(b.fixtures[0])
+        assert abs(b.robot_state().X_WE.translation[2] - arm.z) < 0.01
+        # Stopping leaves no lead: the velocity target is put back on the TCP (a fresh command
+        # would otherwise carry it on to the leash).
+        for _ in range(3):
+            arm.command(np.array([0.0, 1.0]))
+        tcp = arm.tcp_xy()
+        arm.command(np.zeros(2))
+        assert np.allclose(arm.target[:2], tcp, atol=1e-9)
+
+
+def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
+    """A policy that never moves stalls: after `stall_s` without progress the controller starts the
+    policy again (up off the object, down behind it), until the time limit, and says how often."""
+    import numpy as np
+
+    from extretarget.backends.sim import SimBackend
+    from extretarget.formats import GoalBall
+    from extretarget.learn.env import OBS_DIM
+    from extretarget.learn.policy import Policy
+    from extretarget.learn.push_controller import LearnedPushController
+    from extretarget.primitives.base import Task
+
+    still = Policy.load(SHIPPED)
+    still = Policy({f"W{i}": np.zeros_like(W) for i, W in enumerate(still.W)} |
+                   {f"b{i}": np.zeros_like(b) for i, b in enumerate(still.b)}, still.mean, 1.0 / still.inv_std ** 2)
+    assert np.array_equal(still(np.zeros(OBS_DIM)), np.zeros(2))
+    scene = _arm_scene((0.45, 0.0), 0.0)
+    goal = GoalBall(xyz=[0.6, 0.0, 0.025], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
+    with SimBackend(scene) as b:
+        out = LearnedPushController(still, stall_s=2.0)(b, Task(goal=goal, scene=scene, time_limit=12.0))
+    assert not out.success and "did not reach G_i" in out.reason
+    assert 2 <= out.detail["restarts"] <= 5
+    with SimBackend(scene) as b:
+        out = LearnedPushController(still, stall_s=None)(b, Task(goal=goal, scene=scene, time_limit=6.0))
+    assert out.detail["restarts"] == 0

@@ -114,7 +114,7 @@ def test_pose_filter_averages_tracker_noise_and_follows_a_move():
 
 
 def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
-    from extretarget.primitives.push import _HAND, PushController, _blocked
+    from extretarget.primitives.push import HAND_BODY, PushController, footprint_blocked
 
     # Pushing the -x face of a box near its end, 6.5 cm from a 16 cm high obstacle: with the
     # thin side of the fingers toward the face the hand (+-10 cm along the closing axis) would come
@@ -128,7 +128,7 @@ def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
     p_c = f["c"] + 0.8 * f["b"] * np.sign(f["t"][1]) * -f["t"]          # its end near the obstacle
     z = 0.03
     R = PushController._hand(f, p_c, z, np.diag([1.0, -1.0, -1.0]), sc)
-    assert not _blocked(_HAND, p_c + 0.02 * f["n"], R, z, sc, margin=0.02)
+    assert not footprint_blocked(HAND_BODY, p_c + 0.02 * f["n"], R, z, sc, margin=0.02)
     assert abs(R[:2, 0] @ f["n"]) < 1e-6                                 # turned: closing axis along n
     # Without the obstacle: the thin side toward the face.
     free = _flat_scene()

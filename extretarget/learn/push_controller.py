@@ -6,10 +6,14 @@ Cartesian impedance: the TCP target advances by v * dt every backend tick, leash
 the TCP (at the push stiffness of 1500 N/m that caps the pushing force at ~30 N, the training
 effector's motor limit), at the training height (`push_height`: raised over low obstacles) with the
 closed fingers' thin side (1.1 cm half thickness, the fingertip's radius) toward the object. The
-observation is built by the same `Observer` from the tracker's pose, the TCP position and (for a
-hand policy) the hand's yaw. The controller first brings the TCP down 4 cm behind the object (over
-the top, as the designed push re-contacts), within the arm's reach where it can; the policy then
-chooses its own contacts.
+observation is built by the same `Observer` from the tracker's pose, the TCP position, (for a
+hand policy) the hand's yaw and (for a policy trained with obstacles) the scene's obstacles. The
+controller first brings the TCP down 4 cm behind the object (over the top, as the designed push
+re-contacts), where fingers and hand body clear the wall and obstacles, within the arm's reach
+where it can; the policy then chooses its own contacts. The policy was trained on 10 s episodes
+from such starts; a push that makes no progress for `stall_s` (the hand held off by the wall, the
+arm at its reach, the object against an obstacle) gets a new start from where the object now is,
+as the designed push gives up a face that makes no progress.
 """
 
 from __future__ import annotations
@@ -22,9 +26,9 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..primitives.base import Outcome, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
-from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, planar, rot2, tip_height
-from .env import obs_dim as _obs_dim
+from ..primitives.base import Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
+from ..primitives.push import FINGERS, HAND_BODY, footprint_blocked
+from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height
 from .policy import Policy
 
 def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
@@ -53,17 +57,35 @@ class ArmPusher:
     def __init__(self, backend, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
                  start_gap: float = 0.04):
         self.backend, self.task, self.leash, self.start_gap = backend, task, leash, start_gap
-        obj, goal = task.scene.object, task.goal
         self.K = np.array([stiffness] * 3 + [60.0] * 3)
-        self.z = push_height(obj, task.scene)
+        self.z = push_height(task.scene.object, task.scene)
         backend.command_gripper(0.0)
-        self.R, self.posture = self._approach(backend.observe_object(), task.posture)
-        # A policy trained on the hand also sees the hand's yaw (held while pushing).
-        hand = math.atan2(self.R[1, 0], self.R[0, 0]) if obs_dim == _obs_dim("hand") else None
-        self.observer = Observer(goal.X, obj, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand)
         self.ticks = max(1, round(CONTROL_DT / backend.control_dt))
-        self.target = backend.robot_state().X_WE.translation.copy()
+        # A policy trained on the hand also sees the hand's yaw (held while pushing), one trained
+        # with obstacles the scene's.
+        self.sees_hand, self.sees_obstacles = obs_layout(obs_dim)
+        self.posture = task.posture
+        self.start()
+
+    def start(self) -> None:
+        """The policy's episode start: the approach, a fresh observer (no velocity history yet) and the
+        velocity target at the TCP."""
+        b, task = self.backend, self.task
+        self.R, self.posture = self._approach(b.observe_object(), self.posture)
+        hand = math.atan2(self.R[1, 0], self.R[0, 0]) if self.sees_hand else None
+        self.observer = Observer(task.goal.X, task.scene.object, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand,
+                                 obstacles=task.scene.obstacles if self.sees_obstacles else None)
+        self.target = b.robot_state().X_WE.translation.copy()
         self.target[2] = self.z
+
+    def restart(self) -> None:
+        """Off the object (2 cm away from its centre, then up) and a new start behind it, as at the
+        beginning: a push that stalled gets another episode from where the object now is."""
+        p_obj, _ = planar(self.backend.observe_object())
+        away = self.tcp_xy() - p_obj
+        away = 0.02 * away / max(float(np.linalg.norm(away)), 1e-6)
+        retreat(self.backend, up=0.0, back_W=np.append(away, 0.0), q_null=self.posture)
+        self.start()
 
     def tcp_xy(self) -> np.ndarray:
         return self.backend.robot_state().X_WE.translation[:2].copy()
@@ -75,6 +97,12 @@ class ArmPusher:
         """One control step: the target advances at the commanded velocity, leashed to the TCP."""
         b = self.backend
         v = self.observer.R_g @ (MAX_SPEED * np.asarray(action, dtype=float))
+        # The training effector is velocity controlled: a new command keeps no lead but the part
+        # along the new velocity (a stale lead would carry the TCP on after a stop, up to the leash).
+        tcp = b.robot_state().X_WE.translation
+        speed = float(np.linalg.norm(v))
+        lead = max(float((self.target[:2] - tcp[:2]) @ v) / speed, 0.0) if speed > 1e-9 else 0.0
+        self.target[:2] = tcp[:2] + (lead / speed * v if speed > 1e-9 else 0.0)
         for _ in range(self.ticks):
             tcp = b.robot_state().X_WE.translation
             self.target[:2] += v * b.control_dt
@@ -98,22 +126,32 @@ class ArmPusher:
         half = 0.5 * np.asarray(task.scene.object.extents[:2], dtype=float)
         to_goal = task.goal.X.translation[:2] - p
         base = math.atan2(to_goal[1], to_goal[0]) + math.pi if np.linalg.norm(to_goal) > 1e-3 else yaw
-        wall = task.scene.wall
-        R_O = rot2(yaw)
-        # Candidates around the object, nearest the side away from the goal first: the first one
-        # clear of the wall and within the arm's reach, else the first clear of the wall.
+        R_O, wall = rot2(yaw), task.scene.wall
+        # Candidates around the object, nearest the side away from the goal first, the hand's thin
+        # side toward the object or turned a quarter turn (in a scene with a wall, the one with the
+        # hand body's long side along the wall first: the body then stops the fingers the least
+        # short of it): the first where fingers and hand body come down clear of the wall and
+        # obstacles, within the arm's reach; else the first clear one; else straight behind.
         options = []
         for k in range(12):
             ang = base + (k + 1) // 2 * (math.pi / 6) * (1 if k % 2 else -1)
             d = np.array([math.cos(ang), math.sin(ang)])
             d_O = R_O.T @ d
             pre = p + (float(np.min(half / np.maximum(np.abs(d_O), 1e-9))) + self.start_gap) * d
-            if wall is None or (pre - wall.p_WF[:2]) @ wall.normal_W[:2] > 0.03:
-                options.append((d, pre))
+            hands = [hand_down(np.append(-d, 0.0)), hand_down(np.array([-d[1], d[0], 0.0]))]
+            if wall is not None:        # the hand body's long side along the wall, nearer to it
+                hands.sort(key=lambda R: abs(float(R[:2, 1] @ wall.normal_W[:2])))
+            for R in hands:
+                if not footprint_blocked(FINGERS, pre, R, z, task.scene) and \
+                        not footprint_blocked(HAND_BODY, pre, R, z, task.scene, margin=0.02):
+                    options.append((pre, R))
+                    break
         if not options:
-            options = [(d, pre)]
-        d, pre = next((o for o in options if np.linalg.norm(o[1]) <= REACH), options[0])
-        R = nearest_hand_yaw(hand_down(np.append(-d, 0.0)), backend.robot_state().X_WE.rotation)
+            d = np.array([math.cos(base), math.sin(base)])
+            options = [(p + (float(np.min(half / np.maximum(np.abs(R_O.T @ d), 1e-9))) + self.start_gap) * d,
+                        hand_down(np.append(-d, 0.0)))]
+        pre, R = next((o for o in options if np.linalg.norm(o[0]) <= REACH), options[0])
+        R = nearest_hand_yaw(R, backend.robot_state().X_WE.rotation)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = backend.robot_state().X_WE
         high = max(top + 0.06, tcp.translation[2])
@@ -136,6 +174,7 @@ class LearnedPushController:
     stiffness: float = 1500.0
     leash: float = 0.02             # m the TCP target may run ahead of the TCP
     start_gap: float = 0.04         # m from the object's outline where the policy takes over
+    stall_s: float | None = 3.0     # s without progress toward G_i before a fresh start (None: never)
 
     def __post_init__(self):
         if not isinstance(self.policy, Policy):
@@ -146,8 +185,18 @@ class LearnedPushController:
         arm = ArmPusher(backend, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap)
         action = np.zeros(2)
         t0 = backend.time()
+        progress = Progress(self.stall_s or math.inf, t0)
+        restarts = 0
         while True:
             X = backend.observe_object()
+            e, dyaw = arm.observer.errors(X)
+            if progress.stalled(float(np.linalg.norm(e)) / goal.pos_tol + math.degrees(abs(dyaw)) / goal.rot_tol_deg,
+                                backend.time()):
+                arm.restart()
+                restarts += 1
+                action = np.zeros(2)
+                progress = Progress(self.stall_s or math.inf, backend.time())
+                continue
             obs = arm.observe(X, action)
             if goal.contains(X):
                 # Hold still: done only if the object stays inside once it stops.
@@ -157,10 +206,11 @@ class LearnedPushController:
                 arm.observer.prev = None
                 continue
             if backend.time() - t0 > task.time_limit:
-                e, dyaw = arm.observer.errors(X)
                 return Outcome(False, f"learned push did not reach G_i in {task.time_limit:.0f} s "
-                                      f"({np.linalg.norm(e) * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left)",
-                               {"pos_err": float(np.linalg.norm(e)), "rot_err_deg": math.degrees(abs(dyaw))})
+                                      f"({np.linalg.norm(e) * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left, "
+                                      f"{restarts} restarts)",
+                               {"pos_err": float(np.linalg.norm(e)), "rot_err_deg": math.degrees(abs(dyaw)),
+                                "restarts": restarts})
             action = self.policy(obs)
             arm.command(action)
         p_obj, _ = planar(backend.observe_object())
@@ -171,7 +221,7 @@ class LearnedPushController:
         X = backend.observe_object()
         pos = float(np.linalg.norm(X.translation - goal.X.translation))
         rot = math.degrees(float(np.linalg.norm(pin.log3(goal.X.rotation.T @ X.rotation))))
-        detail = {"pos_err": pos, "rot_err_deg": rot}
+        detail = {"pos_err": pos, "rot_err_deg": rot, "restarts": restarts}
         if not goal.contains(X):
             return Outcome(False, f"learned push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
         return Outcome(True, None, detail)

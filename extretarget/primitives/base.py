@@ -213,6 +213,22 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> bool
     return ok
 
 
+@dataclass
+class Progress:
+    """Progress toward G_i: stalled when the error (in units of the tolerances) has not dropped by
+    `step` for `seconds`."""
+    seconds: float
+    since: float
+    least: float = math.inf
+    step: float = 0.25
+
+    def stalled(self, err: float, t: float) -> bool:
+        if err < self.least - self.step:
+            self.least, self.since = err, t
+            return False
+        return t - self.since > self.seconds
+
+
 class PoseFilter:
     """Exponential smoothing of the tracked object pose with time constant `tau` (s): a moving
     object's estimate for decisions that tracker noise would otherwise flip every frame. Lags a

@@ -31,7 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import (Outcome, PoseFilter, Primitive, Task, confirmed_in, hand_down, move_joints,
+from .base import (Outcome, PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
                    nearest_hand_yaw, observe_mean, retreat, servo, within)
 
 
@@ -41,12 +41,12 @@ def _cross2(a, b) -> float:
 
 #: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
 #: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis).
-_FINGERS = (np.array([0.011, 0.022]), -0.012)
-_HAND = (np.array([0.03, 0.105]), 0.045)
+FINGERS = (np.array([0.011, 0.022]), -0.012)
+HAND_BODY = (np.array([0.03, 0.105]), 0.045)
 
 
-def _blocked(part, c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
-    """Would `part` (_FINGERS or _HAND), TCP at (c, z) with hand rotation R, land on the wall or an
+def footprint_blocked(part, c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
+    """Would `part` (FINGERS or HAND_BODY), TCP at (c, z) with hand rotation R, land on the wall or an
     obstacle?"""
     half, above = part
     g = np.array([(x, y) for x in (-1.0, 0.0, 1.0) for y in (-1.0, -0.5, 0.0, 0.5, 1.0)]) * half
@@ -68,22 +68,6 @@ def _blocked(part, c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> 
 
 def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
     return float(pin.log3(R_goal @ R_now.T)[2])
-
-
-@dataclass
-class _Progress:
-    """Progress toward G_i: stalled when the error (in units of the tolerances) has not dropped by
-    `step` for `seconds`."""
-    seconds: float
-    since: float
-    least: float = math.inf
-    step: float = 0.25
-
-    def stalled(self, err: float, t: float) -> bool:
-        if err < self.least - self.step:
-            self.least, self.since = err, t
-            return False
-        return t - self.since > self.seconds
 
 
 @dataclass
@@ -112,7 +96,7 @@ class PushController:
         blocked_at = np.zeros(2)
         cmd = None                      # commanded TCP position, rate-limited toward the target
         s_held = None                   # contact offset along the face pushed
-        progress = _Progress(self.stall_s, t0)
+        progress = Progress(self.stall_s, t0)
         self._posture, self._first = task.posture, True
         backend.command_gripper(0.0)
         observe = PoseFilter(self.filter_tau)
@@ -245,8 +229,8 @@ class PushController:
         """Can the fingers get down beside face f at p_c, with the hand either way round?"""
         at = p_c + 0.02 * f["n"]
         hands = cls._hands(f)
-        return not _blocked(_FINGERS, at, hands[0], z, scene) and \
-            any(not _blocked(_HAND, at, R, z, scene, margin=0.02) for R in hands)
+        return not footprint_blocked(FINGERS, at, hands[0], z, scene) and \
+            any(not footprint_blocked(HAND_BODY, at, R, z, scene, margin=0.02) for R in hands)
 
     @classmethod
     def _hand(cls, f: dict, p_c, z: float, R_now, scene) -> np.ndarray:
@@ -255,7 +239,7 @@ class PushController:
         turned hand would not."""
         at = p_c + 0.02 * f["n"]
         hands = cls._hands(f)
-        R = next((R for R in hands if not _blocked(_HAND, at, R, z, scene, margin=0.02)), hands[0])
+        R = next((R for R in hands if not footprint_blocked(HAND_BODY, at, R, z, scene, margin=0.02)), hands[0])
         return nearest_hand_yaw(R, R_now)
 
     @staticmethod
@@ -284,7 +268,7 @@ class PushController:
         high = top + 0.04
         # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is closer.
         standoff = next((d for d in (0.04, 0.03, 0.024, 0.018)
-                         if not _blocked(_FINGERS, p_c + d * f["n"], R, z, task.scene)), 0.018)
+                         if not footprint_blocked(FINGERS, p_c + d * f["n"], R, z, task.scene)), 0.018)
         pre = np.append(p_c + standoff * f["n"], z)
         if tcp.translation[2] < high:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
