@@ -16,14 +16,17 @@ app = typer.Typer(add_completion=False, no_args_is_help=True,
 
 
 @app.command()
-def validate(files: list[Path] = typer.Argument(..., help="Scene, demo or plan YAML files.")):
-    """Check scenes, demos and plans against the file formats."""
+def validate(files: list[Path] = typer.Argument(..., help="Scene, demo, plan or suite YAML files.")):
+    """Check scenes, demos, plans and experiment suites against the file formats."""
     from .formats import load_any
+    from .formats.loader import read_yaml
+    from .report.suite import load_suite
 
     bad = 0
     for f in files:
         try:
-            model = load_any(f)
+            data, _ = read_yaml(f)
+            model = load_suite(f) if isinstance(data, dict) and "cells" in data else load_any(f)
         except FormatError as e:
             err_console.print(f"[bold red]error:[/] {e}", highlight=False, soft_wrap=True)
             bad += 1

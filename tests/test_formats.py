@@ -251,3 +251,18 @@ def test_validate_cli_exit_codes(tmp_path):
     res = runner.invoke(app, ["validate", str(good), str(bad)])
     assert res.exit_code == 2
     assert "Traceback" not in res.output and f"{bad}:2: wall.x:" in " ".join(res.output.split())
+
+
+def test_validate_checks_experiment_suites(tmp_path):
+    from typer.testing import CliRunner
+
+    from extretarget.cli import app
+    runner = CliRunner()
+    suites = SCENES / "suites"
+    ok = runner.invoke(app, ["validate", *map(str, sorted(suites.glob("*.yaml")))])
+    assert ok.exit_code == 0 and ok.output.count("(suite)") == len(list(suites.glob("*.yaml"))), ok.output
+    bad = write(tmp_path, "suite.yaml", "name: s\ncells:\n  - {name: a, demo: none.yaml, scene: none.yaml, "
+                                        "objects: [cracker], push: learnt}\n")
+    res = runner.invoke(app, ["validate", str(bad)])
+    out = " ".join(res.output.split())
+    assert res.exit_code == 2 and "Traceback" not in res.output and f"{bad}:3: cells[0]" in out, res.output

@@ -1,0 +1,36 @@
+# Issue 6: Table I's tasks with pushes, the learned push against the designed one on the same
+# trials (same seeds, the same placements of the object). Run:
+#   extretarget report run scenes/suites/learned_push.yaml --workers 2 --out out/learned_push
+# Paths are relative to this file.
+name: learned_push
+description: Table I tasks with pushes (avoidance, storage, push-pivot-grasp, retrieval), learned vs designed push
+seed: 0
+trials: 5                       # per object and cell, as the paper suite
+pose_noise: [0.0, 0.0]
+start_jitter: [0.02, 10.0]
+
+cells:
+  - {name: avoidance_learned, label: "Avoidance, learned", demo: ../../demos/avoidance.yaml,
+     scene: ../avoidance_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     push: learned, paper: avoidance}
+  - {name: avoidance_designed, label: "Avoidance, designed", demo: ../../demos/avoidance.yaml,
+     scene: ../avoidance_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     paper: avoidance}
+  - {name: storage_learned, label: "Storage, learned", demo: ../../demos/storage.yaml,
+     scene: ../storage_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     push: learned, paper: storage}
+  - {name: storage_designed, label: "Storage, designed", demo: ../../demos/storage.yaml,
+     scene: ../storage_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     paper: storage}
+  - {name: grasping_learned, label: "Grasping, learned", demo: ../../demos/grasping.yaml,
+     scene: ../grasping_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     push: learned, paper: grasping}
+  - {name: grasping_designed, label: "Grasping, designed", demo: ../../demos/grasping.yaml,
+     scene: ../grasping_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     paper: grasping}
+  - {name: retrieval_learned, label: "Retrieval, learned", demo: ../../demos/retrieval.yaml,
+     scene: ../retrieval_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     push: learned, paper: retrieval}
+  - {name: retrieval_designed, label: "Retrieval, designed", demo: ../../demos/retrieval.yaml,
+     scene: ../retrieval_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
+     paper: retrieval}
