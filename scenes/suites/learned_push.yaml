@@ -34,3 +34,9 @@ cells:
   - {name: retrieval_designed, label: "Retrieval, designed", demo: ../../demos/retrieval.yaml,
      scene: ../retrieval_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
      paper: retrieval}
+
+comparisons:
+  - {name: avoidance, title: "Avoidance: learned against designed push (Fisher's exact test)", a: avoidance_designed, b: avoidance_learned}
+  - {name: storage, title: "Storage: learned against designed push", a: storage_designed, b: storage_learned}
+  - {name: grasping, title: "Grasping: learned against designed push", a: grasping_designed, b: grasping_learned}
+  - {name: retrieval, title: "Retrieval: learned against designed push", a: retrieval_designed, b: retrieval_learned}
