@@ -123,3 +123,31 @@ def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
     with SimBackend(scene) as b:
         out = LearnedPushController(still, stall_s=None)(b, Task(goal=goal, scene=scene, time_limit=6.0))
     assert out.detail["restarts"] == 0
+
+
+def test_a_restart_with_the_object_unmoved_starts_from_another_side():
+    """Starting again from the same place repeats the same push: with the object where the last
+    start left it the next start is the next candidate around it; once the object has moved the
+    first candidate (behind it, away from the goal) again."""
+    import numpy as np
+    import pinocchio as pin
+
+    from extretarget.backends.sim import SimBackend
+    from extretarget.formats import GoalBall
+    from extretarget.learn.env import OBS_DIM
+    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.base import Task
+
+    scene = _arm_scene((0.45, 0.0), 0.0)
+    goal = GoalBall(xyz=[0.6, 0.0, 0.025], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
+    with SimBackend(scene) as b:
+        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        first = arm.tcp_xy()
+        assert first[0] < 0.45 - 0.05                  # behind the object, away from the goal
+        arm.restart()
+        second = arm.tcp_xy()
+        assert arm.turn == 1 and np.linalg.norm(second - first) > 0.03
+        X = b.object_pose()
+        b.set_object_pose(pin.SE3(X.rotation, X.translation + np.array([0.03, 0.0, 0.0])))
+        arm.restart()
+        assert arm.turn == 0 and np.linalg.norm(arm.tcp_xy() - (first + [0.03, 0.0])) < 0.01

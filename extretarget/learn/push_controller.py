@@ -12,8 +12,9 @@ controller first brings the TCP down 4 cm behind the object (over the top, as th
 re-contacts), where fingers and hand body clear the wall and obstacles, within the arm's reach
 where it can; the policy then chooses its own contacts. The policy was trained on 10 s episodes
 from such starts; a push that makes no progress for `stall_s` (the hand held off by the wall, the
-arm at its reach, the object against an obstacle) gets a new start from where the object now is,
-as the designed push gives up a face that makes no progress.
+arm at its reach, the object against an obstacle) gets a new start from where the object now is
+(from the next side if it has not moved), as the designed push gives up a face that makes no
+progress.
 """
 
 from __future__ import annotations
@@ -65,13 +66,16 @@ class ArmPusher:
         # with obstacles the scene's.
         self.sees_hand, self.sees_obstacles = obs_layout(obs_dim)
         self.posture = task.posture
+        self.turn = 0
         self.start()
 
-    def start(self) -> None:
-        """The policy's episode start: the approach, a fresh observer (no velocity history yet) and the
-        velocity target at the TCP."""
+    def start(self, turn: int = 0) -> None:
+        """The policy's episode start: the approach (from the `turn`-th candidate side), a fresh
+        observer (no velocity history yet) and the velocity target at the TCP."""
         b, task = self.backend, self.task
-        self.R, self.posture = self._approach(b.observe_object(), self.posture)
+        X = b.observe_object()
+        self.R, self.posture = self._approach(X, self.posture, turn)
+        self.X_start = X
         hand = math.atan2(self.R[1, 0], self.R[0, 0]) if self.sees_hand else None
         self.observer = Observer(task.goal.X, task.scene.object, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand,
                                  obstacles=task.scene.obstacles if self.sees_obstacles else None)
@@ -80,12 +84,18 @@ class ArmPusher:
 
     def restart(self) -> None:
         """Off the object (2 cm away from its centre, then up) and a new start behind it, as at the
-        beginning: a push that stalled gets another episode from where the object now is."""
+        beginning: a push that stalled gets another episode from where the object now is. If the
+        object has not moved since the last start (1 cm, 5 deg), the same start would repeat the
+        same push: the start is then the next candidate around the object."""
         p_obj, _ = planar(self.backend.observe_object())
         away = self.tcp_xy() - p_obj
         away = 0.02 * away / max(float(np.linalg.norm(away)), 1e-6)
         retreat(self.backend, up=0.0, back_W=np.append(away, 0.0), q_null=self.posture)
-        self.start()
+        X = self.backend.observe_object()
+        moved = float(np.linalg.norm(X.translation - self.X_start.translation)) > 0.01 or \
+            geometry.rotation_angle(X.rotation, self.X_start.rotation) > math.radians(5.0)
+        self.turn = 0 if moved else self.turn + 1
+        self.start(self.turn)
 
     def tcp_xy(self) -> np.ndarray:
         return self.backend.robot_state().X_WE.translation[:2].copy()
@@ -119,7 +129,7 @@ class ArmPusher:
                                        q_null=self.posture)
         hold(self.backend, seconds)
 
-    def _approach(self, X: pin.SE3, posture):
+    def _approach(self, X: pin.SE3, posture, turn: int = 0):
         """TCP down beside the object, on the side away from the goal (clear of the wall)."""
         backend, task, z = self.backend, self.task, self.z
         p, yaw = planar(X)
@@ -150,7 +160,8 @@ class ArmPusher:
             d = np.array([math.cos(base), math.sin(base)])
             options = [(p + (float(np.min(half / np.maximum(np.abs(R_O.T @ d), 1e-9))) + self.start_gap) * d,
                         hand_down(np.append(-d, 0.0)))]
-        pre, R = next((o for o in options if np.linalg.norm(o[0]) <= REACH), options[0])
+        reach = [o for o in options if np.linalg.norm(o[0]) <= REACH] or options
+        pre, R = reach[turn % len(reach)]
         R = nearest_hand_yaw(R, backend.robot_state().X_WE.rotation)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = backend.robot_state().X_WE
