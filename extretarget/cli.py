@@ -114,6 +114,8 @@ def execute(
     start_jitter: str = typer.Option("0,0", "--start-jitter", metavar="POS_M,YAW_DEG",
                                      help="Place the object up to this far / turned from the scene's pose, from --seed."),
     push: str = typer.Option("designed", "--push", help="Push controller."),
+    push_policy: Optional[Path] = typer.Option(None, "--push-policy", help="The learned push's policy .npz "
+                                               "(default: policies/push.npz); needs --push learned."),
     video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
     gui: bool = typer.Option(False, "--gui", help="Show the PyBullet GUI."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
@@ -129,6 +131,10 @@ def execute(
         fail(f"unknown backend {backend!r} (available: sim)")
     noise = parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
     jitter = parse_pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
+    if push_policy is not None and push != "learned":
+        fail("--push-policy needs --push learned")
+    if push_policy is not None and not push_policy.is_file():
+        fail(f"--push-policy: policy not found: {push_policy}")
     for path in (output, video):
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -138,7 +144,7 @@ def execute(
         with err_console.status("executing..."):
             result = run_trial(demo, scene, object=object_name, seed=seed, retarget_x=not no_retarget_x,
                                pose_noise=noise, push=push, plan=plan, video=video, gui=gui,
-                               start_jitter=jitter)
+                               start_jitter=jitter, push_policy=push_policy)
     except (FormatError, ValueError) as e:
         fail(str(e))
     if output is not None:

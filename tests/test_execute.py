@@ -69,3 +69,18 @@ def test_unreachable_goal_fails_the_primitive(tmp_path, monkeypatch):
 def test_unknown_push_controller_is_bad_input():
     with pytest.raises(ValueError, match="push controller"):
         execute.run_trial(DEMO, SCENE, push="telepathic")
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--push-policy", "policies/push.npz"], "--push-policy needs --push learned"),
+    (["--push", "learned", "--push-policy", "none.npz"], "--push-policy: policy not found: none.npz"),
+])
+def test_execute_push_policy_bad_options_exit_2_in_one_line(args, says, tmp_path):
+    from typer.testing import CliRunner
+
+    from extretarget.cli import app
+
+    out = tmp_path / "trial.json"
+    res = CliRunner().invoke(app, ["execute", str(DEMO), str(SCENE), *args, "-o", str(out)])
+    assert res.exit_code == 2 and says in " ".join(res.output.split()) and "Traceback" not in res.output, res.output
+    assert not out.exists()
