@@ -318,15 +318,15 @@ def test_starting_from_a_policy_file_keeps_its_actions_and_warms_the_critic_alon
     assert not all(torch.equal(a, b) for a, b in zip(critic0, hand.critic.parameters()))
 
 
-@pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
-def test_shipped_policy_metadata_and_inference():
-    pol = Policy.load(SHIPPED)
-    meta = json.loads(SHIPPED.with_suffix(".json").read_text())
+@pytest.mark.parametrize("path", sorted((ROOT / "policies").glob("*.npz")), ids=lambda p: p.name)
+def test_policies_metadata_and_inference(path):
+    pol = Policy.load(path)
+    meta = json.loads(path.with_suffix(".json").read_text())
     effector = meta["observation"].get("effector", "fingertip")
     obstacles = meta["observation"].get("obstacles", False)
     assert pol.obs_dim == meta["observation"]["dim"] == obs_dim(effector, obstacles)
     assert meta["observation"]["names"] == list(obs_names(effector, obstacles))
-    assert SHIPPED.stat().st_size < 1_000_000
+    assert path.stat().st_size < 1_000_000
     a = pol(np.zeros((4, pol.obs_dim)))
     assert a.shape == (4, 2) and np.all(np.abs(a) <= 1.0)
 
