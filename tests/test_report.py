@@ -26,7 +26,7 @@ from extretarget.formats import FormatError, StepResult, TrialResult
 from extretarget.formats.loader import read_yaml
 from extretarget.report import paper, stats
 from extretarget.report.cli import app
-from extretarget.report.runner import append_line, read_records, run_suite
+from extretarget.report.runner import append_line, execute_trial, read_records, run_suite
 from extretarget.report.suite import derive_seed, load_suite, plan_trials, trial_key
 from extretarget.report.tables import collect, failure_counts, show
 
@@ -212,6 +212,10 @@ def test_seeds_and_keys(suite_file):
     (("name: short", "name: grasping"), ":17: cells[2].name: duplicate cell name 'grasping'"),
     (("  - name: grasping_ablation\n", "  - name: grasping_ablation\n    pose_noise: [-0.01, 2]\n"),
      ":12: cells[1].pose_noise[0]: Input should be greater than or equal to 0"),
+    (("paper: grasping\n", "paper: grasping\n    push: learned\n    push_policy: ../none.npz\n"),
+     ":12: cells[0].push_policy: push_policy file not found"),
+    (("paper: grasping\n", "paper: grasping\n    push_policy: ../demo.yaml\n"),
+     ":11: cells[0].push_policy: push_policy needs push: learned"),
 ])
 def test_suite_errors_are_one_line_with_location(suite_file, edit, where):
     suite_file.write_text(suite_text().replace(*edit, 1))
@@ -456,3 +460,32 @@ def test_start_jitter_places_the_object_per_seed():
     c = run_trial(demo, scene, seed=2, **kw)
     assert a.start_jitter == [0.02, 10.0] and a.success and c.success
     assert a.sim_time == b.sim_time and a.sim_time != c.sim_time
+
+
+def test_learned_push_trials_are_keyed_by_their_policy_file(suite_file, tmp_path):
+    """A learned-push cell's trials depend on the policy's bytes: another policy file (or the shipped
+    one retrained) is another trial, not a stale result; designed cells keep their keys."""
+    import shutil
+
+    root = TESTS.parent / "policies"
+    shutil.copy(root / "push_60min.npz", suite_file.parent / "other.npz")
+    text = suite_text().replace("paper: grasping\n", "paper: grasping\n    push: learned\n", 1)
+    suite_file.write_text(text)
+    shipped = plan_trials(load_suite(suite_file))
+    suite_file.write_text(text.replace("push: learned\n", "push: learned\n    push_policy: other.npz\n", 1))
+    other = plan_trials(load_suite(suite_file))
+    learned = [(a, b) for a, b in zip(shipped.trials, other.trials) if a.cell == "grasping"]
+    assert learned and all(a.key != b.key for a, b in learned)
+    assert all(a.push_policy == str(root / "push.npz") and b.push_policy == str(suite_file.parent / "other.npz")
+               for a, b in learned)
+    assert all(a.key == b.key and a.push_policy is None
+               for a, b in zip(shipped.trials, other.trials) if a.cell != "grasping")
+    # The trial function is handed the policy.
+    seen = {}
+
+    def trial(demo, scene, **kw):
+        seen.update(kw)
+        return fake_trial(demo, scene, **{k: v for k, v in kw.items() if k != "push_policy"})
+
+    execute_trial(trial, learned[0][1])
+    assert seen["push"] == "learned" and seen["push_policy"] == suite_file.parent / "other.npz"

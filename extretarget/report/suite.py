@@ -51,9 +51,10 @@ class CellSpec(Strict):
     pose_noise: Noise | None = None      # perception noise [m, deg]; default: the suite's
     start_jitter: Noise | None = None    # seeded start placement [m, deg]; default: the suite's
     push: Literal["designed", "learned"] = "designed"
+    push_policy: str | None = None       # the learned push's policy .npz; default: the shipped one
     paper: str | None = None             # key of the hardware counterpart in report.paper.CELLS
 
-    @field_validator("demo", "scene")
+    @field_validator("demo", "scene", "push_policy")
     @classmethod
     def _path(cls, v: str, info: ValidationInfo):
         ctx = info.context or {}
@@ -63,6 +64,13 @@ class CellSpec(Strict):
         if ctx.get("check_files", True) and not path.is_file():
             raise ValueError(f"{info.field_name} file not found: {path}")
         return str(path)
+
+    @field_validator("push_policy")
+    @classmethod
+    def _policy_needs_learned(cls, v, info: ValidationInfo):
+        if v is not None and info.data.get("push") != "learned":
+            raise ValueError("push_policy needs push: learned")
+        return v
 
     @field_validator("objects")
     @classmethod
@@ -179,6 +187,7 @@ class TrialSpec:
     pose_noise: tuple[float, float]
     push: str
     start_jitter: tuple[float, float] = (0.0, 0.0)
+    push_policy: str | None = None
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -226,6 +235,7 @@ def plan_trials(suite: Suite) -> SuitePlan:
     """
     demo_hash: dict[str, dict] = {}
     scene_hash: dict[str, str] = {}
+    policy_hash: dict[str, str] = {}
     primitives: dict[str, list[str]] = {}
     trials = []
     for cell in suite.cells:
@@ -238,6 +248,12 @@ def plan_trials(suite: Suite) -> SuitePlan:
             scene_hash[cell.scene] = _sha256(cell.scene)
         d = demo_hash[cell.demo]
         primitives[cell.name] = d["primitives"]
+        policy = None
+        if cell.push == "learned":
+            from ..learn.push_controller import DEFAULT_POLICY
+            policy = cell.push_policy or str(DEFAULT_POLICY)
+            if policy not in policy_hash:
+                policy_hash[policy] = _sha256(policy)
         for obj in cell.objects:
             entry = catalogue_entry(obj).model_dump(mode="json", by_alias=True)
             for index in range(cell.trials):
@@ -248,9 +264,11 @@ def plan_trials(suite: Suite) -> SuitePlan:
                           "push": cell.push}
                 if any(cell.start_jitter):   # keys of earlier runs without jitter stay valid
                     config["start_jitter"] = list(cell.start_jitter)
+                if cell.push == "learned":   # another policy file is another trial
+                    config["push_policy"] = policy_hash[policy]
                 trials.append(TrialSpec(key=trial_key(config), cell=cell.name, object=obj,
                                         index=index, seed=seed, demo=cell.demo, scene=cell.scene,
                                         retarget_x=cell.retarget_x,
                                         pose_noise=tuple(cell.pose_noise), push=cell.push,
-                                        start_jitter=tuple(cell.start_jitter)))
+                                        start_jitter=tuple(cell.start_jitter), push_policy=policy))
     return SuitePlan(suite, trials, primitives)
