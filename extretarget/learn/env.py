@@ -270,10 +270,10 @@ class Observer:
     def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT,
                  hand_yaw: float | None = None, obstacles=None):
         self.p_g, self.yaw_g = planar(X_WG)
-        # The obstacles' inputs (None: a policy without them): centre, yaw and half size per obstacle.
+        # The obstacles' inputs (None: a policy without them): centre, yaw, its rotation and half size.
         self.obstacles = None if obstacles is None else [
-            (np.asarray(ob.xy, dtype=float), math.radians(ob.yaw_deg), 0.5 * np.asarray(ob.size[:2], dtype=float))
-            for ob in obstacles]
+            (np.asarray(ob.xy, dtype=float), math.radians(ob.yaw_deg), rot2(math.radians(ob.yaw_deg)),
+             0.5 * np.asarray(ob.size[:2], dtype=float)) for ob in obstacles]
         # The hand effector's extra inputs; a fingertip (None) has no orientation.
         self.hand = () if hand_yaw is None else (math.sin(2.0 * (hand_yaw - self.yaw_g)),
                                                  math.cos(2.0 * (hand_yaw - self.yaw_g)))
@@ -312,14 +312,15 @@ class Observer:
         if self.obstacles is None:
             return ()
         best, near = None, OBSTACLE_RANGE
-        for c, yaw, half in self.obstacles:
-            d = surface_distance(rot2(yaw).T @ (p_obj_W - c), half)
+        for ob in self.obstacles:
+            c, _, R, half = ob
+            d = surface_distance(R.T @ (p_obj_W - c), half)
             if d < near:
-                best, near = (c, yaw, half), d
+                best, near = ob, d
         if best is None:
             return (0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, OBSTACLE_RANGE)
-        c, yaw, half = best
-        tip = surface_distance(rot2(yaw).T @ (p_tip_W - c), half) - FINGER_RADIUS
+        c, yaw, R, half = best
+        tip = surface_distance(R.T @ (p_tip_W - c), half) - FINGER_RADIUS
         a = 2.0 * (yaw - self.yaw_g)
         return (1.0, *(self.R_g.T @ (c - self.p_g)), math.sin(a), math.cos(a), *half, min(tip, OBSTACLE_RANGE))
 

@@ -218,10 +218,10 @@ def main(argv=None) -> None:
     from .push_controller import DEFAULT_POLICY
     policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
     if a.what == "floating":
-        results = floating_success(policy, obstacles=a.obstacles)
+        tasks = heldout_tasks(obstacles=a.obstacles)
+        results = floating_success(policy, tasks, obstacles=a.obstacles)
         res = summarise(results) | {"effector": policy_effector(policy), "obstacles": a.obstacles}
         if a.obstacles:
-            tasks = heldout_tasks(obstacles=True)
             res["with_obstacle"] = summarise([r for r, t in zip(results, tasks) if t.obstacles])
         console.print(res)
         if a.json:

@@ -82,15 +82,19 @@ class ArmPusher:
         self.target = b.robot_state().X_WE.translation.copy()
         self.target[2] = self.z
 
+    def back_off(self, distance: float, up: float) -> None:
+        """The TCP `distance` straight away from the object's centre, then `up`."""
+        p_obj, _ = planar(self.backend.observe_object())
+        away = self.tcp_xy() - p_obj
+        away = distance * away / max(float(np.linalg.norm(away)), 1e-6)
+        retreat(self.backend, up=up, back_W=np.append(away, 0.0), q_null=self.posture)
+
     def restart(self) -> None:
         """Off the object (2 cm away from its centre, then up) and a new start behind it, as at the
         beginning: a push that stalled gets another episode from where the object now is. If the
         object has not moved since the last start (1 cm, 5 deg), the same start would repeat the
         same push: the start is then the next candidate around the object."""
-        p_obj, _ = planar(self.backend.observe_object())
-        away = self.tcp_xy() - p_obj
-        away = 0.02 * away / max(float(np.linalg.norm(away)), 1e-6)
-        retreat(self.backend, up=0.0, back_W=np.append(away, 0.0), q_null=self.posture)
+        self.back_off(0.02, up=0.0)
         X = self.backend.observe_object()
         moved = float(np.linalg.norm(X.translation - self.X_start.translation)) > 0.01 or \
             geometry.rotation_angle(X.rotation, self.X_start.rotation) > math.radians(5.0)
@@ -224,14 +228,11 @@ class LearnedPushController:
                                 "restarts": restarts})
             action = self.policy(obs)
             arm.command(action)
-        p_obj, _ = planar(backend.observe_object())
-        away = backend.robot_state().X_WE.translation[:2] - p_obj
-        away = 0.03 * away / max(float(np.linalg.norm(away)), 1e-6)
-        retreat(backend, up=0.06, back_W=np.append(away, 0.0), q_null=arm.posture)
+        arm.back_off(0.03, up=0.06)
         hold(backend, 0.3)
         X = backend.observe_object()
         pos = float(np.linalg.norm(X.translation - goal.X.translation))
-        rot = math.degrees(float(np.linalg.norm(pin.log3(goal.X.rotation.T @ X.rotation))))
+        rot = math.degrees(geometry.rotation_angle(goal.X.rotation, X.rotation))
         detail = {"pos_err": pos, "rot_err_deg": rot, "restarts": restarts}
         if not goal.contains(X):
             return Outcome(False, f"learned push ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
