@@ -11,9 +11,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from extretarget.learn.env import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Observer, PushEnv, PushTask,
+from extretarget.learn.env import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Judge, Observer, PushEnv, PushTask,
                                    heldout_tasks, obs_dim, obs_names, planar, sample_object,
-                                   sample_task, training_scene, wrap)
+                                   sample_task, training_scene, within_reach, wrap)
 from extretarget.learn.policy import Policy, PolicyError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,6 +46,54 @@ def test_heldout_tasks_are_fixed_and_within_spec():
     # Training draws other tasks than the held-out set.
     train = sample_task(np.random.default_rng(0), scene, sample_object(np.random.default_rng(0)))
     assert not any(np.allclose(train.X_goal.homogeneous, t.X_goal.homogeneous) for t in a)
+
+
+def test_open_goals_reach_out_to_open_x_max_and_no_farther():
+    rng = np.random.default_rng(5)
+    scene = training_scene()
+    for x_max in (0.52, 0.66):
+        xs = [sample_task(rng, scene, sample_object(rng), at_wall=False, open_x_max=x_max).X_goal.translation[0]
+              for _ in range(80)]
+        # (Short of 0.66: an open goal also keeps 8 cm from the wall at 0.75.)
+        assert 0.35 <= min(xs) and max(xs) <= x_max and max(xs) > min(x_max - 0.05, 0.56)
+    # The default is the held-out tasks' space: heldout_tasks() is unchanged by the option.
+    same = heldout_tasks(20, open_x_max=0.52)
+    assert all(np.allclose(x.X_goal.homogeneous, y.X_goal.homogeneous) for x, y in zip(same, heldout_tasks(20)))
+    assert max(t.X_goal.translation[0] for t in heldout_tasks(100, open_x_max=0.66) if not t.at_wall) > 0.52
+
+
+def test_within_reach_fades_out_only_the_outward_velocity():
+    p = np.array([REACH, 0.0])
+    assert np.allclose(within_reach(np.array([0.1, 0.05]), p), [0.0, 0.05])     # outward part gone
+    assert np.allclose(within_reach(np.array([-0.1, 0.05]), p), [-0.1, 0.05])   # inward kept
+    assert np.allclose(within_reach(np.array([0.1, 0.0]), np.array([REACH - 0.03, 0.0])), [0.1, 0.0])
+    assert np.allclose(within_reach(np.array([0.1, 0.0]), np.array([REACH - 0.01, 0.0])), [0.05, 0.0])
+
+
+def test_fingertip_with_reach_stops_at_the_arms_reach():
+    e = PushEnv(seed=6, reach=True)
+    try:
+        e.reset(_straight_task(e, math.pi / 2))
+        for _ in range(60):
+            e.step(np.array([0.0, -1.0]))
+        r = float(np.linalg.norm(e.tip_xy()))
+        assert REACH - 0.02 < r < REACH + 0.005
+    finally:
+        e.close()
+
+
+def test_settled_success_needs_the_object_at_rest_in_the_goal():
+    obj = sample_object(None, "cracker", randomise=False)
+    G = pin.SE3(np.eye(3), np.array([0.5, 0.0, 0.5 * obj.extents[2]]))
+    obs = Observer(G, obj, None)
+    moving = pin.SE3(np.eye(3), G.translation + [0.005, 0.0, 0.0])   # 5 cm/s at 10 Hz
+    for settle, expect in ((False, True), (True, False)):
+        judge = Judge(obs, G, np.zeros(2), settle=settle)
+        assert judge(moving, np.zeros(2), 1)[1] is expect
+    judge = Judge(obs, G, np.zeros(2), settle=True)
+    judge(moving, np.zeros(2), 1)
+    still = pin.SE3(np.eye(3), moving.translation + [0.0005, 0.0, 0.0])
+    assert judge(still, np.zeros(2), 2)[1]                      # inside and at rest
 
 
 def test_domain_randomisation_ranges():
@@ -335,6 +383,7 @@ def test_policies_metadata_and_inference(path):
     (["--effector", "gripper"], "--effector must be one of fingertip, hand"),
     (["--init", "nowhere.pt"], "--init: checkpoint not found: nowhere.pt"),
     (["--max-dist", "0.02"], "--max-dist must exceed 0.05 m"),
+    (["--open-x-max", "0.8"], "--open-x-max must lie in (0.35, 0.72] m"),
     (["-o", "push.pt"], "-o must name an .npz file"),
 ])
 def test_train_push_bad_options_exit_2_in_one_line(args, says, tmp_path, monkeypatch):

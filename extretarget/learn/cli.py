@@ -16,6 +16,12 @@ def train_push(
     effector: str = typer.Option("fingertip", "--effector", help="End effector: fingertip, hand (floating: "
                                  "the Panda's hand and closed fingers) or panda (the simulated arm)."),
     max_dist: float = typer.Option(0.30, "--max-dist", help="Training starts at most this far from the goal (m)."),
+    open_x_max: float = typer.Option(0.52, "--open-x-max", help="Goals not at the wall (training and held-out) "
+                                     "lie at x 0.35 m to this (m)."),
+    reach: bool = typer.Option(False, "--reach", help="Keep the fingertip within the arm's reach (74 cm "
+                               "from its base), as the hand always is."),
+    settle: bool = typer.Option(False, "--settle", help="Success needs the object at rest in the goal "
+                                "(training and held-out), as on the arm; else inside it."),
     init: Path = typer.Option(None, "--init", help="Continue from this checkpoint.pt, or start from a "
                               "policy .npz (actor only; its critic is learned first), e.g. to fine-tune on the hand."),
     init_std: float = typer.Option(0.09, "--init-std", help="Action std when starting from a policy .npz."),
@@ -36,6 +42,8 @@ def train_push(
         fail(f"--effector must be one of {', '.join(EFFECTORS)}, got {effector!r}")
     if obstacles and effector == "panda":
         fail("--obstacles trains on a floating effector (fingertip or hand), not on the panda")
+    if not 0.35 < open_x_max <= 0.72:
+        fail("--open-x-max must lie in (0.35, 0.72] m (the task space's x range)")
     if max_dist <= 0.05 or (lr is not None and lr <= 0) or init_std <= 0:
         fail("--max-dist must exceed 0.05 m and --lr and --init-std be positive")
     if init is not None and not init.is_file():
@@ -50,7 +58,8 @@ def train_push(
 
     cfg = TrainConfig(minutes=minutes, seed=seed, workers=workers, eval_every=eval_every, effector=effector,
                       max_dist=max_dist, init=None if init is None else str(init), init_std=init_std,
-                      obstacles=obstacles)
+                      obstacles=obstacles, open_x_max=open_x_max, reach=reach,
+                      settle=settle)
     try:
         meta = train(output, cfg, ppo_config(lr), console=console)
     except ValueError as e:                 # e.g. --init's inputs do not begin this observation

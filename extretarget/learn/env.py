@@ -51,6 +51,8 @@ HAND_CLEARANCE = 0.039               # m from the TCP up to the hand body's unde
 REACH = 0.74                         # m from the Panda's base axis: farther out the elbow hits its limit
 FINGER_FORCE = 30.0                  # N, the sliding joints' motor limit (Cartesian impedance pushes ~this)
 POS_TOL, ROT_TOL = 0.02, 0.25        # success: the authors' sim tolerance (m, rad)
+SETTLE_SPEED, SETTLE_RATE = 0.01, 0.05   # m/s, rad/s: at rest (Judge(settle=True))
+OPEN_X_MAX = 0.52                    # m, the farthest goal not at the wall (its x) by default
 WALL_RANGE = 0.4                     # m; a wall farther from the goal is reported as absent
 OBS_DIM, ACT_DIM = 21, 2
 STANDARD = tuple(objects_of_class("standard"))
@@ -115,6 +117,16 @@ def tip_height(obj: ObjectSpec) -> float:
     return max(0.5 * float(obj.extents[2]), 0.02)
 
 
+def within_reach(v_W: np.ndarray, p_xy: np.ndarray, reach: float = REACH) -> np.ndarray:
+    """The planar velocity v_W at p_xy with its outward part faded out over the last 2 cm before
+    `reach`: the arm's workspace (the robot's base is the world origin)."""
+    r = float(np.linalg.norm(p_xy))
+    out = float(v_W @ p_xy) / max(r, 1e-9)
+    if out <= 0.0:
+        return v_W
+    return v_W - out * min(max((r - reach) / 0.02 + 1.0, 0.0), 1.0) * p_xy / max(r, 1e-9)
+
+
 def surface_distance(p_O: np.ndarray, half: np.ndarray) -> float:
     """Signed distance of a point (box frame, 2-D) to the box's rectangle outline."""
     q = np.abs(p_O) - half
@@ -148,10 +160,11 @@ def sample_object(rng: np.random.Generator, name: str | None = None, randomise: 
 
 
 def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_wall: bool | None = None,
-                noise: bool = True, max_dist: float = 0.30,
+                noise: bool = True, max_dist: float = 0.30, open_x_max: float = OPEN_X_MAX,
                 obstacle_rng: np.random.Generator | None = None) -> PushTask:
     """A start and goal for `obj` in `scene` within the Panda's reach (x 0.28-0.72 m, |y| < 0.35 m),
-    the start 5 cm to `max_dist` from the goal; with `obstacle_rng`, P_OBSTACLE of the tasks get an
+    the start 5 cm to `max_dist` from the goal, a goal not at the wall at x 0.35 m to `open_x_max`
+    (and 8 cm or more from the wall); with `obstacle_rng`, P_OBSTACLE of the tasks get an
     obstacle beside the path (drawn from it, so the tasks are otherwise those drawn without)."""
     wall = scene.wall
     if at_wall is None:
@@ -165,7 +178,7 @@ def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_w
             X_g.translation += (rng.uniform(0.0, 0.01) - scene.wall_clearance(X_g, obj)) * wall.normal_W
             away = math.atan2(wall.normal_W[1], wall.normal_W[0]) + rng.uniform(-1.2, 1.2)
         else:
-            X_g = _rest(obj, (rng.uniform(0.35, 0.52), rng.uniform(-0.22, 0.22)), rng.uniform(-math.pi, math.pi))
+            X_g = _rest(obj, (rng.uniform(0.35, open_x_max), rng.uniform(-0.22, 0.22)), rng.uniform(-math.pi, math.pi))
             away = rng.uniform(-math.pi, math.pi)
         p_g, yaw_g = planar(X_g)
         p_s = p_g + rng.uniform(0.05, max_dist) * np.array([math.cos(away), math.sin(away)])
@@ -253,13 +266,14 @@ def _tip_start(rng, X_s: pin.SE3, obj: ObjectSpec, wall: Wall | None):
 
 
 def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None,
-                  obstacles: bool = False) -> list[PushTask]:
+                  obstacles: bool = False, open_x_max: float = OPEN_X_MAX) -> list[PushTask]:
     """The fixed held-out fingertip tasks: randomised objects, no tracker noise (as the probe); with
     `obstacles`, the same tasks with an obstacle beside the path in P_OBSTACLE of them."""
     rng = np.random.default_rng(seed)
     obstacle_rng = np.random.default_rng(seed + 1) if obstacles else None
     scene = training_scene() if scene is None else scene
-    return [sample_task(rng, scene, sample_object(rng), noise=False, obstacle_rng=obstacle_rng) for _ in range(n)]
+    return [sample_task(rng, scene, sample_object(rng), noise=False, obstacle_rng=obstacle_rng, open_x_max=open_x_max)
+            for _ in range(n)]
 
 
 # ----------------------------------------------------------------------------------- observation
@@ -269,17 +283,23 @@ class Observer:
 
     def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT,
                  hand_yaw: float | None = None, obstacles=None):
-        self.p_g, self.yaw_g = planar(X_WG)
         # The obstacles' inputs (None: a policy without them): centre, yaw, its rotation and half size.
         self.obstacles = None if obstacles is None else [
             (np.asarray(ob.xy, dtype=float), math.radians(ob.yaw_deg), rot2(math.radians(ob.yaw_deg)),
              0.5 * np.asarray(ob.size[:2], dtype=float)) for ob in obstacles]
-        # The hand effector's extra inputs; a fingertip (None) has no orientation.
-        self.hand = () if hand_yaw is None else (math.sin(2.0 * (hand_yaw - self.yaw_g)),
-                                                 math.cos(2.0 * (hand_yaw - self.yaw_g)))
-        self.R_g = rot2(self.yaw_g)
         self.half = 0.5 * np.asarray(obj.extents[:2], dtype=float)
         self.dt = dt
+        self._wall_W, self._hand_yaw = wall, hand_yaw
+        self._set_goal(X_WG)
+        self.prev = None
+
+    def _set_goal(self, X_WG: pin.SE3) -> None:
+        self.p_g, self.yaw_g = planar(X_WG)
+        # The hand effector's extra inputs; a fingertip (None) has no orientation.
+        h = self._hand_yaw
+        self.hand = () if h is None else (math.sin(2.0 * (h - self.yaw_g)), math.cos(2.0 * (h - self.yaw_g)))
+        self.R_g = rot2(self.yaw_g)
+        wall = self._wall_W
         if wall is None:
             self.wall = np.array([0.0, WALL_RANGE, 0.0, 0.0])
         else:
@@ -287,7 +307,17 @@ class Observer:
             dist = float((self.p_g - wall.p_WF[:2]) @ n)
             near = dist < WALL_RANGE
             self.wall = np.array([float(near), min(dist, WALL_RANGE), *(self.R_g.T @ n if near else (0.0, 0.0))])
-        self.prev = None
+
+    def retarget(self, X_WG: pin.SE3) -> None:
+        """A new goal within an episode (the learned push's sub-goals on the arm); the velocity
+        history is carried over into the new goal's frame."""
+        prev = None
+        if self.prev is not None:
+            e, dyaw = self.prev
+            prev = (self.p_g + self.R_g @ e, self.yaw_g + dyaw)
+        self._set_goal(X_WG)
+        if prev is not None:
+            self.prev = (self.R_g.T @ (prev[0] - self.p_g), wrap(prev[1] - self.yaw_g))
 
     def errors(self, X_WO: pin.SE3) -> tuple[np.ndarray, float]:
         """Object position (goal frame, 2-D) and yaw error."""
@@ -330,11 +360,15 @@ class Judge:
     """Reward and episode end of a push (the same for every effector): progress toward the goal
     (position in 10 cm, yaw in 0.4 rad) plus half the progress of the TCP toward the object's
     outline, a small time cost, +10 on success, -5 on failure (object 50 cm off, tipped over, or
-    the TCP 30 cm from the object after 3 s)."""
+    the TCP 30 cm from the object after 3 s). Success is the object inside the goal (2 cm, 0.25
+    rad); with `settle`, inside and at rest (under SETTLE_SPEED, SETTLE_RATE), as the push
+    primitive on the arm ends: a policy rewarded for passing through the goal learns to pass
+    through it at full speed, and the object slides on out of it."""
 
-    def __init__(self, observer: Observer, X_WO: pin.SE3, p_tip: np.ndarray):
-        self.observer = observer
+    def __init__(self, observer: Observer, X_WO: pin.SE3, p_tip: np.ndarray, settle: bool = False):
+        self.observer, self.settle = observer, settle
         self.last = self._potential(X_WO, p_tip)
+        self.prev = planar(X_WO)
 
     def _potential(self, X: pin.SE3, p_tip: np.ndarray) -> tuple[float, float]:
         e, dyaw = self.observer.errors(X)
@@ -349,6 +383,11 @@ class Judge:
         self.last = (goal_err, approach)
         e, dyaw = self.observer.errors(X)
         success = bool(np.linalg.norm(e) < POS_TOL and abs(dyaw) < ROT_TOL)
+        (p, yaw), (p0, yaw0) = planar(X), self.prev
+        self.prev = (p, yaw)
+        if self.settle:
+            success = success and float(np.linalg.norm(p - p0)) < SETTLE_SPEED * CONTROL_DT and \
+                abs(wrap(yaw - yaw0)) < SETTLE_RATE * CONTROL_DT
         failed = bool(np.linalg.norm(e) > 0.5 or X.rotation[2, 2] < 0.9 or (approach >= 3.0 and t > 30))
         if success:
             reward += 10.0
@@ -392,11 +431,15 @@ class PushEnv:
     unless `observe_obstacles` is False (a policy trained without them, on the same tasks)."""
 
     def __init__(self, seed: int = 0, scene: Scene | None = None, effector: str = "fingertip",
-                 max_dist: float = 0.30, obstacles: bool = False, observe_obstacles: bool | None = None):
+                 max_dist: float = 0.30, obstacles: bool = False, observe_obstacles: bool | None = None,
+                 open_x_max: float = OPEN_X_MAX, reach: bool = False, settle: bool = False):
         if effector not in ("fingertip", "hand"):
             raise ValueError(f"PushEnv floats a fingertip or a hand, not {effector!r} (see make_env)")
         self.scene = training_scene() if scene is None else scene
         self.effector, self.max_dist, self.obstacles = effector, max_dist, obstacles
+        self.open_x_max = open_x_max
+        self.reach = reach or effector == "hand"        # the hand is the arm's: always within reach
+        self.settle = settle
         self.observe_obstacles = obstacles if observe_obstacles is None else observe_obstacles
         self.rng = np.random.default_rng(seed)
         self.client = c = pb.connect(pb.DIRECT)
@@ -434,7 +477,7 @@ class PushEnv:
 
     def sample(self) -> PushTask:
         return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist,
-                           obstacle_rng=self.rng if self.obstacles else None)
+                           open_x_max=self.open_x_max, obstacle_rng=self.rng if self.obstacles else None)
 
     def _place_obstacles(self, obstacles) -> None:
         c = self.client
@@ -512,7 +555,7 @@ class PushEnv:
         self._seen = deque([task.X_start] * (task.latency_steps + 1), maxlen=task.latency_steps + 1)
         self.t = 0
         self.action = np.zeros(2)
-        self.judge = Judge(self.observer, task.X_start, p_tip)
+        self.judge = Judge(self.observer, task.X_start, p_tip, self.settle)
         return self.observer(self._observe(), p_tip, self.action)
 
     def _observe(self) -> pin.SE3:
@@ -527,13 +570,8 @@ class PushEnv:
         """One 10 Hz control step: (observation, reward, terminated, truncated, info)."""
         a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
         v_W = self._R_g @ (MAX_SPEED * a)
-        if self.effector == "hand":
-            # The arm's workspace: no motion outward past REACH (the robot base is the world origin).
-            p = self.tip_xy()
-            r = float(np.linalg.norm(p))
-            out = float(v_W @ p) / max(r, 1e-9)
-            if out > 0.0:
-                v_W = v_W - out * min(max((r - REACH) / 0.02 + 1.0, 0.0), 1.0) * p / max(r, 1e-9)
+        if self.reach:
+            v_W = within_reach(v_W, self.tip_xy())
         v_B = self._R_B.T @ v_W
         c = self.client
         pb.setJointMotorControlArray(self.tip, (0, 1), pb.VELOCITY_CONTROL, targetVelocities=v_B.tolist(),
@@ -550,16 +588,20 @@ class PushEnv:
         return obs, float(reward), success or failed, truncated, info
 
 
-def make_env(effector: str, seed: int = 0, max_dist: float = 0.30, obstacles: bool = False):
-    """The push env of an effector (one of `EFFECTORS`), with obstacles or without."""
+def make_env(effector: str, seed: int = 0, max_dist: float = 0.30, obstacles: bool = False,
+             open_x_max: float = OPEN_X_MAX, reach: bool = False, settle: bool = False):
+    """The push env of an effector (one of `EFFECTORS`), with obstacles or without; `reach` keeps a
+    fingertip within the arm's reach (the hand and the arm always are); `settle`: success needs
+    the object at rest in the goal (`Judge`)."""
     if effector == "panda":
         if obstacles:
             raise ValueError("the Panda push env has no obstacles (train with them on a floating effector)")
         from .panda_env import PandaPushEnv
-        return PandaPushEnv(seed=seed, max_dist=max_dist)
+        return PandaPushEnv(seed=seed, max_dist=max_dist, open_x_max=open_x_max, settle=settle)
     if effector not in EFFECTORS:
         raise ValueError(f"unknown effector {effector!r}; expected one of {', '.join(EFFECTORS)}")
-    return PushEnv(seed=seed, effector=effector, max_dist=max_dist, obstacles=obstacles)
+    return PushEnv(seed=seed, effector=effector, max_dist=max_dist, obstacles=obstacles, open_x_max=open_x_max,
+                   reach=reach, settle=settle)
 
 
 __all__ = ["PushEnv", "make_env", "Judge", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",

@@ -15,8 +15,8 @@ import numpy as np
 
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene
-from .env import (POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, make_env, obs_layout, sample_object,
-                  sample_task, training_scene)
+from .env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, make_env, obs_layout,
+                  sample_object, sample_task, training_scene)
 from .policy import Policy
 
 
@@ -47,16 +47,18 @@ def policy_effector(policy: Policy) -> str:
 
 
 def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None,
-                     obstacles: bool = False) -> list[EpisodeResult]:
+                     obstacles: bool = False, reach: bool = False, settle: bool = False) -> list[EpisodeResult]:
     """The policy on its floating effector (default: the 200 fixed held-out tasks, with `obstacles`
-    the same with an obstacle beside the path in 60% of them), in this process."""
+    the same with an obstacle beside the path in 60% of them; `reach`: a fingertip kept within the
+    arm's reach; `settle`: success needs the object at rest), in this process."""
     tasks = heldout_tasks(obstacles=obstacles) if tasks is None else tasks
     own = env is None
     obstacles = obstacles or any(t.obstacles for t in tasks)
     effector = policy_effector(policy)
     if own:
         env = make_env(effector) if effector == "panda" else \
-            PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=obs_layout(policy.obs_dim)[1])
+            PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=obs_layout(policy.obs_dim)[1],
+                    reach=reach, settle=settle)
     try:
         return [run_episode(env, policy, t) for t in tasks]
     finally:
@@ -79,7 +81,8 @@ def summarise(results: list[EpisodeResult]) -> dict:
 PANDA_SEED = 30_000
 
 
-def panda_tasks(per_object: int = 20, seed: int = PANDA_SEED, objects=STANDARD) -> list[tuple[str, PushTask]]:
+def panda_tasks(per_object: int = 20, seed: int = PANDA_SEED, objects=STANDARD,
+                open_x_max: float = OPEN_X_MAX) -> list[tuple[str, PushTask]]:
     """Held-out Panda goals: per standard object (catalogue size and mass), half flush against the
     wall, from seeds the training never draws."""
     scene = training_scene()
@@ -87,7 +90,8 @@ def panda_tasks(per_object: int = 20, seed: int = PANDA_SEED, objects=STANDARD) 
     for i, name in enumerate(objects):
         rng = np.random.default_rng(seed + i)
         obj = sample_object(rng, name, randomise=False)
-        out += [(name, sample_task(rng, scene, obj, at_wall=k < per_object // 2, noise=False))
+        out += [(name, sample_task(rng, scene, obj, at_wall=k < per_object // 2, noise=False,
+                                        open_x_max=open_x_max))
                 for k in range(per_object)]
     return out
 
@@ -213,14 +217,19 @@ def main(argv=None) -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", type=Path, default=None)
     ap.add_argument("--obstacles", action="store_true", help="floating: the held-out tasks with obstacles")
+    ap.add_argument("--open-x-max", type=float, default=OPEN_X_MAX,
+                    help="floating, panda: goals not at the wall lie at x 0.35 m to this (m)")
+    ap.add_argument("--reach", action="store_true", help="floating: the fingertip kept within the arm's reach")
+    ap.add_argument("--settle", action="store_true", help="floating: success needs the object at rest in the goal")
     a = ap.parse_args(argv)
     console = Console()
     from .push_controller import DEFAULT_POLICY
     policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
     if a.what == "floating":
-        tasks = heldout_tasks(obstacles=a.obstacles)
-        results = floating_success(policy, tasks, obstacles=a.obstacles)
-        res = summarise(results) | {"effector": policy_effector(policy), "obstacles": a.obstacles}
+        tasks = heldout_tasks(obstacles=a.obstacles, open_x_max=a.open_x_max)
+        results = floating_success(policy, tasks, obstacles=a.obstacles, reach=a.reach, settle=a.settle)
+        res = summarise(results) | {"effector": policy_effector(policy), "obstacles": a.obstacles,
+                                    "open_x_max": a.open_x_max, "reach": a.reach, "settle": a.settle}
         if a.obstacles:
             res["with_obstacle"] = summarise([r for r, t in zip(results, tasks) if t.obstacles])
         console.print(res)
@@ -241,7 +250,8 @@ def main(argv=None) -> None:
         console.print(table1_table(rows), highlight=False)
         return
     jobs = [(n, t, c, i, policy) for c in a.controllers
-            for i, (n, t) in enumerate(panda_tasks(a.per_object, seed=a.task_seed, objects=a.objects))]
+            for i, (n, t) in enumerate(panda_tasks(a.per_object, seed=a.task_seed, objects=a.objects,
+                                                          open_x_max=a.open_x_max))]
     results = []
     with mp.get_context("spawn").Pool(a.workers) as pool:
         for r in pool.imap(_panda_job, jobs):

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..formats import GoalBall, Pose
 from ..primitives.base import Task, ik_posture
-from .env import (EPISODE_STEPS, POS_TOL, ROT_TOL, Judge, PushTask, obs_dim, sample_object, sample_task,
+from .env import (EPISODE_STEPS, OPEN_X_MAX, POS_TOL, ROT_TOL, Judge, PushTask, obs_dim, sample_object, sample_task,
                   training_scene)
 
 
@@ -24,11 +24,12 @@ class PandaPushEnv:
 
     effector = "panda"
 
-    def __init__(self, seed: int = 0, scene=None, max_dist: float = 0.30):
+    def __init__(self, seed: int = 0, scene=None, max_dist: float = 0.30, open_x_max: float = OPEN_X_MAX,
+                 settle: bool = False):
         from ..backends.sim import SimBackend
 
         self.scene = training_scene() if scene is None else scene
-        self.max_dist = max_dist
+        self.max_dist, self.open_x_max, self.settle = max_dist, open_x_max, settle
         self.rng = np.random.default_rng(seed)
         self.backend = SimBackend(self.scene, seed=seed)
         self.posture_at = ik_posture(self.scene, seed)      # one IK (and collision world) per env
@@ -38,7 +39,8 @@ class PandaPushEnv:
         self.backend.close()
 
     def sample(self) -> PushTask:
-        return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist, noise=False)
+        return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist,
+                           open_x_max=self.open_x_max, noise=False)
 
     def tip_xy(self) -> np.ndarray:
         return self.arm.tcp_xy()
@@ -59,7 +61,7 @@ class PandaPushEnv:
         self.t = 0
         self.action = np.zeros(2)
         X = b.object_pose()
-        self.judge = Judge(self.arm.observer, X, self.arm.tcp_xy())
+        self.judge = Judge(self.arm.observer, X, self.arm.tcp_xy(), self.settle)
         return self.arm.observe(X, self.action)
 
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:

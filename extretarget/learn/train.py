@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, OBS_NAMES, POS_TOL, ROT_TOL, heldout_tasks,
-                  make_env, obs_names)
+from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, OBS_NAMES, OPEN_X_MAX, POS_TOL, ROT_TOL,
+                  heldout_tasks, make_env, obs_names)
 from .evaluate import run_episode, summarise
 
 VALIDATION_SEED = 20_000
@@ -38,10 +38,13 @@ HELDOUT_SEED = 10_000
 
 
 # ----------------------------------------------------------------------------------- workers
-def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float, obstacles: bool) -> None:
+def _worker(conn, seed: int, n_envs: int, effector: str, task_space: dict) -> None:
+    """Envs of `make_env(effector, seed, **task_space)`; evaluations on held-out tasks of the same
+    space (but the start distance: the held-out tasks' is fixed)."""
     os.environ["OMP_NUM_THREADS"] = "1"
-    envs = [make_env(effector, seed * 1000 + i, max_dist, obstacles) for i in range(n_envs)]
-    eval_env = make_env(effector, seed, obstacles=obstacles)
+    envs = [make_env(effector, seed * 1000 + i, **task_space) for i in range(n_envs)]
+    eval_env = make_env(effector, seed, **{k: v for k, v in task_space.items() if k != "max_dist"})
+    obstacles, open_x_max = task_space.get("obstacles", False), task_space.get("open_x_max", OPEN_X_MAX)
     tasks = {}
     try:
         while True:
@@ -63,7 +66,7 @@ def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float, obstac
                 weights, mean, var, seed_, n, part, parts = arg
                 key = (seed_, n)
                 if key not in tasks:
-                    tasks[key] = heldout_tasks(n, seed_, obstacles=obstacles)[part::parts]
+                    tasks[key] = heldout_tasks(n, seed_, obstacles=obstacles, open_x_max=open_x_max)[part::parts]
                 policy = Policy(weights, mean, var)
                 conn.send([run_episode(eval_env, policy, t) for t in tasks[key]])
             elif cmd == "close":
@@ -76,12 +79,13 @@ def _worker(conn, seed: int, n_envs: int, effector: str, max_dist: float, obstac
 
 class VecEnv:
     def __init__(self, workers: int, envs_per_worker: int, seed: int, effector: str = "fingertip",
-                 max_dist: float = 0.30, obstacles: bool = False):
+                 task_space: dict | None = None):
         ctx = mp.get_context("spawn")
         self.pipes, self.procs = [], []
         for w in range(workers):
             a, b = ctx.Pipe()
-            p = ctx.Process(target=_worker, args=(b, seed * 100 + w, envs_per_worker, effector, max_dist, obstacles), daemon=True)
+            p = ctx.Process(target=_worker, args=(b, seed * 100 + w, envs_per_worker, effector, task_space or {}),
+                            daemon=True)
             p.start()
             self.pipes.append(a)
             self.procs.append(p)
@@ -127,10 +131,18 @@ class TrainConfig:
     n_heldout: int = 200
     effector: str = "fingertip"      # one of env.EFFECTORS
     max_dist: float = 0.30           # m, training starts at most this far from the goal
+    open_x_max: float = OPEN_X_MAX   # m, the farthest goal not at the wall (training and held-out)
+    reach: bool = False              # the fingertip kept within the arm's reach too (the hand always is)
+    settle: bool = False             # success needs the object at rest in the goal (training and held-out)
     init: str | None = None          # checkpoint.pt to continue from, or a policy .npz (actor only)
     init_std: float = 0.09           # action std when starting from a policy .npz (it stores none)
     critic_warmup: int = 10          # PPO updates of the critic alone after a policy .npz start
     obstacles: bool = False          # tasks with an obstacle beside the path, which the policy sees
+
+    def task_space(self) -> dict:
+        """`make_env`'s task arguments."""
+        return {"max_dist": self.max_dist, "obstacles": self.obstacles, "open_x_max": self.open_x_max,
+                "reach": self.reach, "settle": self.settle}
 
     def __post_init__(self):
         if self.effector not in EFFECTORS:
@@ -243,7 +255,7 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
         warmup = cfg.critic_warmup      # a fresh critic first learns the policy's values
     elif cfg.init is not None:
         n_old = load_checkpoint(cfg.init, model, obs_rms, ret_rms, names)
-    venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed, cfg.effector, cfg.max_dist, cfg.obstacles)
+    venv = VecEnv(cfg.workers, ppo_cfg.envs_per_worker, cfg.seed, cfg.effector, cfg.task_space())
     N, T = venv.n, ppo_cfg.horizon
     meta = {
         "kind": "extretarget push policy", "format": "npz: W0,b0,W1,b1,W2,b2 (x @ W + b, tanh hidden), "
