@@ -151,3 +151,47 @@ def test_a_restart_with_the_object_unmoved_starts_from_another_side():
         b.set_object_pose(pin.SE3(X.rotation, X.translation + np.array([0.03, 0.0, 0.0])))
         arm.restart()
         assert arm.turn == 0 and np.linalg.norm(arm.tcp_xy() - (first + [0.03, 0.0])) < 0.01
+
+
+def test_commands_outward_stop_at_the_arms_reach():
+    """The arm's workspace ends at ARM_REACH (past it the arm snapped back and swept the table): a
+    policy commanding outward moves the TCP out to ARM_REACH and no farther."""
+    import numpy as np
+
+    from extretarget.backends.sim import SimBackend
+    from extretarget.formats import GoalBall
+    from extretarget.learn.env import OBS_DIM
+    from extretarget.learn.push_controller import ARM_REACH, ArmPusher
+    from extretarget.primitives.base import Task
+
+    scene = _arm_scene((0.45, 0.0), 0.0)
+    goal = GoalBall(xyz=[0.45, 0.15, 0.025], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
+    with SimBackend(scene) as b:
+        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        assert arm.tcp_xy()[1] < -0.1                  # behind the object, away from the goal
+        a = arm.observer.R_g.T @ np.array([0.0, -1.0])  # on, away from the object (goal frame)
+        for _ in range(50):
+            arm.command(a)
+        r = float(np.linalg.norm(arm.tcp_xy()))
+        assert ARM_REACH - 0.03 < r < ARM_REACH + 0.01
+
+
+def test_sub_goal_leads_along_the_line_to_the_goal():
+    import math
+
+    import numpy as np
+    import pinocchio as pin
+
+    from extretarget import geometry
+    from extretarget.learn.push_controller import sub_goal
+
+    def X(x, y, yaw):
+        return pin.SE3(geometry.yaw_rotation(yaw), np.array([x, y, 0.03]))
+
+    S, G = X(0.3, 0.0, 0.0), X(0.6, 0.0, 0.4)
+    # 10 cm on from the object's projection onto S-G (2 cm off the line), turned a third of the way.
+    g = sub_goal(X(0.35, 0.02, 0.0), S, G, 0.10)
+    assert np.allclose(g.translation[:2], [0.45, 0.0]) and g.translation[2] == G.translation[2]
+    assert math.atan2(g.rotation[1, 0], g.rotation[0, 0]) == pytest.approx(0.2)
+    assert sub_goal(X(0.52, 0.01, 0.0), S, G, 0.10) is G          # within 10 cm: G itself
+    assert sub_goal(X(0.7, 0.0, 0.0), S, G, 0.10) is G            # past it: G itself

@@ -14,7 +14,9 @@ where it can; the policy then chooses its own contacts. The policy was trained o
 from such starts; a push that makes no progress for `stall_s` (the hand held off by the wall, the
 arm at its reach, the object against an obstacle) gets a new start from where the object now is
 (from the next side if it has not moved), as the designed push gives up a face that makes no
-progress.
+progress. Commands out past the arm's reach (`ARM_REACH`) are cut: there the arm snapped back and
+swept the object across the table. The policy sees a goal at most `lookahead` ahead on the line to
+G_i (`sub_goal`).
 """
 
 from __future__ import annotations
@@ -29,7 +31,8 @@ import pinocchio as pin
 from .. import geometry
 from ..primitives.base import Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
 from ..primitives.push import FINGERS, HAND_BODY, footprint_blocked
-from .env import CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height
+from .env import (CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
+                  within_reach, wrap)
 from .policy import Policy
 
 def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
@@ -46,6 +49,27 @@ def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -
     return z
 
 
+def sub_goal(X_WO: pin.SE3, X_WS: pin.SE3, X_WG: pin.SE3, lookahead: float) -> pin.SE3:
+    """The learned push's goal for the policy: G_i (X_WG) once the object (X_WO) is within
+    `lookahead` of it; before that the point `lookahead` on from the object's projection onto the
+    line from S (where the push started) to G_i, turned as far along the turn: a drift off that
+    line shows as a lateral error at once, not only when the object nears G_i (where, out by the
+    wall, the side to push it back from may be beyond the arm's reach)."""
+    (a, yaw_a), (b, yaw_b), (p, _) = planar(X_WS), planar(X_WG), planar(X_WO)
+    d = b - a
+    L = float(np.linalg.norm(d))
+    if float(np.linalg.norm(b - p)) <= lookahead or L < 1e-6:
+        return X_WG
+    s = float(np.clip((p - a) @ d / L + lookahead, 0.0, L))
+    yaw = yaw_a + s / L * wrap(yaw_b - yaw_a)
+    return pin.SE3(geometry.yaw_rotation(yaw), np.append(a + s / L * d, X_WG.translation[2]))
+
+
+#: m from the robot's base: the TCP tracks a slow target at the push height out to 0.80-0.82 m
+#: (bearings -30..30 deg, either hand yaw); pushing, with the target ahead, the arm snapped back
+#: at 0.80 m. (The training hand stops at the more cautious REACH.)
+ARM_REACH = 0.78
+
 #: The shipped policy (trained by `extretarget train-push`).
 DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "push.npz"
 
@@ -56,8 +80,9 @@ class ArmPusher:
     policy's observation there."""
 
     def __init__(self, backend, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
-                 start_gap: float = 0.04):
+                 start_gap: float = 0.04, lookahead: float | None = None):
         self.backend, self.task, self.leash, self.start_gap = backend, task, leash, start_gap
+        self.lookahead = lookahead
         self.K = np.array([stiffness] * 3 + [60.0] * 3)
         self.z = push_height(task.scene.object, task.scene)
         backend.command_gripper(0.0)
@@ -105,15 +130,18 @@ class ArmPusher:
         return self.backend.robot_state().X_WE.translation[:2].copy()
 
     def observe(self, X_WO: pin.SE3, action: np.ndarray) -> np.ndarray:
+        if self.lookahead is not None:
+            self.observer.retarget(sub_goal(X_WO, self.X_start, self.task.goal.X, self.lookahead))
         return self.observer(X_WO, self.tcp_xy(), action)
 
     def command(self, action: np.ndarray) -> None:
         """One control step: the target advances at the commanded velocity, leashed to the TCP."""
         b = self.backend
-        v = self.observer.R_g @ (MAX_SPEED * np.asarray(action, dtype=float))
+        tcp = b.robot_state().X_WE.translation
+        # Not out past the arm's reach: there the elbow hits its limit and the arm snaps back.
+        v = within_reach(self.observer.R_g @ (MAX_SPEED * np.asarray(action, dtype=float)), tcp[:2], ARM_REACH)
         # The training effector is velocity controlled: a new command keeps no lead but the part
         # along the new velocity (a stale lead would carry the TCP on after a stop, up to the leash).
-        tcp = b.robot_state().X_WE.translation
         speed = float(np.linalg.norm(v))
         lead = max(float((self.target[:2] - tcp[:2]) @ v) / speed, 0.0) if speed > 1e-9 else 0.0
         self.target[:2] = tcp[:2] + (lead / speed * v if speed > 1e-9 else 0.0)
@@ -190,6 +218,8 @@ class LearnedPushController:
     leash: float = 0.02             # m the TCP target may run ahead of the TCP
     start_gap: float = 0.04         # m from the object's outline where the policy takes over
     stall_s: float | None = 3.0     # s without progress toward G_i before a fresh start (None: never)
+    lookahead: float | None = 0.10  # m: the policy's goal at most this far ahead (None: G_i itself)
+    # (0.10 chosen on the validation goal sets and suite seed: policies/README.md)
 
     def __post_init__(self):
         if not isinstance(self.policy, Policy):
@@ -197,15 +227,18 @@ class LearnedPushController:
 
     def __call__(self, backend, task: Task) -> Outcome:
         goal = task.goal
-        arm = ArmPusher(backend, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap)
+        arm = ArmPusher(backend, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap,
+                        self.lookahead)
+        p_g, yaw_g = planar(goal.X)
         action = np.zeros(2)
         t0 = backend.time()
         progress = Progress(self.stall_s or math.inf, t0)
         restarts = 0
         while True:
             X = backend.observe_object()
-            e, dyaw = arm.observer.errors(X)
-            if progress.stalled(float(np.linalg.norm(e)) / goal.pos_tol + math.degrees(abs(dyaw)) / goal.rot_tol_deg,
+            p, yaw = planar(X)
+            e, dyaw = float(np.linalg.norm(p - p_g)), wrap(yaw - yaw_g)
+            if progress.stalled(e / goal.pos_tol + math.degrees(abs(dyaw)) / goal.rot_tol_deg,
                                 backend.time()):
                 arm.restart()
                 restarts += 1
@@ -222,9 +255,9 @@ class LearnedPushController:
                 continue
             if backend.time() - t0 > task.time_limit:
                 return Outcome(False, f"learned push did not reach G_i in {task.time_limit:.0f} s "
-                                      f"({np.linalg.norm(e) * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left, "
+                                      f"({e * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left, "
                                       f"{restarts} restarts)",
-                               {"pos_err": float(np.linalg.norm(e)), "rot_err_deg": math.degrees(abs(dyaw)),
+                               {"pos_err": e, "rot_err_deg": math.degrees(abs(dyaw)),
                                 "restarts": restarts})
             action = self.policy(obs)
             arm.command(action)
