@@ -105,7 +105,6 @@ def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
 
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.env import OBS_DIM
     from extretarget.learn.policy import Policy
     from extretarget.learn.push_controller import LearnedPushController
     from extretarget.primitives.base import Task
@@ -113,7 +112,7 @@ def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
     still = Policy.load(SHIPPED)
     still = Policy({f"W{i}": np.zeros_like(W) for i, W in enumerate(still.W)} |
                    {f"b{i}": np.zeros_like(b) for i, b in enumerate(still.b)}, still.mean, 1.0 / still.inv_std ** 2)
-    assert np.array_equal(still(np.zeros(OBS_DIM)), np.zeros(2))
+    assert np.array_equal(still(np.zeros(still.obs_dim)), np.zeros(2))
     scene = _arm_scene((0.45, 0.0), 0.0)
     goal = GoalBall(xyz=[0.6, 0.0, 0.025], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
     with SimBackend(scene) as b:
