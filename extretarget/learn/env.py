@@ -368,7 +368,7 @@ class Judge:
     def __init__(self, observer: Observer, X_WO: pin.SE3, p_tip: np.ndarray, settle: bool = False):
         self.observer, self.settle = observer, settle
         self.last = self._potential(X_WO, p_tip)
-        self.prev = planar(X_WO)
+        self.prev = planar(X_WO)          # the last pose (xy, yaw), for `settle`
 
     def _potential(self, X: pin.SE3, p_tip: np.ndarray) -> tuple[float, float]:
         e, dyaw = self.observer.errors(X)
@@ -383,9 +383,9 @@ class Judge:
         self.last = (goal_err, approach)
         e, dyaw = self.observer.errors(X)
         success = bool(np.linalg.norm(e) < POS_TOL and abs(dyaw) < ROT_TOL)
-        (p, yaw), (p0, yaw0) = planar(X), self.prev
-        self.prev = (p, yaw)
         if self.settle:
+            (p, yaw), (p0, yaw0) = planar(X), self.prev
+            self.prev = (p, yaw)
             success = success and float(np.linalg.norm(p - p0)) < SETTLE_SPEED * CONTROL_DT and \
                 abs(wrap(yaw - yaw0)) < SETTLE_RATE * CONTROL_DT
         failed = bool(np.linalg.norm(e) > 0.5 or X.rotation[2, 2] < 0.9 or (approach >= 3.0 and t > 30))

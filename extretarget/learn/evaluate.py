@@ -56,7 +56,7 @@ def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: P
     obstacles = obstacles or any(t.obstacles for t in tasks)
     effector = policy_effector(policy)
     if own:
-        env = make_env(effector) if effector == "panda" else \
+        env = make_env(effector, settle=settle) if effector == "panda" else \
             PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=obs_layout(policy.obs_dim)[1],
                     reach=reach, settle=settle)
     try:
