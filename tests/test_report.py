@@ -199,6 +199,24 @@ def test_seeds_and_keys(suite_file):
     assert reseeded.trials[0].seed != edited.trials[0].seed
 
 
+def test_cells_sharing_seeds_are_paired(suite_file):
+    """A cell that draws another's seeds gets that cell's seeds (hence placements) trial for trial,
+    under keys of its own; the learned push suite pairs each learned cell with its designed one."""
+    suite_file.write_text(suite_text().replace("retarget_x: false", "retarget_x: false\n    seeds: grasping"))
+    plan = plan_trials(load_suite(suite_file))
+    by = {(t.cell, t.object, t.index): t for t in plan.trials}
+    for (cell, obj, i), t in by.items():
+        if cell == "grasping_ablation":
+            assert t.seed == by[("grasping", obj, i)].seed and t.key != by[("grasping", obj, i)].key
+    shipped = plan_trials(load_suite(Path(__file__).resolve().parents[1] / "scenes/suites/learned_push.yaml",
+                                     check_files=False))
+    seeds = {(t.cell, t.object, t.index): t.seed for t in shipped.trials}
+    learned = [k for k in seeds if k[0].endswith("_learned")]
+    assert len(learned) == 4 * 7 * 5
+    for cell, obj, i in learned:
+        assert seeds[(cell, obj, i)] == seeds[(cell.replace("_learned", "_designed"), obj, i)]
+
+
 @pytest.mark.parametrize("edit, where", [
     (("label: Grasping", "label: Grasping\n    demox: 1"), ":7: cells[0].demox: unknown key"),
     (("demo: ../demo.yaml", "demo: ../nope.yaml"), ":7: cells[0].demo: demo file not found"),
@@ -209,6 +227,7 @@ def test_seeds_and_keys(suite_file):
     (("paper: grasping_short", "paper: grasping_tall"), ":22: cells[2].paper: unknown paper cell"),
     (("cells: [short], rows: cells", "cells: [shortt]"), ":25: tables[1].cells[0]: unknown cell 'shortt'"),
     (("a: grasping,", "a: grasp,"), ":27: comparisons[0].a: unknown cell 'grasp'"),
+    (("retarget_x: false", "retarget_x: false\n    seeds: grasp"), ":16: cells[1].seeds: unknown cell 'grasp'"),
     (("name: short", "name: grasping"), ":17: cells[2].name: duplicate cell name 'grasping'"),
     (("  - name: grasping_ablation\n", "  - name: grasping_ablation\n    pose_noise: [-0.01, 2]\n"),
      ":12: cells[1].pose_noise[0]: Input should be greater than or equal to 0"),

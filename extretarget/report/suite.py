@@ -53,6 +53,9 @@ class CellSpec(Strict):
     push: Literal["designed", "learned"] = "designed"
     push_policy: str | None = None       # the learned push's policy .npz; default: the shipped one
     paper: str | None = None             # key of the hardware counterpart in report.paper.CELLS
+    # The cell whose trial seeds (hence start placements and noise) this one draws; default its
+    # own. Two cells with the same seeds make a paired comparison (e.g. learned vs designed push).
+    seeds: Name | None = None
 
     @field_validator("demo", "scene", "push_policy")
     @classmethod
@@ -148,6 +151,9 @@ def _check_references(suite: Suite, node, path: Path) -> None:
         if names.index(n) != i:
             bad(("cells", i, "name"), f"duplicate cell name {n!r}")
     known = f"(cells: {', '.join(names)})"
+    for i, c in enumerate(suite.cells):
+        if c.seeds is not None and c.seeds not in names:
+            bad(("cells", i, "seeds"), f"unknown cell {c.seeds!r} {known}")
     for i, t in enumerate(suite.tables):
         for j, c in enumerate(t.cells):
             if c not in names:
@@ -257,7 +263,7 @@ def plan_trials(suite: Suite) -> SuitePlan:
         for obj in cell.objects:
             entry = catalogue_entry(obj).model_dump(mode="json", by_alias=True)
             for index in range(cell.trials):
-                seed = derive_seed(suite.seed, cell.name, obj, index)
+                seed = derive_seed(suite.seed, cell.seeds or cell.name, obj, index)
                 config = {"demo": d["demo"], "demo_scene": d["demo_scene"],
                           "scene": scene_hash[cell.scene], "object": entry, "seed": seed,
                           "retarget_x": cell.retarget_x, "pose_noise": list(cell.pose_noise),

@@ -1,5 +1,5 @@
 # Issue 6: Table I's tasks with pushes, the learned push against the designed one on the same
-# trials (same seeds, the same placements of the object). Run:
+# trials (a learned cell draws its designed cell's seeds: the same placements of the object). Run:
 #   extretarget report run scenes/suites/learned_push.yaml --workers 2 --out out/learned_push
 # Paths are relative to this file. A learned cell runs the shipped policies/push.npz unless it
 # names another (push_policy: ../../policies/push_obstacles.npz); the policy's bytes are part of
@@ -14,25 +14,25 @@ start_jitter: [0.02, 10.0]
 cells:
   - {name: avoidance_learned, label: "Avoidance, learned", demo: ../../demos/avoidance.yaml,
      scene: ../avoidance_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
-     push: learned, paper: avoidance}
+     push: learned, paper: avoidance, seeds: avoidance_designed}
   - {name: avoidance_designed, label: "Avoidance, designed", demo: ../../demos/avoidance.yaml,
      scene: ../avoidance_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
      paper: avoidance}
   - {name: storage_learned, label: "Storage, learned", demo: ../../demos/storage.yaml,
      scene: ../storage_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
-     push: learned, paper: storage}
+     push: learned, paper: storage, seeds: storage_designed}
   - {name: storage_designed, label: "Storage, designed", demo: ../../demos/storage.yaml,
      scene: ../storage_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
      paper: storage}
   - {name: grasping_learned, label: "Grasping, learned", demo: ../../demos/grasping.yaml,
      scene: ../grasping_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
-     push: learned, paper: grasping}
+     push: learned, paper: grasping, seeds: grasping_designed}
   - {name: grasping_designed, label: "Grasping, designed", demo: ../../demos/grasping.yaml,
      scene: ../grasping_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
      paper: grasping}
   - {name: retrieval_learned, label: "Retrieval, learned", demo: ../../demos/retrieval.yaml,
      scene: ../retrieval_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
-     push: learned, paper: retrieval}
+     push: learned, paper: retrieval, seeds: retrieval_designed}
   - {name: retrieval_designed, label: "Retrieval, designed", demo: ../../demos/retrieval.yaml,
      scene: ../retrieval_test.yaml, objects: [cracker, cereal, cocoa, flapjack, oat, seasoning, wafer],
      paper: retrieval}
