@@ -205,7 +205,10 @@ class ArmPusher:
             if q is not None:
                 posture = q
                 move_joints(backend, q)
-                high = max(high, backend.robot_state().X_WE.translation[2])
+                # From over the object, not from as high as the TCP was before: the move out to a
+                # start near the reach, from up there, straightened the elbow (joint 4 at its
+                # limit), where the impedance cannot bend it again and the push stalled.
+                high = max(top + 0.06, backend.robot_state().X_WE.translation[2])
         servo(backend, pin.SE3(R, np.append(pre, high)), tol=0.015, speed=0.3, max_time=0.5, q_null=posture)
         servo(backend, pin.SE3(R, np.append(pre, z)), tol=0.006, speed=0.2, max_time=0.5, q_null=posture)
         return R, posture
