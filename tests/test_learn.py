@@ -12,7 +12,7 @@ import pinocchio as pin
 import pytest
 
 from extretarget.learn.env import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Judge, Observer, PushEnv, PushTask,
-                                   heldout_tasks, obs_dim, obs_names, planar, sample_object,
+                                   heldout_tasks, obs_dim, obs_layout, obs_names, planar, sample_object,
                                    sample_task, training_scene, within_reach, wrap)
 from extretarget.learn.policy import Policy, PolicyError
 
@@ -127,6 +127,53 @@ def test_hand_observation_adds_its_yaw_modulo_a_half_turn():
     assert np.allclose(o[0], o[1], atol=1e-6) and not np.allclose(o[0], o[2])
     assert np.allclose(o[0][-2:], [math.sin(2 * 0.2), math.cos(2 * 0.2)], atol=1e-6)   # in the goal frame
     assert np.array_equal(o[0][:OBS_DIM], o[2][:OBS_DIM])
+
+
+def test_reach_inputs_say_how_far_goal_and_effector_are_inside_the_reach():
+    obj = sample_object(None, "cracker", randomise=False)
+    X = pin.SE3(np.eye(3), np.array([0.45, 0.0, 0.03]))
+    G = pin.SE3(pin.exp3(np.array([0.0, 0.0, 0.5])), np.array([0.6, 0.3, 0.03]))
+    tip = np.array([0.3, 0.1])
+    o = Observer(G, obj, None, hand_yaw=0.2, reach=0.74)(X, tip, np.zeros(2))
+    names = obs_names("hand", reach=True)
+    assert o.shape == (len(names),) == (obs_dim("hand") + 4,) and obs_layout(len(names)) == (True, False, True)
+    r = dict(zip(names, o))
+    out_G = np.array([[math.cos(0.5), math.sin(0.5)], [-math.sin(0.5), math.cos(0.5)]]) @ (np.array([0.6, 0.3]) / math.hypot(0.6, 0.3))
+    assert r["reach_goal_margin"] == pytest.approx(0.74 - math.hypot(0.6, 0.3), abs=1e-6)
+    assert r["reach_tip_margin"] == pytest.approx(0.74 - math.hypot(0.3, 0.1), abs=1e-6)
+    assert [r["reach_nx_G"], r["reach_ny_G"]] == pytest.approx(out_G.tolist(), abs=1e-6)
+    # The other inputs are the hand policy's.
+    assert np.array_equal(o[:obs_dim("hand")], Observer(G, obj, None, hand_yaw=0.2)(X, tip, np.zeros(2)))
+
+
+def test_moved_walls_stand_elsewhere_for_open_goals_only_and_the_env_moves_the_wall_body():
+    import pybullet as pb
+
+    rng = np.random.default_rng(2)
+    scene = training_scene()
+    tasks = [sample_task(rng, scene, sample_object(rng), wall_x=(0.78, 0.85)) for _ in range(30)]
+    assert all((t.wall is None) == t.at_wall for t in tasks)
+    assert all(0.78 <= t.wall.x <= 0.85 and scene.wall_clearance(t.X_goal, t.obj) is not None
+               for t in tasks if not t.at_wall)
+    assert all(t.wall is None for t in heldout_tasks(20))       # the default space moves no wall
+    # Half the tasks with a moved wall start along it (within 0.3 rad), the rest anywhere.
+    rng = np.random.default_rng(3)
+    open_ = [t for t in (sample_task(rng, scene, sample_object(rng), at_wall=False, wall_x=(0.78, 0.85))
+                         for _ in range(200))]
+    d = np.array([t.X_start.translation[:2] - t.X_goal.translation[:2] for t in open_])
+    along = np.abs(d[:, 0]) <= np.sin(0.3) * np.linalg.norm(d, axis=1) + 1e-9
+    assert 0.5 < along.mean() < 0.75
+    env = PushEnv(seed=1, effector="hand", sees_reach=True, wall_x=(0.78, 0.85))
+    try:
+        for t in [next(t for t in tasks if not t.at_wall), next(t for t in tasks if t.at_wall)]:
+            o = env.reset(t)
+            wall = t.wall or scene.wall
+            x = pb.getBasePositionAndOrientation(env.world.fixtures[0], physicsClientId=env.client)[0][0]
+            assert x == pytest.approx(wall.x + 0.5 * wall.thickness)
+            wall_dist = dict(zip(obs_names("hand", reach=True), o))["wall_dist_G"]
+            assert wall_dist == pytest.approx(min(wall.x - t.X_goal.translation[0], 0.4), abs=1e-6)
+    finally:
+        env.close()
 
 
 @pytest.fixture(scope="module")
@@ -385,6 +432,8 @@ def test_policies_metadata_and_inference(path):
     (["--max-dist", "0.02"], "--max-dist must exceed 0.05 m"),
     (["--open-x-max", "0.8"], "--open-x-max must lie in (0.35, 0.72] m"),
     (["-o", "push.pt"], "-o must name an .npz file"),
+    (["--wall-x", "0.9", "0.8"], "--wall-x must be LO HI with 0.6 <= LO <= HI <= 1.0 m"),
+    (["--effector", "panda", "--see-reach"], "--see-reach and --wall-x train on a floating effector"),
 ])
 def test_train_push_bad_options_exit_2_in_one_line(args, says, tmp_path, monkeypatch):
     from typer.testing import CliRunner

@@ -82,10 +82,10 @@ def test_obstacle_observation_is_the_nearest_obstacle_in_the_goal_frame():
 
 
 def test_obs_layout_names_each_policy_kind():
-    assert obs_layout(obs_dim("fingertip")) == (False, False)
-    assert obs_layout(obs_dim("hand")) == (True, False)
-    assert obs_layout(obs_dim("fingertip", True)) == (False, True)
-    assert obs_layout(obs_dim("hand", True)) == (True, True)
+    assert obs_layout(obs_dim("fingertip")) == (False, False, False)
+    assert obs_layout(obs_dim("hand")) == (True, False, False)
+    assert obs_layout(obs_dim("fingertip", True)) == (False, True, False)
+    assert obs_layout(obs_dim("hand", True)) == (True, True, False)
     assert obs_names("hand", True)[-len(OBSTACLE_OBS_NAMES):] == OBSTACLE_OBS_NAMES
     with pytest.raises(ValueError, match="no observation layout"):
         obs_layout(5)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from extretarget.learn.evaluate import panda_tasks, panda_trial
@@ -96,6 +97,30 @@ def test_approach_next_to_the_wall_keeps_the_hand_body_off_it():
         tcp = arm.tcp_xy()
         arm.command(np.zeros(2))
         assert np.allclose(arm.target[:2], tcp, atol=1e-9)
+
+
+def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
+    """Avoidance's second push: the object out at 0.67 m, the arm up high where the last push left
+    it. The approach goes out from over the object (its posture there), not from up high, where
+    the elbow straightened to its limit and the TCP stalled past the reach."""
+    from extretarget.backends.sim import SimBackend
+    from extretarget.formats import GoalBall
+    from extretarget.learn.env import REACH
+    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.base import Task, ik_posture
+
+    from extretarget.formats import Scene
+
+    scene = Scene.model_validate({"name": "t", "wall": {"x": 0.80}, "object": "cracker",
+                                  "initial_pose": {"xyz": [0.617, 0.249, 0.03], "rpy_deg": [0, 0, 22.0]}})
+    goal = GoalBall(xyz=[0.628, -0.094, 0.03], rpy_deg=[0, 0, 15.0], pos_tol=0.02, rot_tol_deg=15.0)
+    with SimBackend(scene) as b:
+        assert b.robot_state().X_WE.translation[2] > 0.4          # from up high
+        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0, posture_at=ik_posture(scene)), 23)
+        s = b.robot_state()
+        assert s.q[3] < -0.3, s.q                                  # joint 4's limit is -0.07
+        assert np.linalg.norm(s.X_WE.translation[:2]) <= REACH + 0.01
+        assert abs(s.X_WE.translation[2] - arm.z) < 0.01
 
 
 def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):

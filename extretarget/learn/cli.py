@@ -27,6 +27,10 @@ def train_push(
     init_std: float = typer.Option(0.09, "--init-std", help="Action std when starting from a policy .npz."),
     obstacles: bool = typer.Option(False, "--obstacles", help="Tasks with a box obstacle beside the path (60%), "
                                    "which the policy sees (8 more inputs); floating effectors only."),
+    see_reach: bool = typer.Option(False, "--see-reach", help="The policy sees the arm's reach (4 more inputs: "
+                                   "how far goal and effector are inside it, its direction); holds a fingertip too."),
+    wall_x: tuple[float, float] = typer.Option((0.0, 0.0), "--wall-x", help="LO HI (m): the wall of the goals "
+                                               "off it stands at an x drawn in this range (default: always 0.75)."),
     lr: float = typer.Option(None, "--lr", help="Initial learning rate (default 3e-4; decays to 3e-5)."),
     output: Path = typer.Option(Path("policies/push.npz"), "-o", "--output",
                                 help="Policy weights (.npz); metadata goes next to it (.json)."),
@@ -40,8 +44,11 @@ def train_push(
     from .env import EFFECTORS
     if effector not in EFFECTORS:
         fail(f"--effector must be one of {', '.join(EFFECTORS)}, got {effector!r}")
-    if obstacles and effector == "panda":
-        fail("--obstacles trains on a floating effector (fingertip or hand), not on the panda")
+    moved_wall = wall_x != (0.0, 0.0)
+    if (obstacles or see_reach or moved_wall) and effector == "panda":
+        fail("--obstacles, --see-reach and --wall-x train on a floating effector (fingertip or hand), not on the panda")
+    if moved_wall and not 0.6 <= wall_x[0] <= wall_x[1] <= 1.0:
+        fail(f"--wall-x must be LO HI with 0.6 <= LO <= HI <= 1.0 m, got {wall_x[0]} {wall_x[1]}")
     if not 0.35 < open_x_max <= 0.72:
         fail("--open-x-max must lie in (0.35, 0.72] m (the task space's x range)")
     if max_dist <= 0.05 or (lr is not None and lr <= 0) or init_std <= 0:
@@ -59,7 +66,7 @@ def train_push(
     cfg = TrainConfig(minutes=minutes, seed=seed, workers=workers, eval_every=eval_every, effector=effector,
                       max_dist=max_dist, init=None if init is None else str(init), init_std=init_std,
                       obstacles=obstacles, open_x_max=open_x_max, reach=reach,
-                      settle=settle)
+                      settle=settle, sees_reach=see_reach, wall_x=tuple(wall_x) if moved_wall else None)
     try:
         meta = train(output, cfg, ppo_config(lr), console=console)
     except ValueError as e:                 # e.g. --init's inputs do not begin this observation

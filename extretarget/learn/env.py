@@ -18,8 +18,12 @@ extent scaled by 0.8-1.2, mass 0.12-0.6 kg, friction 0.35-0.65, tracker noise an
 of latency. Optionally (`obstacles`) 60% of the tasks have a box obstacle (the Table I scenes' sizes
 and two others) beside the start-goal line. The observation (`Observer`) holds no object identity:
 poses in the goal frame, the object's size, the wall, the last action; with the hand also its yaw
-in the goal frame (doubled: the hand is symmetric under a half turn); with obstacles the one
-nearest the object (centre, yaw, size, distance to the fingertip).
+in the goal frame (doubled: the hand is symmetric under a half turn); for a policy that sees the
+arm's reach, how far the goal and the fingertip are inside it and its outward direction at the
+goal; with obstacles the one nearest the object (centre, yaw, size, distance to the fingertip).
+Optionally (`wall_x`) the wall of the goals off it stands at another x each task (Table I's walls
+stand at 0.775-0.80 m): a goal 9-20 cm off the wall near the arm's reach, where an overshoot toward
+the wall cannot be pushed back.
 """
 
 from __future__ import annotations
@@ -62,6 +66,10 @@ OBS_NAMES = ("box_x_G", "box_y_G", "sin_dyaw", "cos_dyaw", "tip_x_G", "tip_y_G",
              "box_vx_G", "box_vy_G", "box_wz", "half_x", "half_y", "tip_surface_dist",
              "wall_near", "wall_dist_G", "wall_nx_G", "wall_ny_G", "prev_ax", "prev_ay", "box_dist")
 HAND_OBS_NAMES = ("hand_sin2yaw_G", "hand_cos2yaw_G")
+#: The arm's reach (the effector cannot move out past it): the goal's and the fingertip's margin
+#: inside it (m) and the outward direction at the goal in the goal frame. Without them a policy
+#: cannot tell a goal whose far side is out of reach from one it can go round.
+REACH_OBS_NAMES = ("reach_goal_margin", "reach_tip_margin", "reach_nx_G", "reach_ny_G")
 #: The obstacle nearest the object (within OBSTACLE_RANGE): its centre, yaw (doubled: a box is
 #: symmetric under a half turn) and half size in the goal frame, and its distance to the fingertip.
 OBSTACLE_OBS_NAMES = ("obst_near", "obst_x_G", "obst_y_G", "obst_sin2yaw_G", "obst_cos2yaw_G", "obst_half_x",
@@ -73,21 +81,22 @@ OBSTACLE_SIZES = ((0.258, 0.308, 0.077), (0.185, 0.235, 0.140), (0.210, 0.255, 0
 P_OBSTACLE = 0.6                     # fraction of the training tasks with an obstacle beside the path
 
 
-def obs_names(effector: str, obstacles: bool = False) -> tuple[str, ...]:
+def obs_names(effector: str, obstacles: bool = False, reach: bool = False) -> tuple[str, ...]:
     return OBS_NAMES + (HAND_OBS_NAMES if effector in ("hand", "panda") else ()) + \
-        (OBSTACLE_OBS_NAMES if obstacles else ())
+        (REACH_OBS_NAMES if reach else ()) + (OBSTACLE_OBS_NAMES if obstacles else ())
 
 
-def obs_dim(effector: str, obstacles: bool = False) -> int:
-    return len(obs_names(effector, obstacles))
+def obs_dim(effector: str, obstacles: bool = False, reach: bool = False) -> int:
+    return len(obs_names(effector, obstacles, reach))
 
 
-def obs_layout(dim: int) -> tuple[bool, bool]:
-    """(sees the hand's yaw, sees obstacles) of a policy with `dim` inputs."""
+def obs_layout(dim: int) -> tuple[bool, bool, bool]:
+    """(sees the hand's yaw, sees obstacles, sees the arm's reach) of a policy with `dim` inputs."""
     for hand in (False, True):
         for obstacles in (False, True):
-            if obs_dim("hand" if hand else "fingertip", obstacles) == dim:
-                return hand, obstacles
+            for reach in (False, True):
+                if obs_dim("hand" if hand else "fingertip", obstacles, reach) == dim:
+                    return hand, obstacles, reach
     raise ValueError(f"a push policy with {dim} inputs matches no observation layout")
 
 
@@ -144,6 +153,7 @@ class PushTask:
     pose_noise: tuple[float, float] = (0.0, 0.0)   # tracker noise std (m, rad)
     latency_steps: int = 0           # control steps the observed pose lags
     obstacles: tuple[Obstacle, ...] = ()
+    wall: Wall | None = None         # where the wall stands in this task (None: the scene's)
 
 
 def _rest(obj: ObjectSpec, xy, yaw: float) -> pin.SE3:
@@ -161,16 +171,26 @@ def sample_object(rng: np.random.Generator, name: str | None = None, randomise: 
 
 def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_wall: bool | None = None,
                 noise: bool = True, max_dist: float = 0.30, open_x_max: float = OPEN_X_MAX,
-                obstacle_rng: np.random.Generator | None = None) -> PushTask:
+                obstacle_rng: np.random.Generator | None = None,
+                wall_x: tuple[float, float] | None = None) -> PushTask:
     """A start and goal for `obj` in `scene` within the Panda's reach (x 0.28-0.72 m, |y| < 0.35 m),
     the start 5 cm to `max_dist` from the goal, a goal not at the wall at x 0.35 m to `open_x_max`
     (and 8 cm or more from the wall); with `obstacle_rng`, P_OBSTACLE of the tasks get an
-    obstacle beside the path (drawn from it, so the tasks are otherwise those drawn without)."""
+    obstacle beside the path (drawn from it, so the tasks are otherwise those drawn without); with
+    `wall_x` (m), a goal not at the wall has the scene's wall moved to an x drawn in that range and,
+    in half of those tasks, a start along the wall (within 0.3 rad of its direction, as Table I's
+    pushes past an obstacle and out of a corner run): a drift toward the wall there, near the reach,
+    cannot be pushed back."""
     wall = scene.wall
     if at_wall is None:
         at_wall = wall is not None and rng.random() < 0.4
     if at_wall and wall is None:
         raise ValueError("a goal against the wall needs a scene with a wall")
+    moved, along = None, False
+    if wall_x is not None and wall is not None and not at_wall:
+        moved = wall = wall.model_copy(update={"x": float(rng.uniform(*wall_x))})
+        scene = scene.model_copy(update={"wall": wall})
+        along = rng.random() < 0.5
     for _ in range(1000):
         if at_wall:
             yaw_g = wall.yaw + math.pi + 0.5 * math.pi * int(rng.integers(4))
@@ -179,7 +199,8 @@ def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_w
             away = math.atan2(wall.normal_W[1], wall.normal_W[0]) + rng.uniform(-1.2, 1.2)
         else:
             X_g = _rest(obj, (rng.uniform(0.35, open_x_max), rng.uniform(-0.22, 0.22)), rng.uniform(-math.pi, math.pi))
-            away = rng.uniform(-math.pi, math.pi)
+            away = math.atan2(wall.tangent_W[1], wall.tangent_W[0]) + math.pi * int(rng.integers(2)) + \
+                rng.uniform(-0.3, 0.3) if along else rng.uniform(-math.pi, math.pi)
         p_g, yaw_g = planar(X_g)
         p_s = p_g + rng.uniform(0.05, max_dist) * np.array([math.cos(away), math.sin(away)])
         X_s = _rest(obj, p_s, yaw_g + rng.uniform(-math.pi / 4, math.pi / 4))
@@ -202,7 +223,7 @@ def sample_task(rng: np.random.Generator, scene: Scene, obj: ObjectSpec, *, at_w
         if obstacle_rng is not None and obstacle_rng.random() < P_OBSTACLE:
             ob = _sample_obstacle(obstacle_rng, scene, obj, X_s, X_g, p_tip)
             obstacles = () if ob is None else (ob,)
-        return PushTask(obj, X_s, X_g, bool(at_wall), p_tip, pose_noise, latency, obstacles)
+        return PushTask(obj, X_s, X_g, bool(at_wall), p_tip, pose_noise, latency, obstacles, moved)
     raise ValueError("no push task fits the scene")
 
 
@@ -266,13 +287,16 @@ def _tip_start(rng, X_s: pin.SE3, obj: ObjectSpec, wall: Wall | None):
 
 
 def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None,
-                  obstacles: bool = False, open_x_max: float = OPEN_X_MAX) -> list[PushTask]:
+                  obstacles: bool = False, open_x_max: float = OPEN_X_MAX,
+                  wall_x: tuple[float, float] | None = None) -> list[PushTask]:
     """The fixed held-out fingertip tasks: randomised objects, no tracker noise (as the probe); with
-    `obstacles`, the same tasks with an obstacle beside the path in P_OBSTACLE of them."""
+    `obstacles`, the same tasks with an obstacle beside the path in P_OBSTACLE of them; `wall_x`
+    as `sample_task`."""
     rng = np.random.default_rng(seed)
     obstacle_rng = np.random.default_rng(seed + 1) if obstacles else None
     scene = training_scene() if scene is None else scene
-    return [sample_task(rng, scene, sample_object(rng), noise=False, obstacle_rng=obstacle_rng, open_x_max=open_x_max)
+    return [sample_task(rng, scene, sample_object(rng), noise=False, obstacle_rng=obstacle_rng, open_x_max=open_x_max,
+                        wall_x=wall_x)
             for _ in range(n)]
 
 
@@ -282,14 +306,14 @@ class Observer:
     The same code runs in training and on the Panda (`push_controller.py`)."""
 
     def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT,
-                 hand_yaw: float | None = None, obstacles=None):
+                 hand_yaw: float | None = None, obstacles=None, reach: float | None = None):
         # The obstacles' inputs (None: a policy without them): centre, yaw, its rotation and half size.
         self.obstacles = None if obstacles is None else [
             (np.asarray(ob.xy, dtype=float), math.radians(ob.yaw_deg), rot2(math.radians(ob.yaw_deg)),
              0.5 * np.asarray(ob.size[:2], dtype=float)) for ob in obstacles]
         self.half = 0.5 * np.asarray(obj.extents[:2], dtype=float)
         self.dt = dt
-        self._wall_W, self._hand_yaw = wall, hand_yaw
+        self._wall_W, self._hand_yaw, self._reach = wall, hand_yaw, reach
         self._set_goal(X_WG)
         self.prev = None
 
@@ -299,6 +323,9 @@ class Observer:
         h = self._hand_yaw
         self.hand = () if h is None else (math.sin(2.0 * (h - self.yaw_g)), math.cos(2.0 * (h - self.yaw_g)))
         self.R_g = rot2(self.yaw_g)
+        if self._reach is not None:     # (a policy that sees the reach; the robot's base is the origin)
+            r = max(float(np.linalg.norm(self.p_g)), 1e-9)
+            self.reach_goal = (self._reach - r, *(self.R_g.T @ (self.p_g / r)))
         wall = self._wall_W
         if wall is None:
             self.wall = np.array([0.0, WALL_RANGE, 0.0, 0.0])
@@ -336,7 +363,13 @@ class Observer:
         return np.concatenate([e, (math.sin(dyaw), math.cos(dyaw)), self.R_g.T @ (p_tip_W - self.p_g), tip_O,
                                vel, self.half, (surface_distance(tip_O, self.half) - FINGER_RADIUS,),
                                self.wall, prev_action, (np.linalg.norm(e),), self.hand,
-                               self._obstacle(p, p_tip_W)]).astype(np.float32)
+                               self._reach_inputs(p_tip_W), self._obstacle(p, p_tip_W)]).astype(np.float32)
+
+    def _reach_inputs(self, p_tip_W: np.ndarray) -> tuple[float, ...]:
+        if self._reach is None:
+            return ()
+        margin, nx, ny = self.reach_goal
+        return (margin, self._reach - float(np.linalg.norm(p_tip_W)), nx, ny)
 
     def _obstacle(self, p_obj_W: np.ndarray, p_tip_W: np.ndarray) -> tuple[float, ...]:
         if self.obstacles is None:
@@ -428,17 +461,21 @@ class PushEnv:
     """Pushing in the sim backend's world with the end effector `effector` (one of `EFFECTORS`).
     `reset(task)` / `step(action)` (gym-like). Training tasks start up to `max_dist` from the goal;
     with `obstacles`, P_OBSTACLE of them have a box obstacle beside the path, which the policy sees
-    unless `observe_obstacles` is False (a policy trained without them, on the same tasks)."""
+    unless `observe_obstacles` is False (a policy trained without them, on the same tasks); with
+    `sees_reach` the policy sees the arm's reach (REACH_OBS_NAMES), which then holds the fingertip
+    too; with `wall_x` the goals off the wall have it elsewhere (`sample_task`)."""
 
     def __init__(self, seed: int = 0, scene: Scene | None = None, effector: str = "fingertip",
                  max_dist: float = 0.30, obstacles: bool = False, observe_obstacles: bool | None = None,
-                 open_x_max: float = OPEN_X_MAX, reach: bool = False, settle: bool = False):
+                 open_x_max: float = OPEN_X_MAX, reach: bool = False, settle: bool = False,
+                 sees_reach: bool = False, wall_x: tuple[float, float] | None = None):
         if effector not in ("fingertip", "hand"):
             raise ValueError(f"PushEnv floats a fingertip or a hand, not {effector!r} (see make_env)")
         self.scene = training_scene() if scene is None else scene
         self.effector, self.max_dist, self.obstacles = effector, max_dist, obstacles
-        self.open_x_max = open_x_max
-        self.reach = reach or effector == "hand"        # the hand is the arm's: always within reach
+        self.open_x_max, self.sees_reach, self.wall_x = open_x_max, sees_reach, wall_x
+        # The hand is the arm's: always within reach; so is a fingertip told where the reach is.
+        self.reach = reach or sees_reach or effector == "hand"
         self.settle = settle
         self.observe_obstacles = obstacles if observe_obstacles is None else observe_obstacles
         self.rng = np.random.default_rng(seed)
@@ -470,6 +507,7 @@ class PushEnv:
         self._obstacle_bodies = {size: make_box(c, size, X, 0.0, 0.5, OBSTACLE_RGBA)
                                  for size, X in self._parked.items()} if obstacles else {}
         self._active: list[int] = []
+        self._wall = self.scene.wall       # where the wall body stands now
 
     def close(self) -> None:
         if pb.isConnected(self.client):
@@ -477,7 +515,18 @@ class PushEnv:
 
     def sample(self) -> PushTask:
         return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist,
-                           open_x_max=self.open_x_max, obstacle_rng=self.rng if self.obstacles else None)
+                           open_x_max=self.open_x_max, obstacle_rng=self.rng if self.obstacles else None,
+                           wall_x=self.wall_x)
+
+    def _place_wall(self, wall: Wall | None) -> None:
+        """The wall body where `wall` stands (the scene's wall, moved: the same size)."""
+        if wall is self._wall or wall == self._wall:
+            return
+        if self.scene.wall is None or wall is None:
+            raise ValueError("a task's wall can move the scene's wall, not add or remove one")
+        p, q = geometry.xyz_quat(wall.X_WB)
+        pb.resetBasePositionAndOrientation(self.world.fixtures[0], p.tolist(), q.tolist(), physicsClientId=self.client)
+        self._wall = wall
 
     def _place_obstacles(self, obstacles) -> None:
         c = self.client
@@ -548,9 +597,11 @@ class PushEnv:
             raise ValueError("a task with obstacles needs PushEnv(obstacles=True)")
         if self.obstacles:
             self._place_obstacles(task.obstacles)
+        self._place_wall(task.wall or self.scene.wall)
         p_tip = self._place(task)
-        self.observer = Observer(task.X_goal, task.obj, self.scene.wall, hand_yaw=self.hand_yaw,
-                                 obstacles=task.obstacles if self.observe_obstacles else None)
+        self.observer = Observer(task.X_goal, task.obj, self._wall, hand_yaw=self.hand_yaw,
+                                 obstacles=task.obstacles if self.observe_obstacles else None,
+                                 reach=REACH if self.sees_reach else None)
         self._R_g = self.observer.R_g
         self._seen = deque([task.X_start] * (task.latency_steps + 1), maxlen=task.latency_steps + 1)
         self.t = 0
@@ -589,19 +640,21 @@ class PushEnv:
 
 
 def make_env(effector: str, seed: int = 0, max_dist: float = 0.30, obstacles: bool = False,
-             open_x_max: float = OPEN_X_MAX, reach: bool = False, settle: bool = False):
+             open_x_max: float = OPEN_X_MAX, reach: bool = False, settle: bool = False,
+             sees_reach: bool = False, wall_x: tuple[float, float] | None = None):
     """The push env of an effector (one of `EFFECTORS`), with obstacles or without; `reach` keeps a
     fingertip within the arm's reach (the hand and the arm always are); `settle`: success needs
-    the object at rest in the goal (`Judge`)."""
+    the object at rest in the goal (`Judge`); `sees_reach`, `wall_x`: see `PushEnv`."""
     if effector == "panda":
-        if obstacles:
-            raise ValueError("the Panda push env has no obstacles (train with them on a floating effector)")
+        if obstacles or sees_reach or wall_x is not None:
+            raise ValueError("the Panda push env has no obstacles, reach inputs or moved walls "
+                             "(train with them on a floating effector)")
         from .panda_env import PandaPushEnv
         return PandaPushEnv(seed=seed, max_dist=max_dist, open_x_max=open_x_max, settle=settle)
     if effector not in EFFECTORS:
         raise ValueError(f"unknown effector {effector!r}; expected one of {', '.join(EFFECTORS)}")
     return PushEnv(seed=seed, effector=effector, max_dist=max_dist, obstacles=obstacles, open_x_max=open_x_max,
-                   reach=reach, settle=settle)
+                   reach=reach, settle=settle, sees_reach=sees_reach, wall_x=wall_x)
 
 
 __all__ = ["PushEnv", "make_env", "Judge", "PushTask", "Observer", "sample_task", "sample_object", "heldout_tasks",

@@ -56,9 +56,10 @@ def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: P
     obstacles = obstacles or any(t.obstacles for t in tasks)
     effector = policy_effector(policy)
     if own:
+        _, sees_obstacles, sees_reach = obs_layout(policy.obs_dim)
         env = make_env(effector, settle=settle) if effector == "panda" else \
-            PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=obs_layout(policy.obs_dim)[1],
-                    reach=reach, settle=settle)
+            PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=sees_obstacles,
+                    reach=reach, settle=settle, sees_reach=sees_reach)
     try:
         return [run_episode(env, policy, t) for t in tasks]
     finally:

@@ -7,7 +7,8 @@ the TCP (at the push stiffness of 1500 N/m that caps the pushing force at ~30 N,
 effector's motor limit), at the training height (`push_height`: raised over low obstacles) with the
 closed fingers' thin side (1.1 cm half thickness, the fingertip's radius) toward the object. The
 observation is built by the same `Observer` from the tracker's pose, the TCP position, (for a
-hand policy) the hand's yaw and (for a policy trained with obstacles) the scene's obstacles. The
+hand policy) the hand's yaw, (for a policy trained with obstacles) the scene's obstacles and (for
+one trained seeing the reach) the training hand's reach, `REACH`, 4 cm inside the cut here. The
 controller first brings the TCP down 4 cm behind the object (over the top, as the designed push
 re-contacts), where fingers and hand body clear the wall and obstacles, within the arm's reach
 where it can; the policy then chooses its own contacts. The policy was trained on 10 s episodes
@@ -88,8 +89,8 @@ class ArmPusher:
         backend.command_gripper(0.0)
         self.ticks = max(1, round(CONTROL_DT / backend.control_dt))
         # A policy trained on the hand also sees the hand's yaw (held while pushing), one trained
-        # with obstacles the scene's.
-        self.sees_hand, self.sees_obstacles = obs_layout(obs_dim)
+        # with obstacles the scene's, one trained seeing the reach the training hand's (the more cautious).
+        self.sees_hand, self.sees_obstacles, self.sees_reach = obs_layout(obs_dim)
         self.posture = task.posture
         self.turn = 0
         self.start()
@@ -103,7 +104,8 @@ class ArmPusher:
         self.X_start = X
         hand = math.atan2(self.R[1, 0], self.R[0, 0]) if self.sees_hand else None
         self.observer = Observer(task.goal.X, task.scene.object, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand,
-                                 obstacles=task.scene.obstacles if self.sees_obstacles else None)
+                                 obstacles=task.scene.obstacles if self.sees_obstacles else None,
+                                 reach=REACH if self.sees_reach else None)
         self.target = b.robot_state().X_WE.translation.copy()
         self.target[2] = self.z
 

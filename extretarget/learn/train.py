@@ -45,6 +45,7 @@ def _worker(conn, seed: int, n_envs: int, effector: str, task_space: dict) -> No
     envs = [make_env(effector, seed * 1000 + i, **task_space) for i in range(n_envs)]
     eval_env = make_env(effector, seed, **{k: v for k, v in task_space.items() if k != "max_dist"})
     obstacles, open_x_max = task_space.get("obstacles", False), task_space.get("open_x_max", OPEN_X_MAX)
+    wall_x = task_space.get("wall_x")
     tasks = {}
     try:
         while True:
@@ -66,7 +67,8 @@ def _worker(conn, seed: int, n_envs: int, effector: str, task_space: dict) -> No
                 weights, mean, var, seed_, n, part, parts = arg
                 key = (seed_, n)
                 if key not in tasks:
-                    tasks[key] = heldout_tasks(n, seed_, obstacles=obstacles, open_x_max=open_x_max)[part::parts]
+                    tasks[key] = heldout_tasks(n, seed_, obstacles=obstacles, open_x_max=open_x_max,
+                                               wall_x=wall_x)[part::parts]
                 policy = Policy(weights, mean, var)
                 conn.send([run_episode(eval_env, policy, t) for t in tasks[key]])
             elif cmd == "close":
@@ -138,17 +140,23 @@ class TrainConfig:
     init_std: float = 0.09           # action std when starting from a policy .npz (it stores none)
     critic_warmup: int = 10          # PPO updates of the critic alone after a policy .npz start
     obstacles: bool = False          # tasks with an obstacle beside the path, which the policy sees
+    sees_reach: bool = False         # the policy sees the arm's reach (env.REACH_OBS_NAMES)
+    wall_x: tuple[float, float] | None = None   # m: the wall of goals off it moved within this range
 
     def task_space(self) -> dict:
         """`make_env`'s task arguments."""
-        return {"max_dist": self.max_dist, "obstacles": self.obstacles, "open_x_max": self.open_x_max,
-                "reach": self.reach, "settle": self.settle}
+        space = {"max_dist": self.max_dist, "obstacles": self.obstacles, "open_x_max": self.open_x_max,
+                 "reach": self.reach, "settle": self.settle}
+        if self.sees_reach or self.wall_x is not None:      # (the Panda env takes neither)
+            space |= {"sees_reach": self.sees_reach, "wall_x": self.wall_x}
+        return space
 
     def __post_init__(self):
         if self.effector not in EFFECTORS:
             raise ValueError(f"unknown effector {self.effector!r}; expected one of {', '.join(EFFECTORS)}")
-        if self.obstacles and self.effector == "panda":
-            raise ValueError("obstacles are trained on a floating effector, not on the Panda")
+        if (self.obstacles or self.sees_reach or self.wall_x is not None) and self.effector == "panda":
+            raise ValueError("obstacles, the reach inputs and moved walls are trained on a floating effector, "
+                             "not on the Panda")
 
 
 def export(path: Path, model, obs_rms, meta: dict) -> None:
@@ -196,7 +204,8 @@ def load_checkpoint(path, model, obs_rms, ret_rms, names: tuple[str, ...]) -> in
     inputs the checkpoint had."""
     import torch
     ck = torch.load(path, map_location="cpu", weights_only=True)
-    _check_inputs(path, obs_names(ck.get("effector", "fingertip"), bool(ck.get("obstacles", False))), names)
+    _check_inputs(path, obs_names(ck.get("effector", "fingertip"), bool(ck.get("obstacles", False)),
+                                  bool(ck.get("sees_reach", False))), names)
     state = model.state_dict()
     with torch.no_grad():
         for k, v in ck["model"].items():
@@ -244,7 +253,7 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
     run_dir = output.parent / f"{output.stem}_train"
     run_dir.mkdir(exist_ok=True)
 
-    names = obs_names(cfg.effector, cfg.obstacles)
+    names = obs_names(cfg.effector, cfg.obstacles, cfg.sees_reach)
     n_obs = len(names)
     model = ppo.ActorCritic(n_obs, ACT_DIM, ppo_cfg)
     opt = torch.optim.Adam(model.parameters(), lr=ppo_cfg.lr, eps=1e-5)
@@ -261,7 +270,7 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
         "kind": "extretarget push policy", "format": "npz: W0,b0,W1,b1,W2,b2 (x @ W + b, tanh hidden), "
         "obs_mean, obs_var (x = clip((obs - mean) / sqrt(var + 1e-8), -10, 10))",
         "observation": {"dim": n_obs, "names": list(names), "effector": cfg.effector,
-                        "obstacles": cfg.obstacles, "frames": "G: goal frame (planar), "
+                        "obstacles": cfg.obstacles, "sees_reach": cfg.sees_reach, "frames": "G: goal frame (planar), "
                         "O: object frame; poses from the tracker, velocities by differencing it"},
         "action": {"dim": ACT_DIM, "meaning": "planar fingertip (TCP) velocity in the goal frame",
                    "scale_m_s": MAX_SPEED, "range": [-1, 1], "control_hz": CONTROL_HZ},
@@ -312,7 +321,7 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
                     "obs_mean": torch.as_tensor(obs_rms.mean), "obs_var": torch.as_tensor(obs_rms.var),
                     "ret_var": torch.as_tensor(ret_rms.var), "obs_count": obs_rms.count,
                     "minutes": train_time / 60.0, "steps": steps, "effector": cfg.effector,
-                    "obstacles": cfg.obstacles},
+                    "obstacles": cfg.obstacles, "sees_reach": cfg.sees_reach},
                    run_dir / "checkpoint.pt")
 
     buf = {k: np.zeros((T, N) + s, dtype=np.float32) for k, s in
