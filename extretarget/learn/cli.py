@@ -30,7 +30,8 @@ def train_push(
     see_reach: bool = typer.Option(False, "--see-reach", help="The policy sees the arm's reach (4 more inputs: "
                                    "how far goal and effector are inside it, its direction); holds a fingertip too."),
     wall_x: tuple[float, float] = typer.Option((0.0, 0.0), "--wall-x", help="LO HI (m): the wall of the goals "
-                                               "off it stands at an x drawn in this range (default: always 0.75)."),
+                                               "off it stands at an x drawn in this range (default: always 0.75).",
+                                               show_default=False),
     lr: float = typer.Option(None, "--lr", help="Initial learning rate (default 3e-4; decays to 3e-5)."),
     output: Path = typer.Option(Path("policies/push.npz"), "-o", "--output",
                                 help="Policy weights (.npz); metadata goes next to it (.json)."),
