@@ -123,6 +123,37 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
         assert abs(s.X_WE.translation[2] - arm.z) < 0.01
 
 
+def test_goal_stop_only_where_the_far_side_of_the_goal_is_out_of_reach():
+    """Avoidance's first push (out to 9 cm off the wall, near the reach) stops where the TCP touches
+    the object in G_i; a goal whose far side is within reach, a push from farther out (its second
+    push) and a goal flush at the wall keep the arm's reach."""
+    import pinocchio as pin
+
+    from extretarget.formats import GoalBall, Scene
+    from extretarget.learn.env import FINGER_RADIUS
+    from extretarget.learn.push_controller import ARM_REACH, goal_stop_reach
+
+    scene = Scene.model_validate({"name": "t", "wall": {"x": 0.80}, "object": "cracker",
+                                  "initial_pose": {"xyz": [0.31, 0.24, 0.03], "rpy_deg": [0, 0, 0]}})
+    half = 0.5 * scene.object.extents[:2]
+
+    def at(x, y):
+        return pin.SE3(np.eye(3), np.array([x, y, 0.03]))
+
+    def goal(x, y):
+        return GoalBall(xyz=[x, y, 0.03], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=15.0)
+
+    r = float(np.hypot(0.637, 0.256))
+    u = np.array([0.637, 0.256]) / r
+    stop = goal_stop_reach(at(0.31, 0.24), goal(0.637, 0.256), scene)
+    assert stop == pytest.approx(r - float(np.abs(half) @ np.abs(u)) - FINGER_RADIUS + 0.01)
+    assert stop < ARM_REACH - 0.05
+    assert goal_stop_reach(at(0.31, 0.24), goal(0.45, 0.0), scene) == ARM_REACH
+    assert goal_stop_reach(at(0.62, 0.25), goal(0.628, -0.094), scene) == ARM_REACH
+    flush = 0.80 - half[0] - 0.005
+    assert goal_stop_reach(at(0.45, 0.0), goal(flush, 0.0), scene) == ARM_REACH
+
+
 def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
     """A policy that never moves stalls: after `stall_s` without progress the controller starts the
     policy again (up off the object, down behind it), until the time limit, and says how often."""

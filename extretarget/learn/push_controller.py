@@ -17,7 +17,8 @@ arm at its reach, the object against an obstacle) gets a new start from where th
 (from the next side if it has not moved), as the designed push gives up a face that makes no
 progress. Commands out past the arm's reach (`ARM_REACH`) are cut: there the arm snapped back and
 swept the object across the table. The policy sees a goal at most `lookahead` ahead on the line to
-G_i (`sub_goal`).
+G_i (`sub_goal`). Where the side beyond G_i is out of reach, an outward push stops where the
+object would pass G_i (`goal_stop_reach`).
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ import pinocchio as pin
 from .. import geometry
 from ..primitives.base import Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
 from ..primitives.push import FINGERS, HAND_BODY, footprint_blocked
-from .env import (CONTROL_DT, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
+from .env import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
                   within_reach, wrap)
 from .policy import Policy
 
@@ -71,6 +72,26 @@ def sub_goal(X_WO: pin.SE3, X_WS: pin.SE3, X_WG: pin.SE3, lookahead: float) -> p
 #: at 0.80 m. (The training hand stops at the more cautious REACH.)
 ARM_REACH = 0.78
 
+def goal_stop_reach(X_WS: pin.SE3, goal, scene, start_gap: float = 0.04) -> float:
+    """How far out (m from the robot's base) the TCP may go in a push from X_WS (the object at the
+    start) to `goal`: ARM_REACH, or, where the side beyond G_i is out of the arm's reach (the start
+    there `start_gap` off the object) and the object starts nearer the base than G_i, not off a
+    wall, the distance at which the TCP touches the object's inner side in G_i, plus half the
+    position tolerance. An outward push then cannot carry the object past G_i to where no side is
+    left to push it back from (the policy, trained with a reach-free far side, overshot there and
+    went round; the designed push creeps up in short strokes)."""
+    obj = scene.object
+    p_g, yaw_g = planar(goal.X)
+    r = float(np.linalg.norm(p_g))
+    u_O = rot2(yaw_g).T @ (p_g / max(r, 1e-9))                  # outward, in the object's frame in G_i
+    h = float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(u_O))
+    clear = scene.wall_clearance(goal.X, obj)
+    if float(np.linalg.norm(X_WS.translation[:2])) >= r or r + h + FINGER_RADIUS + start_gap <= ARM_REACH or \
+            (clear is not None and clear < 0.02):
+        return ARM_REACH
+    return min(ARM_REACH, r - h - FINGER_RADIUS + 0.5 * goal.pos_tol)
+
+
 #: The shipped policy (trained by `extretarget train-push`).
 DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "push.npz"
 
@@ -81,9 +102,9 @@ class ArmPusher:
     policy's observation there."""
 
     def __init__(self, backend, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
-                 start_gap: float = 0.04, lookahead: float | None = None):
+                 start_gap: float = 0.04, lookahead: float | None = None, goal_stop: bool = False):
         self.backend, self.task, self.leash, self.start_gap = backend, task, leash, start_gap
-        self.lookahead = lookahead
+        self.lookahead, self.goal_stop = lookahead, goal_stop
         self.K = np.array([stiffness] * 3 + [60.0] * 3)
         self.z = push_height(task.scene.object, task.scene)
         backend.command_gripper(0.0)
@@ -108,6 +129,7 @@ class ArmPusher:
                                  reach=REACH if self.sees_reach else None)
         self.target = b.robot_state().X_WE.translation.copy()
         self.target[2] = self.z
+        self.reach = goal_stop_reach(X, task.goal, task.scene, self.start_gap) if self.goal_stop else ARM_REACH
 
     def back_off(self, distance: float, up: float) -> None:
         """The TCP `distance` straight away from the object's centre, then `up`."""
@@ -140,8 +162,9 @@ class ArmPusher:
         """One control step: the target advances at the commanded velocity, leashed to the TCP."""
         b = self.backend
         tcp = b.robot_state().X_WE.translation
-        # Not out past the arm's reach: there the elbow hits its limit and the arm snaps back.
-        v = within_reach(self.observer.R_g @ (MAX_SPEED * np.asarray(action, dtype=float)), tcp[:2], ARM_REACH)
+        # Not out past the arm's reach (there the elbow hits its limit and the arm snaps back), nor
+        # past where the object would be pushed beyond an unreachable G_i (`goal_stop_reach`).
+        v = within_reach(self.observer.R_g @ (MAX_SPEED * np.asarray(action, dtype=float)), tcp[:2], self.reach)
         # The training effector is velocity controlled: a new command keeps no lead but the part
         # along the new velocity (a stale lead would carry the TCP on after a stop, up to the leash).
         speed = float(np.linalg.norm(v))
@@ -224,6 +247,7 @@ class LearnedPushController:
     start_gap: float = 0.04         # m from the object's outline where the policy takes over
     stall_s: float | None = 3.0     # s without progress toward G_i before a fresh start (None: never)
     lookahead: float | None = 0.10  # m: the policy's goal at most this far ahead (None: G_i itself)
+    goal_stop: bool = True          # no outward push past an unreachable G_i (`goal_stop_reach`)
     # (0.10 chosen on the validation goal sets and suite seed: policies/README.md)
 
     def __post_init__(self):
@@ -233,7 +257,7 @@ class LearnedPushController:
     def __call__(self, backend, task: Task) -> Outcome:
         goal = task.goal
         arm = ArmPusher(backend, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap,
-                        self.lookahead)
+                        self.lookahead, self.goal_stop)
         p_g, yaw_g = planar(goal.X)
         action = np.zeros(2)
         t0 = backend.time()
