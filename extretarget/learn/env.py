@@ -520,7 +520,7 @@ class PushEnv:
 
     def _place_wall(self, wall: Wall | None) -> None:
         """The wall body where `wall` stands (the scene's wall, moved: the same size)."""
-        if wall is self._wall or wall == self._wall:
+        if wall == self._wall:
             return
         if self.scene.wall is None or wall is None:
             raise ValueError("a task's wall can move the scene's wall, not add or remove one")

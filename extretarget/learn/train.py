@@ -145,11 +145,8 @@ class TrainConfig:
 
     def task_space(self) -> dict:
         """`make_env`'s task arguments."""
-        space = {"max_dist": self.max_dist, "obstacles": self.obstacles, "open_x_max": self.open_x_max,
-                 "reach": self.reach, "settle": self.settle}
-        if self.sees_reach or self.wall_x is not None:      # (the Panda env takes neither)
-            space |= {"sees_reach": self.sees_reach, "wall_x": self.wall_x}
-        return space
+        return {"max_dist": self.max_dist, "obstacles": self.obstacles, "open_x_max": self.open_x_max,
+                "reach": self.reach, "settle": self.settle, "sees_reach": self.sees_reach, "wall_x": self.wall_x}
 
     def __post_init__(self):
         if self.effector not in EFFECTORS:
