@@ -154,6 +154,31 @@ def test_goal_stop_only_where_the_far_side_of_the_goal_is_out_of_reach():
     assert goal_stop_reach(at(0.45, 0.0), goal(flush, 0.0), scene) == ARM_REACH
 
 
+def test_aim_short_only_where_an_overshoot_would_leave_the_far_side_out_of_reach():
+    """Avoidance's second push (along the wall, 9 cm off it) aims 3 cm short of G_i toward the
+    base, keeping G_i's orientation; a goal well inside the reach, one flush at the wall and no
+    shortfall aim at G_i itself."""
+    from extretarget.formats import GoalBall, Scene
+    from extretarget.learn.push_controller import aim_short
+
+    scene = Scene.model_validate({"name": "t", "wall": {"x": 0.80}, "object": "cracker",
+                                  "initial_pose": {"xyz": [0.31, 0.24, 0.03], "rpy_deg": [0, 0, 0]}})
+
+    def goal(x, y, yaw_deg=20.0):
+        return GoalBall(xyz=[x, y, 0.03], rpy_deg=[0, 0, yaw_deg], pos_tol=0.02, rot_tol_deg=15.0)
+
+    g = goal(0.628, -0.094)
+    X = aim_short(g, scene, 0.03)
+    p_g = g.X.translation
+    assert X.translation == pytest.approx(p_g - 0.03 * np.append(p_g[:2] / np.linalg.norm(p_g[:2]), 0.0))
+    assert X.rotation == pytest.approx(g.X.rotation)
+    assert aim_short(g, scene, 0.0).isApprox(g.X)
+    inside = goal(0.45, 0.0)
+    assert aim_short(inside, scene, 0.03).isApprox(inside.X)
+    flush = goal(0.80 - 0.5 * float(scene.object.extents[0]) - 0.005, 0.0, yaw_deg=0.0)
+    assert aim_short(flush, scene, 0.03).isApprox(flush.X)
+
+
 def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
     """A policy that never moves stalls: after `stall_s` without progress the controller starts the
     policy again (up off the object, down behind it), until the time limit, and says how often."""

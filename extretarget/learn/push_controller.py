@@ -18,7 +18,8 @@ arm at its reach, the object against an obstacle) gets a new start from where th
 progress. Commands out past the arm's reach (`ARM_REACH`) are cut: there the arm snapped back and
 swept the object across the table. The policy sees a goal at most `lookahead` ahead on the line to
 G_i (`sub_goal`). Where the side beyond G_i is out of reach, an outward push stops where the
-object would pass G_i (`goal_stop_reach`).
+object would pass G_i (`goal_stop_reach`); where it would be out of reach once the object overshot
+G_i, the policy aims short of G_i, toward the base (`aim_short`).
 """
 
 from __future__ import annotations
@@ -92,6 +93,24 @@ def goal_stop_reach(X_WS: pin.SE3, goal, scene, start_gap: float = 0.04) -> floa
     return min(ARM_REACH, r - h - FINGER_RADIUS + 0.5 * goal.pos_tol)
 
 
+def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
+    """The goal the policy aims at for `goal`: G_i moved `short` toward the robot's base where, had
+    the object overshot G_i outward by as much, the side to push it back from would be out of the
+    arm's reach (the start there `start_gap` off the object; not at a wall, which stops an outward
+    overshoot); else G_i. Success is still G_i's. The policy, trained where every side is in
+    reach, overshoots either way: outward, out there, it cannot bring the object back (it pushes
+    it along, to and fro, farther out), inward it can."""
+    obj = scene.object
+    p_g, yaw_g = planar(goal.X)
+    r = float(np.linalg.norm(p_g))
+    u = p_g / max(r, 1e-9)
+    h = float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(rot2(yaw_g).T @ u))
+    clear = scene.wall_clearance(goal.X, obj)
+    if short <= 0.0 or r + short + h + FINGER_RADIUS + start_gap <= ARM_REACH or (clear is not None and clear < 0.02):
+        return goal.X
+    return pin.SE3(goal.X.rotation, goal.X.translation - short * np.append(u, 0.0))
+
+
 #: The shipped policy (trained by `extretarget train-push`).
 DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "push.npz"
 
@@ -102,9 +121,11 @@ class ArmPusher:
     policy's observation there."""
 
     def __init__(self, backend, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
-                 start_gap: float = 0.04, lookahead: float | None = None, goal_stop: bool = False):
+                 start_gap: float = 0.04, lookahead: float | None = None, goal_stop: bool = False,
+                 short: float = 0.0):
         self.backend, self.task, self.leash, self.start_gap = backend, task, leash, start_gap
         self.lookahead, self.goal_stop = lookahead, goal_stop
+        self.X_aim = aim_short(task.goal, task.scene, short, start_gap)
         self.K = np.array([stiffness] * 3 + [60.0] * 3)
         self.z = push_height(task.scene.object, task.scene)
         backend.command_gripper(0.0)
@@ -124,7 +145,7 @@ class ArmPusher:
         self.R, self.posture = self._approach(X, self.posture, turn)
         self.X_start = X
         hand = math.atan2(self.R[1, 0], self.R[0, 0]) if self.sees_hand else None
-        self.observer = Observer(task.goal.X, task.scene.object, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand,
+        self.observer = Observer(self.X_aim, task.scene.object, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand,
                                  obstacles=task.scene.obstacles if self.sees_obstacles else None,
                                  reach=REACH if self.sees_reach else None)
         self.target = b.robot_state().X_WE.translation.copy()
@@ -155,7 +176,7 @@ class ArmPusher:
 
     def observe(self, X_WO: pin.SE3, action: np.ndarray) -> np.ndarray:
         if self.lookahead is not None:
-            self.observer.retarget(sub_goal(X_WO, self.X_start, self.task.goal.X, self.lookahead))
+            self.observer.retarget(sub_goal(X_WO, self.X_start, self.X_aim, self.lookahead))
         return self.observer(X_WO, self.tcp_xy(), action)
 
     def command(self, action: np.ndarray) -> None:
@@ -248,7 +269,8 @@ class LearnedPushController:
     stall_s: float | None = 3.0     # s without progress toward G_i before a fresh start (None: never)
     lookahead: float | None = 0.10  # m: the policy's goal at most this far ahead (None: G_i itself)
     goal_stop: bool = True          # no outward push past an unreachable G_i (`goal_stop_reach`)
-    # (0.10 chosen on the validation goal sets and suite seed: policies/README.md)
+    short: float = 0.03             # m the policy aims short of G_i out near the reach (`aim_short`)
+    # (lookahead and short chosen on validation sets: policies/README.md)
 
     def __post_init__(self):
         if not isinstance(self.policy, Policy):
@@ -257,7 +279,7 @@ class LearnedPushController:
     def __call__(self, backend, task: Task) -> Outcome:
         goal = task.goal
         arm = ArmPusher(backend, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap,
-                        self.lookahead, self.goal_stop)
+                        self.lookahead, self.goal_stop, self.short)
         p_g, yaw_g = planar(goal.X)
         action = np.zeros(2)
         t0 = backend.time()
