@@ -179,6 +179,26 @@ def test_aim_short_only_where_an_overshoot_would_leave_the_far_side_out_of_reach
     assert aim_short(flush, scene, 0.03).isApprox(flush.X)
 
 
+def test_aim_short_along_a_wall_away_from_an_obstacle_corner():
+    """Storage's first goal, flush against the wall with an obstacle 7 cm along it: the policy aims
+    3 cm along the wall away from the obstacle (an overshoot into that corner cannot be pushed
+    back); without the obstacle both sides are free and it aims at G_i."""
+    from extretarget.formats import GoalBall, Scene
+    from extretarget.learn.push_controller import aim_short, push_back_blocked
+
+    spec = {"name": "t", "wall": {"x": 0.75}, "object": "cereal",
+            "obstacles": [{"name": "o", "size": [0.185, 0.235, 0.14], "xy": [0.53, 0.26]}],
+            "initial_pose": {"xyz": [0.42, -0.04, 0.035], "rpy_deg": [0, 0, 85]}}
+    scene = Scene.model_validate(spec)
+    g = GoalBall(xyz=[0.615, -0.027, 0.035], rpy_deg=[0, 0, 90], pos_tol=0.02, rot_tol_deg=15.0)
+    assert scene.wall_clearance(g.X) < 0.02
+    assert push_back_blocked(g.X, np.array([0.0, 1.0]), scene, 0.03, 0.04)
+    assert not push_back_blocked(g.X, np.array([0.0, -1.0]), scene, 0.03, 0.04)
+    assert aim_short(g, scene, 0.03).translation == pytest.approx(g.X.translation - [0.0, 0.03, 0.0])
+    free = Scene.model_validate({**spec, "obstacles": []})
+    assert aim_short(g, free, 0.03).isApprox(g.X)
+
+
 def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
     """A policy that never moves stalls: after `stall_s` without progress the controller starts the
     policy again (up off the object, down behind it), until the time limit, and says how often."""

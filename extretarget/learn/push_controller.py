@@ -18,8 +18,8 @@ arm at its reach, the object against an obstacle) gets a new start from where th
 progress. Commands out past the arm's reach (`ARM_REACH`) are cut: there the arm snapped back and
 swept the object across the table. The policy sees a goal at most `lookahead` ahead on the line to
 G_i (`sub_goal`). Where the side beyond G_i is out of reach, an outward push stops where the
-object would pass G_i (`goal_stop_reach`); where it would be out of reach once the object overshot
-G_i, the policy aims short of G_i, toward the base (`aim_short`).
+object would pass G_i (`goal_stop_reach`); where an overshoot past G_i could not be pushed back
+(out of reach, or into a corner at a wall), the policy aims short of G_i (`aim_short`).
 """
 
 from __future__ import annotations
@@ -94,21 +94,42 @@ def goal_stop_reach(X_WS: pin.SE3, goal, scene, start_gap: float = 0.04) -> floa
 
 
 def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
-    """The goal the policy aims at for `goal`: G_i moved `short` toward the robot's base where, had
-    the object overshot G_i outward by as much, the side to push it back from would be out of the
-    arm's reach (the start there `start_gap` off the object; not at a wall, which stops an outward
-    overshoot); else G_i. Success is still G_i's. The policy, trained where every side is in
-    reach, overshoots either way: outward, out there, it cannot bring the object back (it pushes
-    it along, to and fro, farther out), inward it can."""
-    obj = scene.object
-    p_g, yaw_g = planar(goal.X)
-    r = float(np.linalg.norm(p_g))
-    u = p_g / max(r, 1e-9)
-    h = float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(rot2(yaw_g).T @ u))
-    clear = scene.wall_clearance(goal.X, obj)
-    if short <= 0.0 or r + short + h + FINGER_RADIUS + start_gap <= ARM_REACH or (clear is not None and clear < 0.02):
+    """The goal the policy aims at for `goal`: G_i moved `short` away from a side of it from which,
+    had the object overshot G_i by as much, it could not be pushed back (`push_back_blocked`):
+    off a wall, the outward side (away from the robot's base); flush against a wall (which stops
+    an overshoot through it), the side along the wall, if only one of the two is blocked; else G_i.
+    Success is still G_i's. The policy, trained with every side free, overshoots either way;
+    toward a free side it brings the object back, toward a blocked one it pushes it to and fro
+    (out by the reach), or into the corner (an obstacle at the wall) and never back."""
+    if short <= 0.0:
         return goal.X
-    return pin.SE3(goal.X.rotation, goal.X.translation - short * np.append(u, 0.0))
+    p_g = goal.X.translation[:2]
+    clear = scene.wall_clearance(goal.X, scene.object)
+    if clear is None or clear >= 0.02:
+        u = p_g / max(float(np.linalg.norm(p_g)), 1e-9)
+        away = u if push_back_blocked(goal.X, u, scene, short, start_gap) else None
+    else:
+        t = np.asarray(scene.wall.tangent_W[:2], dtype=float)
+        blocked = [push_back_blocked(goal.X, d, scene, short, start_gap) for d in (t, -t)]
+        away = (t if blocked[0] else -t) if blocked[0] != blocked[1] else None
+    if away is None:
+        return goal.X
+    return pin.SE3(goal.X.rotation, goal.X.translation - short * np.append(away, 0.0))
+
+
+def push_back_blocked(X_WG: pin.SE3, d: np.ndarray, scene, overshoot: float, start_gap: float) -> bool:
+    """Could the object, `overshoot` past X_WG in the planar direction d, not be pushed back? The
+    start for that push, `start_gap` off the object's side toward d, is out of the arm's reach, or
+    fingers or hand body (either hand yaw) would come down on the wall or an obstacle there."""
+    obj = scene.object
+    p_g, yaw_g = planar(X_WG)
+    h = float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(rot2(yaw_g).T @ d))
+    pre = p_g + (overshoot + h + FINGER_RADIUS + start_gap) * d
+    if float(np.linalg.norm(pre)) > ARM_REACH:
+        return True
+    z = push_height(obj, scene)
+    return all(footprint_blocked(FINGERS, pre, R, z, scene) or footprint_blocked(HAND_BODY, pre, R, z, scene, margin=0.02)
+               for R in (hand_down(np.append(-d, 0.0)), hand_down(np.array([-d[1], d[0], 0.0]))))
 
 
 #: The shipped policy (trained by `extretarget train-push`).
