@@ -156,10 +156,10 @@ def test_goal_stop_only_where_the_far_side_of_the_goal_is_out_of_reach():
 
 def test_aim_short_only_where_an_overshoot_would_leave_the_far_side_out_of_reach():
     """Avoidance's second push (along the wall, 9 cm off it) aims 3 cm short of G_i toward the
-    base, keeping G_i's orientation; a goal well inside the reach, one flush at the wall and no
-    shortfall aim at G_i itself."""
+    base, keeping G_i's orientation; a goal well inside the reach, one flush at the wall, one off a
+    nearer wall (which would stop the overshoot itself) and no shortfall aim at G_i itself."""
     from extretarget.formats import GoalBall, Scene
-    from extretarget.learn.push_controller import aim_short
+    from extretarget.learn.push_controller import aim_short, push_back_blocked
 
     scene = Scene.model_validate({"name": "t", "wall": {"x": 0.80}, "object": "cracker",
                                   "initial_pose": {"xyz": [0.31, 0.24, 0.03], "rpy_deg": [0, 0, 0]}})
@@ -177,6 +177,12 @@ def test_aim_short_only_where_an_overshoot_would_leave_the_far_side_out_of_reach
     assert aim_short(inside, scene, 0.03).isApprox(inside.X)
     flush = goal(0.80 - 0.5 * float(scene.object.extents[0]) - 0.005, 0.0, yaw_deg=0.0)
     assert aim_short(flush, scene, 0.03).isApprox(flush.X)
+    # Off a nearer wall, within reach: the wall would stop the overshoot, no aiming short.
+    near = Scene.model_validate({**scene.model_dump(mode="json"), "wall": {"x": 0.72}})
+    g = goal(0.55, 0.0, yaw_deg=0.0)
+    assert push_back_blocked(g.X, np.array([1.0, 0.0]), near, 0.03, 0.04)
+    assert not push_back_blocked(g.X, np.array([1.0, 0.0]), near, 0.03, 0.04, fixtures=False)
+    assert aim_short(g, near, 0.03).isApprox(g.X)
 
 
 def test_aim_short_along_a_wall_away_from_an_obstacle_corner():

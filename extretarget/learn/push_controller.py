@@ -96,18 +96,20 @@ def goal_stop_reach(X_WS: pin.SE3, goal, scene, start_gap: float = 0.04) -> floa
 def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
     """The goal the policy aims at for `goal`: G_i moved `short` away from a side of it from which,
     had the object overshot G_i by as much, it could not be pushed back (`push_back_blocked`):
-    off a wall, the outward side (away from the robot's base); flush against a wall (which stops
-    an overshoot through it), the side along the wall, if only one of the two is blocked; else G_i.
-    Success is still G_i's. The policy, trained with every side free, overshoots either way;
-    toward a free side it brings the object back, toward a blocked one it pushes it to and fro
-    (out by the reach), or into the corner (an obstacle at the wall) and never back."""
+    off a wall, the outward side (away from the robot's base) if it is out of the arm's reach (a
+    wall or obstacle there stops the overshoot itself; aiming short of those lost validation
+    goals); flush against a wall (which stops an overshoot through it), the side along the wall
+    if only one of the two is blocked, by the reach or by an obstacle; else G_i. Success is still
+    G_i's. The policy, trained with every side free and in reach, overshoots either way; toward a
+    free side it brings the object back, toward a blocked one it pushes it to and fro (out by the
+    reach) or into the corner (an obstacle at the wall), and never back."""
     if short <= 0.0:
         return goal.X
     p_g = goal.X.translation[:2]
     clear = scene.wall_clearance(goal.X, scene.object)
     if clear is None or clear >= 0.02:
         u = p_g / max(float(np.linalg.norm(p_g)), 1e-9)
-        away = u if push_back_blocked(goal.X, u, scene, short, start_gap) else None
+        away = u if push_back_blocked(goal.X, u, scene, short, start_gap, fixtures=False) else None
     else:
         t = np.asarray(scene.wall.tangent_W[:2], dtype=float)
         blocked = [push_back_blocked(goal.X, d, scene, short, start_gap) for d in (t, -t)]
@@ -117,16 +119,20 @@ def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
     return pin.SE3(goal.X.rotation, goal.X.translation - short * np.append(away, 0.0))
 
 
-def push_back_blocked(X_WG: pin.SE3, d: np.ndarray, scene, overshoot: float, start_gap: float) -> bool:
+def push_back_blocked(X_WG: pin.SE3, d: np.ndarray, scene, overshoot: float, start_gap: float,
+                      fixtures: bool = True) -> bool:
     """Could the object, `overshoot` past X_WG in the planar direction d, not be pushed back? The
     start for that push, `start_gap` off the object's side toward d, is out of the arm's reach, or
-    fingers or hand body (either hand yaw) would come down on the wall or an obstacle there."""
+    (with `fixtures`) fingers or hand body (either hand yaw) would come down on the wall or an
+    obstacle there."""
     obj = scene.object
     p_g, yaw_g = planar(X_WG)
     h = float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(rot2(yaw_g).T @ d))
     pre = p_g + (overshoot + h + FINGER_RADIUS + start_gap) * d
     if float(np.linalg.norm(pre)) > ARM_REACH:
         return True
+    if not fixtures:
+        return False
     z = push_height(obj, scene)
     return all(footprint_blocked(FINGERS, pre, R, z, scene) or footprint_blocked(HAND_BODY, pre, R, z, scene, margin=0.02)
                for R in (hand_down(np.append(-d, 0.0)), hand_down(np.array([-d[1], d[0], 0.0]))))
