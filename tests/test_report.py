@@ -469,6 +469,19 @@ def test_start_jitter_and_noise_override_enter_trials_and_keys():
     assert not {t.key for t in plan.trials} & {t.key for t in noisy.trials}
 
 
+def test_push_override_keeps_the_seeds_and_changes_the_keys():
+    """`report run --push learned`: every cell pushes with the learned push, on the trial seeds of
+    the suite's own run (a paired comparison), under other keys; an unknown controller is refused."""
+    suite = load_suite(TESTS.parent / "scenes" / "suites" / "paper.yaml")
+    plan = plan_trials(suite)
+    learned = plan_trials(suite.with_push("learned"))
+    assert all(t.push == "learned" for t in learned.trials)
+    assert [(t.cell, t.object, t.seed) for t in learned.trials] == [(t.cell, t.object, t.seed) for t in plan.trials]
+    assert not {t.key for t in plan.trials} & {t.key for t in learned.trials}
+    with pytest.raises(ValueError, match="designed or learned"):
+        suite.with_push("fast")
+
+
 def test_start_jitter_places_the_object_per_seed():
     """A seeded start: different seeds, different placements; the same seed, the same one."""
     from extretarget.execute import run_trial

@@ -48,6 +48,9 @@ def run(
     only: Optional[list[str]] = typer.Option(None, "--only", help="Run only this cell (repeatable)."),
     pose_noise: Optional[str] = typer.Option(None, "--pose-noise", metavar="POS_M,ROT_DEG",
                                              help="Perception noise of every cell, overriding the suite."),
+    push: Optional[str] = typer.Option(None, "--push", metavar="designed|learned",
+                                       help="Push controller of every cell, overriding the suite "
+                                            "(the same trial seeds: a paired comparison)."),
     trial_fn: str = typer.Option("extretarget.execute:run_trial", "--trial-fn", metavar="MODULE:FUNC",
                                  help="The function that runs one trial."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Show the progress bar."),
@@ -61,6 +64,8 @@ def run(
         suite_model = load_suite(suite)
         if pose_noise is not None:
             suite_model = suite_model.with_pose_noise(parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG"))
+        if push is not None:
+            suite_model = suite_model.with_push(push)
         plan = plan_trials(suite_model)
         resolve_trial_fn(trial_fn)  # fail here, once, rather than in every worker
     except (FormatError, ValueError) as e:

@@ -136,6 +136,16 @@ class Suite(Strict):
         cells = [c.model_copy(update={"pose_noise": list(noise)}) for c in self.cells]
         return self.model_copy(update={"pose_noise": list(noise), "cells": cells})
 
+    def with_push(self, push: str) -> "Suite":
+        """The suite with every cell's push controller set to `push` (designed | learned, the
+        shipped policy where a cell names none); the trials keep their seeds, so the run is paired
+        with the suite's own."""
+        if push not in ("designed", "learned"):
+            raise ValueError(f"--push: {push!r} is not designed or learned")
+        cells = [c.model_copy(update={"push": push, "push_policy": c.push_policy if push == "learned" else None})
+                 for c in self.cells]
+        return self.model_copy(update={"cells": cells})
+
     def cell(self, name: str) -> CellSpec:
         return next(c for c in self.cells if c.name == name)
 
