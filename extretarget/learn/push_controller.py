@@ -81,16 +81,37 @@ def goal_stop_reach(X_WS: pin.SE3, goal, scene, start_gap: float = 0.04) -> floa
     position tolerance. An outward push then cannot carry the object past G_i to where no side is
     left to push it back from (the policy, trained with a reach-free far side, overshot there and
     went round; the designed push creeps up in short strokes)."""
-    obj = scene.object
-    p_g, yaw_g = planar(goal.X)
+    p_g = goal.X.translation[:2]
     r = float(np.linalg.norm(p_g))
-    u_O = rot2(yaw_g).T @ (p_g / max(r, 1e-9))                  # outward, in the object's frame in G_i
-    h = float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(u_O))
-    clear = scene.wall_clearance(goal.X, obj)
-    if float(np.linalg.norm(X_WS.translation[:2])) >= r or r + h + FINGER_RADIUS + start_gap <= ARM_REACH or \
-            (clear is not None and clear < 0.02):
+    u = p_g / max(r, 1e-9)                                      # outward at G_i
+    if float(np.linalg.norm(X_WS.translation[:2])) >= r or _at_wall(goal.X, scene) or \
+            not push_back_blocked(goal.X, u, scene, 0.0, start_gap, fixtures=False):
         return ARM_REACH
-    return min(ARM_REACH, r - h - FINGER_RADIUS + 0.5 * goal.pos_tol)
+    return min(ARM_REACH, r - _half_along(scene.object, goal.X, u) - FINGER_RADIUS + 0.5 * goal.pos_tol)
+
+
+def _at_wall(X_WG: pin.SE3, scene) -> bool:
+    """Is the object in X_WG flush against the scene's wall (within 2 cm)?"""
+    clear = scene.wall_clearance(X_WG, scene.object)
+    return clear is not None and clear < 0.02
+
+
+def _half_along(obj, X_WO: pin.SE3, d: np.ndarray) -> float:
+    """The object's half extent (m) along the planar world direction d, in pose X_WO."""
+    return float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(rot2(planar(X_WO)[1]).T @ d))
+
+
+def _hand_options(d: np.ndarray) -> list[np.ndarray]:
+    """The hand's rotations for a push along the planar direction d: the fingers' thin side toward
+    the object, or turned a quarter turn."""
+    return [hand_down(np.append(d, 0.0)), hand_down(np.array([d[1], -d[0], 0.0]))]
+
+
+def _comes_down_clear(pre: np.ndarray, R: np.ndarray, z: float, scene) -> bool:
+    """Can fingers and hand body (rotation R) come down at `pre` to height z, clear of the wall and
+    obstacles (the body with a 2 cm margin)?"""
+    return not footprint_blocked(FINGERS, pre, R, z, scene) and \
+        not footprint_blocked(HAND_BODY, pre, R, z, scene, margin=0.02)
 
 
 def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
@@ -106,8 +127,7 @@ def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
     if short <= 0.0:
         return goal.X
     p_g = goal.X.translation[:2]
-    clear = scene.wall_clearance(goal.X, scene.object)
-    if clear is None or clear >= 0.02:
+    if not _at_wall(goal.X, scene):
         u = p_g / max(float(np.linalg.norm(p_g)), 1e-9)
         away = u if push_back_blocked(goal.X, u, scene, short, start_gap, fixtures=False) else None
     else:
@@ -125,17 +145,13 @@ def push_back_blocked(X_WG: pin.SE3, d: np.ndarray, scene, overshoot: float, sta
     start for that push, `start_gap` off the object's side toward d, is out of the arm's reach, or
     (with `fixtures`) fingers or hand body (either hand yaw) would come down on the wall or an
     obstacle there."""
-    obj = scene.object
-    p_g, yaw_g = planar(X_WG)
-    h = float(np.abs(0.5 * np.asarray(obj.extents[:2], dtype=float)) @ np.abs(rot2(yaw_g).T @ d))
-    pre = p_g + (overshoot + h + FINGER_RADIUS + start_gap) * d
+    pre = X_WG.translation[:2] + (overshoot + _half_along(scene.object, X_WG, d) + FINGER_RADIUS + start_gap) * d
     if float(np.linalg.norm(pre)) > ARM_REACH:
         return True
     if not fixtures:
         return False
-    z = push_height(obj, scene)
-    return all(footprint_blocked(FINGERS, pre, R, z, scene) or footprint_blocked(HAND_BODY, pre, R, z, scene, margin=0.02)
-               for R in (hand_down(np.append(-d, 0.0)), hand_down(np.array([-d[1], d[0], 0.0]))))
+    z = push_height(scene.object, scene)
+    return not any(_comes_down_clear(pre, R, z, scene) for R in _hand_options(-d))
 
 
 #: The shipped policy (trained by `extretarget train-push`).
@@ -253,12 +269,11 @@ class ArmPusher:
             d = np.array([math.cos(ang), math.sin(ang)])
             d_O = R_O.T @ d
             pre = p + (float(np.min(half / np.maximum(np.abs(d_O), 1e-9))) + self.start_gap) * d
-            hands = [hand_down(np.append(-d, 0.0)), hand_down(np.array([-d[1], d[0], 0.0]))]
+            hands = _hand_options(-d)
             if wall is not None:        # the hand body's long side along the wall, nearer to it
                 hands.sort(key=lambda R: abs(float(R[:2, 1] @ wall.normal_W[:2])))
             for R in hands:
-                if not footprint_blocked(FINGERS, pre, R, z, task.scene) and \
-                        not footprint_blocked(HAND_BODY, pre, R, z, task.scene, margin=0.02):
+                if _comes_down_clear(pre, R, z, task.scene):
                     options.append((pre, R))
                     break
         if not options:
