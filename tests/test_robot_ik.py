@@ -12,7 +12,7 @@ from scipy.spatial.transform import Rotation
 
 from extretarget.geometry import transform_points
 from extretarget.robot import URDF_PATH, pin_q
-from extretarget.retarget.robot_ik import RobotIK
+from extretarget.retarget.robot_ik import MAX_ITER, RobotIK
 from test_robot import CRACKER, make_scene
 
 TOL = 1.0    # mm or deg
@@ -216,7 +216,7 @@ def test_grasp_too_wide_names_grasp(scene, ik):
     r = ik.solve("grasp", X)
     assert not r.success and r.failed == "grasp"
     assert "opening" in r.message and r.best_residual > TOL
-    assert r.solve_ms < 50
+    assert r.attempts == []          # rejected before any solve (its time: tests/bench_retarget_q.py)
 
 
 # ----------------------------------------------------------------------------------- failures, API
@@ -228,8 +228,9 @@ def test_out_of_reach_fails_fast_with_reason():
     assert not r.success
     assert r.failed in ("antipodal", "collision_free", "joint_limits")
     assert r.failed in r.message and r.best_residual > TOL
-    assert r.solve_ms < 200
-    assert r.restarts == 3
+    # Fails fast: a bounded number of capped solves, not a search until some timeout.
+    assert r.restarts == 3 and len(r.attempts) == 4
+    assert all(int(a.split()[1]) <= MAX_ITER for a in r.attempts), r.attempts
     assert np.all(np.isfinite(r.q)) and r.q.shape == (8,)
 
 
