@@ -123,6 +123,43 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
         assert abs(s.X_WE.translation[2] - arm.z) < 0.01
 
 
+def test_squeeze_in_between_the_object_and_a_wall_close_behind_it():
+    """Cereal with its far face 3.2 cm from the wall: the 4 cm start behind it is blocked, a start
+    nearer the face has the fingers between object and wall, clear of both; 2 cm from the wall the
+    fingers (2.2 cm thick) do not fit and there is none; 10 cm off the 4 cm start is clear."""
+    from extretarget.formats import Scene
+    from extretarget.learn.push_controller import _comes_down_clear, _hand_options, _squeeze_in, push_height
+    from extretarget.primitives.push import FINGERS, footprint_blocked
+
+    d = np.array([1.0, 0.0])                                   # from the object toward the wall
+
+    def case(free):
+        scene = Scene.model_validate({"name": "t", "wall": {"x": 0.75}, "object": "cereal",
+                                      "initial_pose": {"xyz": [0.75 - free - 0.095, 0.0, 0.035],
+                                                       "rpy_deg": [0, 0, 180.0]}})
+        face = np.array([0.75 - free, 0.0])
+        return scene, face, push_height(scene.object, scene)
+
+    scene, face, z = case(0.032)
+    assert not any(_comes_down_clear(face + 0.04 * d, R, z, scene) for R in _hand_options(-d))
+    pre, R = _squeeze_in(face, d, _hand_options(-d), z, scene)
+    assert 0.011 < (pre - face) @ d < 0.032 - 0.011
+    assert not footprint_blocked(FINGERS, pre, R, z, scene, margin=0.0)
+    scene, face, z = case(0.02)
+    assert _squeeze_in(face, d, _hand_options(-d), z, scene) is None
+    scene, face, z = case(0.10)
+    assert any(_comes_down_clear(face + 0.04 * d, R, z, scene) for R in _hand_options(-d))
+
+
+def test_learned_push_brings_an_object_out_from_close_to_the_wall():
+    """A validation goal (seed 110000, #39) the learned push failed before squeezing in: cereal 3 cm
+    from the wall, its goal 26 cm toward the base. From the sides it was pushed along the wall."""
+    name, task = panda_tasks(seed=110000)[39]
+    assert name == "cereal" and not task.at_wall
+    r = panda_trial(name, task, "learned", 39)
+    assert r.success, r.reason
+
+
 def test_goal_stop_only_where_the_far_side_of_the_goal_is_out_of_reach():
     """Avoidance's first push (out to 9 cm off the wall, near the reach) stops where the TCP touches
     the object in G_i; a goal whose far side is within reach, a push from farther out (its second

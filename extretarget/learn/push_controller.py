@@ -6,20 +6,22 @@ Cartesian impedance: the TCP target advances by v * dt every backend tick, leash
 the TCP (at the push stiffness of 1500 N/m that caps the pushing force at ~30 N, the training
 effector's motor limit), at the training height (`push_height`: raised over low obstacles) with the
 closed fingers' thin side (1.1 cm half thickness, the fingertip's radius) toward the object. The
-observation is built by the same `Observer` from the tracker's pose, the TCP position, (for a
-hand policy) the hand's yaw, (for a policy trained with obstacles) the scene's obstacles and (for
-one trained seeing the reach) the training hand's reach, `REACH`, 4 cm inside the cut here. The
+observation is built by the same `Observer` from the tracker's pose, the TCP position, (for a hand
+policy) the hand's yaw, (for a policy trained with obstacles) the scene's obstacles and (for one
+trained seeing the reach) the training hand's reach, `REACH`, 4 cm inside the cut here. The
 controller first brings the TCP down 4 cm behind the object (over the top, as the designed push
 re-contacts), where fingers and hand body clear the wall and obstacles, within the arm's reach
-where it can; the policy then chooses its own contacts. The policy was trained on 10 s episodes
-from such starts; a push that makes no progress for `stall_s` (the hand held off by the wall, the
-arm at its reach, the object against an obstacle) gets a new start from where the object now is
-(from the next side if it has not moved), as the designed push gives up a face that makes no
+(`ARM_REACH`) where it can; where a wall or obstacle close behind the object leaves room there for
+the fingers only, it comes down nearer the face and first pushes the object out with a straight
+stroke (`_squeeze_in`); the policy then chooses its own contacts. The policy was trained on 10 s
+episodes from such starts; a push that makes no progress for `stall_s` (the hand held off by the
+wall, the arm at its reach, the object against an obstacle) gets a new start from where the object
+now is (from the next side if it has not moved), as the designed push gives up a face that makes no
 progress. Commands out past the arm's reach (`ARM_REACH`) are cut: there the arm snapped back and
 swept the object across the table. The policy sees a goal at most `lookahead` ahead on the line to
-G_i (`sub_goal`). Where the side beyond G_i is out of reach, an outward push stops where the
-object would pass G_i (`goal_stop_reach`); where an overshoot past G_i could not be pushed back
-(out of reach, or into a corner at a wall), the policy aims short of G_i (`aim_short`).
+G_i (`sub_goal`). Where the side beyond G_i is out of reach, an outward push stops where the object
+would pass G_i (`goal_stop_reach`); where an overshoot past G_i could not be pushed back (out of
+reach, or into a corner at a wall), the policy aims short of G_i (`aim_short`).
 """
 
 from __future__ import annotations
@@ -114,6 +116,27 @@ def _comes_down_clear(pre: np.ndarray, R: np.ndarray, z: float, scene) -> bool:
         not footprint_blocked(HAND_BODY, pre, R, z, scene, margin=0.02)
 
 
+#: m from the object's face: starts nearer than the 4 cm one where a wall or obstacle behind the
+#: object leaves no room for it (the designed push's standoffs, and 1.2 cm: the fingers are 1.1 cm
+#: thick either side of the TCP).
+SQUEEZE_GAPS = (0.03, 0.024, 0.018, 0.012)
+
+
+def _squeeze_in(p_face: np.ndarray, d: np.ndarray, hands, z: float, scene):
+    """A start (pre, R) `SQUEEZE_GAPS` off the object's face at p_face (outward direction d), the
+    farthest where the fingers fit between it and a wall or obstacle (3 mm clear) and the hand
+    body overlaps those by at most 1.2 cm (the hand model is a box; the real hand's underside
+    grazes there: the designed push comes down 1 cm off a face 3 cm from the wall and pushes the
+    object out with 0.2 N on the wall); else None."""
+    for gap in SQUEEZE_GAPS:
+        pre = p_face + gap * d
+        for R in hands:
+            if not footprint_blocked(FINGERS, pre, R, z, scene, margin=0.003) and \
+                    not footprint_blocked(HAND_BODY, pre, R, z, scene, margin=-0.012):
+                return pre, R
+    return None
+
+
 def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
     """The goal the policy aims at for `goal`: G_i moved `short` away from a side of it from which,
     had the object overshot G_i by as much, it could not be pushed back (`push_back_blocked`):
@@ -185,7 +208,16 @@ class ArmPusher:
         observer (no velocity history yet) and the velocity target at the TCP."""
         b, task = self.backend, self.task
         X = b.observe_object()
-        self.R, self.posture = self._approach(X, self.posture, turn)
+        self.R, self.posture, squeezed = self._approach(X, self.posture, turn)
+        if squeezed is not None:
+            # Started from there, between the object and a wall or obstacle, the policy (trained
+            # from 4 cm starts with the hand free) pushed along the fixture, not out: a straight
+            # stroke 5 cm toward the object's centre first, then the usual start.
+            servo(b, pin.SE3(self.R, np.append(self.tcp_xy() - (self.start_gap + 0.01) * squeezed, self.z)),
+                  tol=0.01, speed=0.05, max_time=1.0, q_null=self.posture)
+            self.back_off(0.02, up=0.0)
+            X = b.observe_object()
+            self.R, self.posture, _ = self._approach(X, self.posture, turn, squeeze=False)
         self.X_start = X
         hand = math.atan2(self.R[1, 0], self.R[0, 0]) if self.sees_hand else None
         self.observer = Observer(self.X_aim, task.scene.object, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand,
@@ -250,8 +282,11 @@ class ArmPusher:
                                        q_null=self.posture)
         hold(self.backend, seconds)
 
-    def _approach(self, X: pin.SE3, posture, turn: int = 0):
-        """TCP down beside the object, on the side away from the goal (clear of the wall)."""
+    def _approach(self, X: pin.SE3, posture, turn: int = 0, squeeze: bool = True):
+        """TCP down beside the object, on the side away from the goal (clear of the wall); returns
+        the hand's rotation, the posture and, for a start squeezed in between the object and a
+        wall or obstacle (`_squeeze_in`, only with `squeeze`), the direction from the object to it
+        (else None)."""
         backend, task, z = self.backend, self.task, self.z
         p, yaw = planar(X)
         half = 0.5 * np.asarray(task.scene.object.extents[:2], dtype=float)
@@ -262,26 +297,32 @@ class ArmPusher:
         # side toward the object or turned a quarter turn (in a scene with a wall, the one with the
         # hand body's long side along the wall first: the body then stops the fingers the least
         # short of it): the first where fingers and hand body come down clear of the wall and
-        # obstacles, within the arm's reach; else the first clear one; else straight behind.
+        # obstacles (or, with `squeeze`, the fingers fit nearer the face), within the arm's reach;
+        # else the first such; else straight behind.
         options = []
         for k in range(12):
             ang = base + (k + 1) // 2 * (math.pi / 6) * (1 if k % 2 else -1)
             d = np.array([math.cos(ang), math.sin(ang)])
             d_O = R_O.T @ d
-            pre = p + (float(np.min(half / np.maximum(np.abs(d_O), 1e-9))) + self.start_gap) * d
+            face = float(np.min(half / np.maximum(np.abs(d_O), 1e-9)))
+            pre = p + (face + self.start_gap) * d
             hands = _hand_options(-d)
             if wall is not None:        # the hand body's long side along the wall, nearer to it
                 hands.sort(key=lambda R: abs(float(R[:2, 1] @ wall.normal_W[:2])))
             for R in hands:
                 if _comes_down_clear(pre, R, z, task.scene):
-                    options.append((pre, R))
+                    options.append((pre, R, None))
                     break
+            else:
+                near = _squeeze_in(p + face * d, d, hands, z, task.scene) if squeeze else None
+                if near is not None:
+                    options.append((*near, d))
         if not options:
             d = np.array([math.cos(base), math.sin(base)])
             options = [(p + (float(np.min(half / np.maximum(np.abs(R_O.T @ d), 1e-9))) + self.start_gap) * d,
-                        hand_down(np.append(-d, 0.0)))]
-        reach = [o for o in options if np.linalg.norm(o[0]) <= REACH] or options
-        pre, R = reach[turn % len(reach)]
+                        hand_down(np.append(-d, 0.0)), None)]
+        reach = [o for o in options if np.linalg.norm(o[0]) <= ARM_REACH] or options
+        pre, R, squeezed = reach[turn % len(reach)]
         R = nearest_hand_yaw(R, backend.robot_state().X_WE.rotation)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = backend.robot_state().X_WE
@@ -299,7 +340,7 @@ class ArmPusher:
                 high = max(top + 0.06, backend.robot_state().X_WE.translation[2])
         servo(backend, pin.SE3(R, np.append(pre, high)), tol=0.015, speed=0.3, max_time=0.5, q_null=posture)
         servo(backend, pin.SE3(R, np.append(pre, z)), tol=0.006, speed=0.2, max_time=0.5, q_null=posture)
-        return R, posture
+        return R, posture, squeezed
 
 
 @dataclass
