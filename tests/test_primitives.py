@@ -149,3 +149,24 @@ def test_push_to_the_wall_past_an_obstacle_corner():
         assert out.success, out.reason
         X = b.object_pose()
         assert np.linalg.norm(X.translation[:2] - goal.X.translation[:2]) < 0.02
+
+
+def test_surely_within_asks_the_mean_to_be_inside_by_two_standard_errors():
+    """How the learned push decides it is done: on the frames of a short hold. A noise-free tracker
+    (one frame repeated) gives `goal.contains`; 5 mm noise around a mean 1.9 cm off does not pass
+    (the mean's standard error is 1.8 mm), around 1.0 cm off it does."""
+    from extretarget.primitives.base import mean_pose, surely_within
+
+    goal = GoalBall(xyz=[0.5, 0.0, 0.03], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
+
+    def at(x, y=0.0, yaw_deg=0.0):
+        return pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, np.radians(yaw_deg)), np.array([x, y, 0.03]))
+
+    assert surely_within(goal, [at(0.519)] * 8) and not surely_within(goal, [at(0.521)] * 8)
+    assert surely_within(goal, [at(0.5, yaw_deg=13.9)] * 8) and not surely_within(goal, [at(0.5, yaw_deg=14.1)] * 8)
+    rng = np.random.default_rng(0)
+    noise = rng.normal(0.0, 0.005, size=(8, 2))
+    noise -= noise.mean(axis=0)                               # the mean exactly where wanted
+    frames = [at(0.519 + dx, dy) for dx, dy in noise]
+    assert goal.contains(mean_pose(frames)) and not surely_within(goal, frames)
+    assert surely_within(goal, [at(0.510 + dx, dy) for dx, dy in noise])

@@ -21,7 +21,9 @@ progress. Commands out past the arm's reach (`ARM_REACH`) are cut: there the arm
 swept the object across the table. The policy sees a goal at most `lookahead` ahead on the line to
 G_i (`sub_goal`). Where the side beyond G_i is out of reach, an outward push stops where the object
 would pass G_i (`goal_stop_reach`); where an overshoot past G_i could not be pushed back (out of
-reach, or into a corner at a wall), the policy aims short of G_i (`aim_short`).
+reach, or into a corner at a wall), the policy aims short of G_i (`aim_short`). The push is done when
+the object, the hand held still, is inside G_i by two standard errors of its averaged tracked pose
+(`surely_within`: with a noise-free tracker, inside G_i).
 """
 
 from __future__ import annotations
@@ -34,7 +36,8 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..primitives.base import Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, retreat, servo
+from ..primitives.base import (Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, observe_frames,
+                               observe_mean, retreat, servo, surely_within)
 from ..primitives.push import FINGERS, HAND_BODY, footprint_blocked
 from .env import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
                   within_reach, wrap)
@@ -368,6 +371,7 @@ class LearnedPushController:
         t0 = backend.time()
         progress = Progress(self.stall_s or math.inf, t0)
         restarts = 0
+        confirm_after = t0          # a failed confirmation lets the policy act for a while first
         while True:
             X = backend.observe_object()
             p, yaw = planar(X)
@@ -380,24 +384,25 @@ class LearnedPushController:
                 progress = Progress(self.stall_s or math.inf, backend.time())
                 continue
             obs = arm.observe(X, action)
-            if goal.contains(X):
-                # Hold still: done only if the object stays inside once it stops.
-                arm.hold_still(0.25)
-                if goal.contains(backend.observe_object()):
-                    break
-                arm.observer.prev = None
-                continue
             if backend.time() - t0 > task.time_limit:
                 return Outcome(False, f"learned push did not reach G_i in {task.time_limit:.0f} s "
                                       f"({e * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left, "
                                       f"{restarts} restarts)",
                                {"pos_err": e, "rot_err_deg": math.degrees(abs(dyaw)),
                                 "restarts": restarts})
+            if goal.contains(X) and backend.time() >= confirm_after:
+                # Hold still: done only if the object, stopped, is inside on the frames of 0.25 s
+                # (one frame of a noisy tracker passed objects 2-3 cm off).
+                arm.hold_still(0.25)
+                if surely_within(goal, observe_frames(backend, 0.25)):
+                    break
+                arm.observer.prev = None
+                confirm_after = backend.time() + 0.5
+                continue
             action = self.policy(obs)
             arm.command(action)
         arm.back_off(0.03, up=0.06)
-        hold(backend, 0.3)
-        X = backend.observe_object()
+        X = observe_mean(backend, 0.3)
         pos = float(np.linalg.norm(X.translation - goal.X.translation))
         rot = math.degrees(geometry.rotation_angle(goal.X.rotation, X.rotation))
         detail = {"pos_err": pos, "rot_err_deg": rot, "restarts": restarts}

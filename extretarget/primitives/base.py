@@ -249,20 +249,45 @@ class PoseFilter:
         return self._X
 
 
-def observe_mean(backend, seconds: float = 0.3) -> pin.SE3:
-    """The object pose averaged over the tracker frames of the next `seconds` (commands held):
-    a still object's estimate with the tracker's frame-to-frame noise averaged out."""
-    from scipy.spatial.transform import Rotation
-
+def observe_frames(backend, seconds: float = 0.3) -> list[pin.SE3]:
+    """The tracker's object poses over the next `seconds` (commands held), one per new frame."""
     frames = [backend.observe_object()]
     for _ in range(max(1, round(seconds / backend.control_dt))):
         backend.step()
         X = backend.observe_object()
         if X is not frames[-1]:
             frames.append(X)
+    return frames
+
+
+def mean_pose(frames: list[pin.SE3]) -> pin.SE3:
+    """The mean of object poses (positions averaged, rotations by their chordal mean)."""
+    from scipy.spatial.transform import Rotation
+
     p = np.mean([X.translation for X in frames], axis=0)
     R = Rotation.from_matrix(np.stack([X.rotation for X in frames])).mean().as_matrix()
     return pin.SE3(R, p)
+
+
+def observe_mean(backend, seconds: float = 0.3) -> pin.SE3:
+    """The object pose averaged over the tracker frames of the next `seconds` (commands held):
+    a still object's estimate with the tracker's frame-to-frame noise averaged out."""
+    return mean_pose(observe_frames(backend, seconds))
+
+
+def surely_within(goal: GoalBall, frames: list[pin.SE3], z: float = 2.0) -> bool:
+    """Is the mean of `frames` inside the goal ball shrunk by z standard errors of that mean (from
+    the frames' spread)? With a noise-free tracker and the object at rest: `goal.contains`."""
+    from ..geometry import rotation_angle
+
+    X = mean_pose(frames)
+    n = len(frames)
+    d = np.array([X.translation - F.translation for F in frames])
+    a = np.array([math.degrees(rotation_angle(X.rotation, F.rotation)) for F in frames])
+    sem_p = float(np.sqrt((d ** 2).sum() / max(n - 1, 1) / n))
+    sem_r = float(np.sqrt((a ** 2).sum() / max(n - 1, 1) / n))
+    return (float(np.linalg.norm(X.translation - goal.X.translation)) <= goal.pos_tol - z * sem_p and
+            math.degrees(rotation_angle(X.rotation, goal.X.rotation)) <= goal.rot_tol_deg - z * sem_r)
 
 
 def confirmed_in(backend, goal: GoalBall, X_hold: pin.SE3, stiffness, posture) -> bool:
