@@ -86,13 +86,18 @@ def goal_stop_reach(X_WS: pin.SE3, goal, scene, start_gap: float = 0.04) -> floa
     position tolerance. An outward push then cannot carry the object past G_i to where no side is
     left to push it back from (the policy, trained with a reach-free far side, overshot there and
     went round; the designed push creeps up in short strokes)."""
-    p_g = goal.X.translation[:2]
-    r = float(np.linalg.norm(p_g))
-    u = p_g / max(r, 1e-9)                                      # outward at G_i
+    r = float(np.linalg.norm(goal.X.translation[:2]))
+    u = _outward(goal.X)
     if float(np.linalg.norm(X_WS.translation[:2])) >= r or _at_wall(goal.X, scene) or \
             not push_back_blocked(goal.X, u, scene, 0.0, start_gap, fixtures=False):
         return ARM_REACH
     return min(ARM_REACH, r - _half_along(scene.object, goal.X, u) - FINGER_RADIUS + 0.5 * goal.pos_tol)
+
+
+def _outward(X_WG: pin.SE3) -> np.ndarray:
+    """The planar unit direction away from the robot's base (the world origin) at X_WG."""
+    p = X_WG.translation[:2]
+    return p / max(float(np.linalg.norm(p)), 1e-9)
 
 
 def _at_wall(X_WG: pin.SE3, scene) -> bool:
@@ -152,9 +157,8 @@ def aim_short(goal, scene, short: float, start_gap: float = 0.04) -> pin.SE3:
     reach) or into the corner (an obstacle at the wall), and never back."""
     if short <= 0.0:
         return goal.X
-    p_g = goal.X.translation[:2]
     if not _at_wall(goal.X, scene):
-        u = p_g / max(float(np.linalg.norm(p_g)), 1e-9)
+        u = _outward(goal.X)
         away = u if push_back_blocked(goal.X, u, scene, short, start_gap, fixtures=False) else None
     else:
         t = np.asarray(scene.wall.tangent_W[:2], dtype=float)
@@ -296,6 +300,10 @@ class ArmPusher:
         to_goal = task.goal.X.translation[:2] - p
         base = math.atan2(to_goal[1], to_goal[0]) + math.pi if np.linalg.norm(to_goal) > 1e-3 else yaw
         R_O, wall = rot2(yaw), task.scene.wall
+
+        def face(d):                    # m from the object's centre to its outline along d
+            return float(np.min(half / np.maximum(np.abs(R_O.T @ d), 1e-9)))
+
         # Candidates around the object, nearest the side away from the goal first, the hand's thin
         # side toward the object or turned a quarter turn (in a scene with a wall, the one with the
         # hand body's long side along the wall first: the body then stops the fingers the least
@@ -306,9 +314,7 @@ class ArmPusher:
         for k in range(12):
             ang = base + (k + 1) // 2 * (math.pi / 6) * (1 if k % 2 else -1)
             d = np.array([math.cos(ang), math.sin(ang)])
-            d_O = R_O.T @ d
-            face = float(np.min(half / np.maximum(np.abs(d_O), 1e-9)))
-            pre = p + (face + self.start_gap) * d
+            pre = p + (face(d) + self.start_gap) * d
             hands = _hand_options(-d)
             if wall is not None:        # the hand body's long side along the wall, nearer to it
                 hands.sort(key=lambda R: abs(float(R[:2, 1] @ wall.normal_W[:2])))
@@ -317,13 +323,12 @@ class ArmPusher:
                     options.append((pre, R, None))
                     break
             else:
-                near = _squeeze_in(p + face * d, d, hands, z, task.scene) if squeeze else None
+                near = _squeeze_in(p + face(d) * d, d, hands, z, task.scene) if squeeze else None
                 if near is not None:
                     options.append((*near, d))
         if not options:
             d = np.array([math.cos(base), math.sin(base)])
-            options = [(p + (float(np.min(half / np.maximum(np.abs(R_O.T @ d), 1e-9))) + self.start_gap) * d,
-                        hand_down(np.append(-d, 0.0)), None)]
+            options = [(p + (face(d) + self.start_gap) * d, hand_down(np.append(-d, 0.0)), None)]
         reach = [o for o in options if np.linalg.norm(o[0]) <= ARM_REACH] or options
         pre, R, squeezed = reach[turn % len(reach)]
         R = nearest_hand_yaw(R, backend.robot_state().X_WE.rotation)

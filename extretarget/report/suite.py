@@ -140,8 +140,10 @@ class Suite(Strict):
         """The suite with every cell's push controller set to `push` (designed | learned, the
         shipped policy where a cell names none); the trials keep their seeds, so the run is paired
         with the suite's own."""
-        if push not in ("designed", "learned"):
-            raise ValueError(f"--push: {push!r} is not designed or learned")
+        from ..primitives.push import PUSH_KINDS
+
+        if push not in PUSH_KINDS:
+            raise ValueError(f"--push: {push!r} is not {' or '.join(PUSH_KINDS)}")
         cells = [c.model_copy(update={"push": push, "push_policy": c.push_policy if push == "learned" else None})
                  for c in self.cells]
         return self.model_copy(update={"cells": cells})
