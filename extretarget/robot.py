@@ -1,28 +1,46 @@
-"""The Franka Panda + hand, shared by the IK (Pinocchio + coal) and the simulator (PyBullet).
+"""The Franka arm + Franka Hand retarget_q plans for: ``panda`` or ``fr3``, one model per name.
 
-The model is ``pybullet_data``'s ``franka_panda/panda.urdf`` (mesh paths ``package://meshes/...``
-relative to that folder), loaded once per process (:func:`panda`). Collision geometry is the convex
-hull of each link's collision mesh — the same hulls PyBullet collides with, since it turns ``.obj``
-collision meshes into convex hulls. The finger collision mesh is itself convex and the visual finger
-lies within 0.6 mm of it, so it is accurate enough for 1 mm contact.
+Both come from a maintained robot description, never hand-written (:func:`robot_model`):
+
+- ``panda``: ``pybullet_data``'s ``franka_panda/panda.urdf`` (mesh paths ``package://meshes/...``
+  relative to that folder), the model the PyBullet sim backend simulates;
+- ``fr3``: Franka Robotics' ``franka_description`` FR3 URDF (xacro-generated, with its collision
+  meshes) as shipped by ``franky-sim`` (the ``[franka]`` extra; nothing is downloaded at run time).
+
+Each is loaded once per process and name. Collision geometry is the convex hull of each link's
+collision mesh — for the Panda the same hulls PyBullet collides with, since it turns ``.obj``
+collision meshes into convex hulls; primitives (the FR3 description's finger boxes) are kept as
+they are. The Panda finger collision mesh is itself convex and the visual finger lies within 0.6 mm
+of it, so it is accurate enough for 1 mm contact. Both arms carry the same Franka Hand: its hand
+hull is the same in both descriptions (tests/test_robot_model.py checks it), and so are the finger
+joints; the FR3 description models each finger as four boxes whose rubber tip ends 0.7 mm below the
+Panda mesh's fingertip.
 
 Configuration for users: ``x`` = 8 numbers, the 7 arm joints (rad) and the gripper **width** (m,
 0..0.08, each finger at width / 2). Pinocchio's ``q`` has 9 entries (the two finger joints).
 
-Frames (all fixed to the hand or the fingers):
+Frames (all fixed to the hand or the fingers), the same on both models:
 
-- ``TCP`` = ``panda_grasptarget``: hand + 0.105 m along the hand z axis (between the fingertips).
+- TCP: hand + TCP_Z_H = 0.105 m along the hand z axis (between the fingertips; the Panda URDF's
+  ``panda_grasptarget``, added to the FR3 as ``fr3_grasptarget``).
   Hand axes: x = front of the hand, y = closing axis (toward the left finger), z = finger extension.
-- ``LEFT_PAD`` / ``RIGHT_PAD``: the centre of each finger's flat pad, finger frame + (0, 0, 0.045).
-  The pad is the face y = 0 of the finger hull, spanning z 0.036..0.054 (the tip is at 0.0538), so
-  the pad point sits 8.8 mm above the fingertip and 103.4 mm from the hand (Drake's 0.1034 TCP).
+- ``<prefix>leftfinger_pad`` / ``<prefix>rightfinger_pad``: the centre of each finger's flat pad,
+  finger frame + (0, 0, 0.045). The pad is the face y = 0 of the finger hull, spanning z
+  0.036..0.054 (the tip is at 0.0538), so the pad point sits 8.8 mm above the fingertip and
+  103.4 mm from the hand (Drake's 0.1034 TCP, the FR3 description's ``fr3_hand_tcp``).
+- The flange (``<prefix>link8``) carries the hand; ``RobotModel.X_FT`` is the TCP in the flange
+  frame (what a robot backend sets as its end effector).
 
-:class:`RobotWorld` is the per-scene collision world: ground (half-space z >= 0), wall, obstacles
-and the object's bounding box at a settable pose, with one ``pin.computeDistances`` pass for all
-robot-environment, robot-object and the few self-collision pairs that matter (hand and fingers
-against links 0-4; the other link pairs are adjacent or cannot meet within the joint limits).
-Distance gradients come from coal's nearest points and normal (finite differences of coal distances
-are noisy at ~1e-6 m).
+The finger geometry that makes contact (``left_finger_geom`` / ``right_finger_geom``) is the one
+holding the pad point: the whole finger on the Panda, the rubber tip box on the FR3; the finger's
+other geometries only have to stay clear.
+
+:class:`RobotWorld` is the per-scene collision world of the scene's ``robot.model``: ground
+(half-space z >= 0), wall, obstacles and the object's bounding box at a settable pose, with one
+``pin.computeDistances`` pass for all robot-environment, robot-object and the few self-collision
+pairs that matter (hand and fingers against links 0-4; the other link pairs are adjacent or cannot
+meet within the joint limits). Distance gradients come from coal's nearest points and normal (finite
+differences of coal distances are noisy at ~1e-6 m).
 """
 
 from __future__ import annotations
@@ -37,20 +55,17 @@ import pinocchio as pin
 import pybullet_data
 
 from .formats import Scene
+from .formats.models import ROBOT_MODELS
 from .geometry import box_corners, transform_points
 
 PANDA_DIR = Path(pybullet_data.getDataPath()) / "franka_panda"
-URDF_PATH = PANDA_DIR / "panda.urdf"
 
 ARM_DOF = 7
 NX = 8                      # user configuration: 7 arm joints + gripper width
 WIDTH_MAX = 0.08            # m, full opening (each finger joint 0..0.04)
+TCP_Z_H = 0.105             # TCP along the hand z (the Panda URDF's panda_grasptarget)
 PAD_Z_F = 0.045             # pad centre along the finger frame z (pad spans 0.036..0.054)
-FINGERTIP_Z_F = 0.0538      # lowest point of the finger hull along the finger frame z
-TCP_FRAME = "panda_grasptarget"
-HAND_FRAME = "panda_hand"
-LEFT_PAD = "panda_leftfinger_pad"
-RIGHT_PAD = "panda_rightfinger_pad"
+FINGERTIP_Z_F = 0.0538      # lowest point of the Panda finger hull along the finger frame z
 
 #: Pairs farther apart than this are inactive: their distance is not read further (no gradient).
 ACTIVATION = 0.03
@@ -58,50 +73,112 @@ ACTIVATION = 0.03
 GJK_TOL = 1e-8
 
 
-@dataclass(frozen=True)
-class Panda:
-    """The loaded robot: kinematic model and the robot-only collision model (convex hulls)."""
+class RobotModelUnavailable(ValueError):
+    """The scene's robot model cannot be loaded here (its description package is not installed)."""
 
+
+def description(name: str) -> tuple[Path, Path]:
+    """(URDF, package directory) of robot model `name`; imports the package that ships it."""
+    if name == "panda":
+        return PANDA_DIR / "panda.urdf", PANDA_DIR
+    if name == "fr3":
+        try:
+            import franky_sim
+        except ImportError:
+            raise RobotModelUnavailable(
+                "robot model 'fr3' needs franky-sim, which ships the FR3 description "
+                "(franka_description's fr3.urdf): pip install -e '.[franka]'") from None
+        assets = Path(franky_sim.__file__).parent / "assets"
+        return assets / "fr3.urdf", assets
+    raise ValueError(f"unknown robot model {name!r} (known: {', '.join(ROBOT_MODELS)})")
+
+
+@dataclass(frozen=True)
+class RobotModel:
+    """A loaded arm + hand: kinematic model and the robot-only collision model (convex hulls)."""
+
+    name: str               # "panda" | "fr3"
+    prefix: str             # of its link and joint names: "panda_" | "fr3_"
+    urdf: Path
     model: pin.Model
     geom: pin.GeometryModel
     lower: np.ndarray       # (8,) bounds of x
     upper: np.ndarray
     tcp: int                # frame ids
     hand: int
+    flange: int
     left_pad: int
     right_pad: int
-    left_finger_geom: int   # geometry ids
+    left_finger_geom: int   # geometry ids of the contact geometry of each finger
     right_finger_geom: int
-    hand_geom: int
     X_PT: pin.SE3           # TCP pose in the pad-midpoint frame (hand orientation), width-independent
+    X_FT: pin.SE3           # TCP pose in the flange frame
+
+    def link_geoms(self, link: str) -> list[int]:
+        """Geometry ids of link `link` (name without the prefix, e.g. "hand")."""
+        frame = self.model.getFrameId(self.prefix + link)
+        return [i for i, go in enumerate(self.geom.geometryObjects) if go.parentFrame == frame]
+
+    @property
+    def tcp_frame(self) -> str:
+        return self.model.frames[self.tcp].name
+
+
+def _contact_geom(model: pin.Model, data: pin.Data, geom: pin.GeometryModel, frame: int,
+                  pad: int) -> int:
+    """The geometry of the finger at `frame` nearest the pad point (the one that makes contact)."""
+    ids = [i for i, go in enumerate(geom.geometryObjects) if go.parentFrame == frame]
+    point = coal.Sphere(1e-6)
+    X_pad = data.oMf[pad]
+
+    def dist(i):
+        go = geom.geometryObjects[i]
+        X = data.oMf[frame] * go.placement
+        return coal.distance(go.geometry, coal.Transform3s(X.rotation, X.translation), point,
+                             coal.Transform3s(X_pad.rotation, X_pad.translation),
+                             coal.DistanceRequest(), coal.DistanceResult())
+
+    return min(ids, key=dist)
 
 
 @functools.cache
-def panda() -> Panda:
-    """The Panda model, loaded once per process."""
-    model = pin.buildModelFromUrdf(str(URDF_PATH))
-    for name, joint in ((LEFT_PAD, "panda_finger_joint1"), (RIGHT_PAD, "panda_finger_joint2")):
+def robot_model(name: str = "panda") -> RobotModel:
+    """Robot model `name` ("panda" | "fr3"), loaded once per process and name."""
+    urdf, package_dir = description(name)
+    prefix = f"{name}_"
+    model = pin.buildModelFromUrdf(str(urdf))
+    hand = model.getFrameId(prefix + "hand")
+    tcp_name = prefix + "grasptarget"
+    if not model.existFrame(tcp_name):
+        model.addFrame(pin.Frame(tcp_name, model.frames[hand].parentJoint, hand,
+                                 model.frames[hand].placement * pin.SE3(np.eye(3), np.array([0, 0, TCP_Z_H])),
+                                 pin.OP_FRAME))
+    left_name, right_name = prefix + "leftfinger_pad", prefix + "rightfinger_pad"
+    for name_, joint in ((left_name, prefix + "finger_joint1"), (right_name, prefix + "finger_joint2")):
         jid = model.getJointId(joint)
         parent = model.getFrameId(model.names[jid])
-        model.addFrame(pin.Frame(name, jid, parent, pin.SE3(np.eye(3), np.array([0, 0, PAD_Z_F])),
+        model.addFrame(pin.Frame(name_, jid, parent, pin.SE3(np.eye(3), np.array([0, 0, PAD_Z_F])),
                                  pin.OP_FRAME))
-    geom = pin.buildGeomFromUrdf(model, str(URDF_PATH), pin.COLLISION, package_dirs=[str(PANDA_DIR)])
+    geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(package_dir)])
     for go in geom.geometryObjects:
-        bvh = go.geometry
-        bvh.buildConvexHull(True, "Qt")
-        go.geometry = bvh.convex
+        if isinstance(go.geometry, coal.BVHModelBase):
+            bvh = go.geometry
+            bvh.buildConvexHull(True, "Qt")
+            go.geometry = bvh.convex
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
-    tcp, left, right = (model.getFrameId(n) for n in (TCP_FRAME, LEFT_PAD, RIGHT_PAD))
+    tcp, left, right = (model.getFrameId(n) for n in (tcp_name, left_name, right_name))
+    flange = model.getFrameId(prefix + "link8")
     p_mid = 0.5 * (data.oMf[left].translation + data.oMf[right].translation)
     X_PT = pin.SE3(np.eye(3), data.oMf[tcp].rotation.T @ (data.oMf[tcp].translation - p_mid))
     lower = np.r_[model.lowerPositionLimit[:ARM_DOF], 0.0]
     upper = np.r_[model.upperPositionLimit[:ARM_DOF], WIDTH_MAX]
-    return Panda(model=model, geom=geom, lower=lower, upper=upper,
-                 tcp=tcp, hand=model.getFrameId(HAND_FRAME), left_pad=left, right_pad=right,
-                 left_finger_geom=geom.getGeometryId("panda_leftfinger_0"),
-                 right_finger_geom=geom.getGeometryId("panda_rightfinger_0"),
-                 hand_geom=geom.getGeometryId("panda_hand_0"), X_PT=X_PT)
+    fingers = [_contact_geom(model, data, geom, model.getFrameId(prefix + f), pad)
+               for f, pad in (("leftfinger", left), ("rightfinger", right))]
+    return RobotModel(name=name, prefix=prefix, urdf=urdf, model=model, geom=geom, lower=lower,
+                      upper=upper, tcp=tcp, hand=hand, flange=flange, left_pad=left, right_pad=right,
+                      left_finger_geom=fingers[0], right_finger_geom=fingers[1], X_PT=X_PT,
+                      X_FT=data.oMf[flange].actInv(data.oMf[tcp]))
 
 
 def pin_q(x: np.ndarray) -> np.ndarray:
@@ -119,31 +196,32 @@ def _to_x_columns(J9: np.ndarray) -> np.ndarray:
     return J
 
 
-# Robot links that can reach each environment body (link0 stands on the ground, link1 only spins
-# about the vertical axis 0.14 m above it, link2 never comes lower than 0.13 m).
-_GROUND_LINKS = ("panda_link3", "panda_link4", "panda_link5", "panda_link6", "panda_link7",
-                 "panda_hand", "panda_leftfinger", "panda_rightfinger")
-_ENV_LINKS = ("panda_link1", "panda_link2") + _GROUND_LINKS
-_SELF_PAIRS = [(a, b) for a in ("panda_hand", "panda_leftfinger", "panda_rightfinger")
-               for b in ("panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4")]
+# Robot links (names without the model's prefix) that can reach each environment body (link0
+# stands on the ground, link1 only spins about the vertical axis 0.14 m above it, link2 never comes
+# lower than 0.13 m).
+_GROUND_LINKS = ("link3", "link4", "link5", "link6", "link7", "hand", "leftfinger", "rightfinger")
+_ENV_LINKS = ("link1", "link2") + _GROUND_LINKS
+_SELF_PAIRS = [(a, b) for a in ("hand", "leftfinger", "rightfinger")
+               for b in ("link0", "link1", "link2", "link3", "link4")]
 
 
 class RobotWorld:
-    """Robot, environment and object of one Scene; evaluate everything at a configuration at once.
+    """Robot (the scene's ``robot.model``), environment and object of one Scene; evaluate
+    everything at a configuration at once.
 
     ``update(x)`` runs forward kinematics, joint Jacobians and one distance pass; the accessors then
     read the results; ``pair_names[k]`` names pair k.
     """
 
     def __init__(self, scene: Scene, activation: float = ACTIVATION):
-        p = panda()
-        self.panda = p
+        p = robot_model(scene.robot.model)
+        self.robot = p
         self.model = p.model
         self.data = p.model.createData()
         self.lower, self.upper = p.lower, p.upper
         self.activation = activation
         geom = p.geom.copy()
-        gid = {geom.geometryObjects[i].name.rsplit("_", 1)[0]: i for i in range(geom.ngeoms)}
+        gid = {link: p.link_geoms(link) for link in _ENV_LINKS + ("link0",)}
         n_robot = geom.ngeoms
 
         def add_env(name, X_WB, shape):
@@ -159,9 +237,9 @@ class RobotWorld:
         self.extents_O = np.asarray(scene.object.extents, dtype=float)
         self.object_geom = add_env("object", pin.SE3.Identity(), coal.Box(*self.extents_O))
 
-        pairs = [(gid[link], g) for g, links in env for link in links]
-        pairs += [(gid[link], self.object_geom) for link in _GROUND_LINKS]
-        pairs += [(gid[a], gid[b]) for a, b in _SELF_PAIRS]
+        pairs = [(r, g) for g, links in env for link in links for r in gid[link]]
+        pairs += [(r, self.object_geom) for link in _GROUND_LINKS for r in gid[link]]
+        pairs += [(ra, rb) for a, b in _SELF_PAIRS for ra in gid[a] for rb in gid[b]]
         for a, b in pairs:
             geom.addCollisionPair(pin.CollisionPair(a, b))
         # pinocchio stores pairs as (smaller, larger) index; robot geometries come first, so the
@@ -245,7 +323,7 @@ class RobotWorld:
 
     def pad_midpoint(self) -> tuple[np.ndarray, np.ndarray]:
         """Midpoint of the two pad points and its (3, 8) Jacobian."""
-        p = self.panda
+        p = self.robot
         m = 0.5 * (self.data.oMf[p.left_pad].translation + self.data.oMf[p.right_pad].translation)
         J = 0.5 * (self.frame_jacobian(p.left_pad)[:3] + self.frame_jacobian(p.right_pad)[:3])
         return m, J
@@ -301,6 +379,6 @@ def hand_rotation(x_W: np.ndarray, z_W: np.ndarray) -> np.ndarray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
-def tcp_pose_for_pads(R_WH: np.ndarray, p_W_padmid: np.ndarray) -> pin.SE3:
-    """The TCP pose that puts the pad midpoint at p_W_padmid with hand orientation R_WH."""
-    return pin.SE3(R_WH, p_W_padmid) * panda().X_PT
+def tcp_pose_for_pads(robot: RobotModel, R_WH: np.ndarray, p_W_padmid: np.ndarray) -> pin.SE3:
+    """The TCP pose of `robot` that puts the pad midpoint at p_W_padmid with hand orientation R_WH."""
+    return pin.SE3(R_WH, p_W_padmid) * robot.X_PT

@@ -6,8 +6,7 @@ import pybullet as pb
 import pytest
 
 from extretarget.formats import Scene
-from extretarget.robot import (FINGERTIP_Z_F, PAD_Z_F, URDF_PATH, WIDTH_MAX, RobotWorld, panda,
-                               pin_q)
+from extretarget.robot import FINGERTIP_Z_F, PAD_Z_F, WIDTH_MAX, RobotWorld, pin_q, robot_model
 
 CRACKER = [0.158, 0.21, 0.06]
 
@@ -22,7 +21,7 @@ def make_scene(wall_x=0.75, wall_yaw_deg=0.0, box=CRACKER, obstacles=()):
 @pytest.fixture(scope="module")
 def bullet_robot():
     cid = pb.connect(pb.DIRECT)
-    rob = pb.loadURDF(str(URDF_PATH), useFixedBase=True, physicsClientId=cid)
+    rob = pb.loadURDF(str(robot_model("panda").urdf), useFixedBase=True, physicsClientId=cid)
     names = {pb.getJointInfo(rob, j, physicsClientId=cid)[12].decode(): j
              for j in range(pb.getNumJoints(rob, physicsClientId=cid))}
     yield cid, rob, names
@@ -37,13 +36,13 @@ def set_bullet_q(cid, rob, names, x):
 
 
 def random_x(rng):
-    p = panda()
+    p = robot_model("panda")
     return rng.uniform(p.lower, p.upper)
 
 
 def test_model_loaded_once_with_urdf_limits_and_convex_hulls():
-    p = panda()
-    assert panda() is p
+    p = robot_model("panda")
+    assert robot_model("panda") is p
     assert p.model.nq == 9
     np.testing.assert_allclose(p.lower[:7], [-2.9671, -1.8326, -2.9671, -3.1416, -2.9671, -0.0873, -2.9671])
     np.testing.assert_allclose(p.upper[:7], [2.9671, 1.8326, 2.9671, 0.0, 2.9671, 3.8223, 2.9671])
@@ -52,7 +51,7 @@ def test_model_loaded_once_with_urdf_limits_and_convex_hulls():
 
 
 def test_tcp_and_pad_frames():
-    p = panda()
+    p = robot_model("panda")
     data = p.model.createData()
     x = np.r_[0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.5, 0.06]
     pin.framesForwardKinematics(p.model, data, pin_q(x))
@@ -66,7 +65,7 @@ def test_tcp_and_pad_frames():
 
 def test_forward_kinematics_matches_pybullet(bullet_robot):
     cid, rob, names = bullet_robot
-    p = panda()
+    p = robot_model("panda")
     data = p.model.createData()
     rng = np.random.default_rng(0)
     for _ in range(5):
@@ -85,13 +84,13 @@ def test_frame_jacobian_matches_finite_differences():
     rng = np.random.default_rng(1)
     x = random_x(rng)
     w.update(x)
-    p0, J = w.position(w.panda.left_pad).copy(), w.frame_jacobian(w.panda.left_pad)
+    p0, J = w.position(w.robot.left_pad).copy(), w.frame_jacobian(w.robot.left_pad)
     h = 1e-6
     for i in range(8):
         e = np.zeros(8)
         e[i] = h
         w.update(x + e)
-        np.testing.assert_allclose((w.position(w.panda.left_pad) - p0) / h, J[:3, i], atol=1e-5)
+        np.testing.assert_allclose((w.position(w.robot.left_pad) - p0) / h, J[:3, i], atol=1e-5)
 
 
 def test_distance_gradients_match_finite_differences():
@@ -126,7 +125,7 @@ def test_world_pairs_and_signed_penetration():
     x = np.r_[sc.robot.home_q, 0.04]
     w.update(x)
     # the object box sunk 20 mm around the left pad: both fingers penetrate, distances negative
-    p = w.position(w.panda.left_pad).copy()
+    p = w.position(w.robot.left_pad).copy()
     w.set_object_pose(pin.SE3(np.eye(3), p - np.array([0, 0, 0.02])))
     w.update(x)
     assert w.distances[w.left_finger_pair] < -0.01

@@ -11,7 +11,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from extretarget.geometry import transform_points
-from extretarget.robot import URDF_PATH, pin_q
+from extretarget.robot import pin_q, robot_model
 from extretarget.retarget.robot_ik import MAX_ITER, RobotIK
 from test_robot import CRACKER, make_scene
 
@@ -42,7 +42,7 @@ class BulletChecker:
     def __init__(self, scene, X_WO):
         self.cid = pb.connect(pb.DIRECT)
         c = self.cid
-        self.rob = pb.loadURDF(str(URDF_PATH), useFixedBase=True, physicsClientId=c)
+        self.rob = pb.loadURDF(str(robot_model("panda").urdf), useFixedBase=True, physicsClientId=c)
         self.idx = {pb.getJointInfo(self.rob, j, physicsClientId=c)[12].decode(): j
                     for j in range(pb.getNumJoints(self.rob, physicsClientId=c))}
         self.idx["panda_link0"] = -1
@@ -130,10 +130,10 @@ def test_antipodal_satisfied_and_independently_checked(wall_yaw):
     w = ik.world
     w.update(r.q)
     c = X.translation
-    for frame in (w.panda.left_pad, w.panda.right_pad):
+    for frame in (w.robot.left_pad, w.robot.right_pad):
         v = w.position(frame) - c
         assert np.degrees(np.arccos(v @ sc.wall.normal_W / np.linalg.norm(v))) <= 30.0 + TOL
-    assert np.degrees(np.arccos(-w.rotation(w.panda.hand)[2, 2])) <= 30.0 + TOL
+    assert np.degrees(np.arccos(-w.rotation(w.robot.hand)[2, 2])) <= 30.0 + TOL
 
 
 def test_antipodal_violated_by_perturbations(scene, ik):
@@ -188,7 +188,7 @@ def test_grasp_of_stood_up_box_against_wall(wall_yaw):
         assert d.get(f"{f}-object", 1.0) > 0.002
     w = ik.world
     w.update(r.q)
-    R = w.rotation(w.panda.hand)
+    R = w.rotation(w.robot.hand)
     assert np.degrees(np.arccos(-R[2, 2])) <= 15.0 + TOL       # top-down
     # closing axis along the short extent, which stands along the wall normal after the pivot
     assert abs(R[:, 1] @ sc.wall.normal_W) >= np.cos(np.radians(TOL))
@@ -260,10 +260,10 @@ def test_approach_retreats_collision_free(scene, ik):
         assert min(d.get(f"{f}-object", 1.0) for f in ("panda_leftfinger", "panda_rightfinger")) > 0.0
         w = ik.world
         w.update(r.q)
-        X0 = w.pose(w.panda.tcp).copy()
+        X0 = w.pose(w.robot.tcp).copy()
         ray = w.pad_midpoint()[0] - X.act(scene.object.center_O)
         w.update(a.q)
-        X1 = w.pose(w.panda.tcp)
+        X1 = w.pose(w.robot.tcp)
         np.testing.assert_allclose(X1.translation - X0.translation, 0.07 * ray / np.linalg.norm(ray),
                                    atol=1e-3)
         assert np.degrees(np.linalg.norm(pin.log3(X0.rotation.T @ X1.rotation))) <= TOL

@@ -34,6 +34,7 @@ class Antipodal:
     flippable = False     # the hand must face the object
 
     def __init__(self, world, wall_normal_W: np.ndarray):
+        self.robot = world.robot
         self.n = np.asarray(wall_normal_W, dtype=float)
         corners = world.object_corners_W()
         self.c = world.object_center_W()
@@ -46,7 +47,7 @@ class Antipodal:
         z_H = -np.cos(TILT) * _Z - np.sin(TILT) * self.n
         R = hand_rotation(-self.n, z_H)
         p = self.c + (self.reach + FINGER_FRONT + 0.002) * self.n
-        return tcp_pose_for_pads(R, p), 0.0
+        return tcp_pose_for_pads(self.robot, R, p), 0.0
 
     def _cone(self, world, frame):
         """cos-form cone residual (p - c)·n - cos α |p - c| >= 0 and its gradient."""
@@ -60,7 +61,7 @@ class Antipodal:
         return world.distances[k], np.vstack([world.distance_gradient(i) for i in k])
 
     def ineq(self, world):
-        p = world.panda
+        p = world.robot
         cone_l, g_l = self._cone(world, p.left_pad)
         cone_r, g_r = self._cone(world, p.right_pad)
         down, g_down = world.axis_dot(p.hand, 2, -_Z)
@@ -76,7 +77,7 @@ class Antipodal:
                            -world.frame_jacobian(p.right_pad)[2]]))
 
     def report(self, world) -> dict[str, float]:
-        p = world.panda
+        p = world.robot
         d = world.distances[list(self.contact_pairs)]
         cone = 0.0
         for frame in (p.left_pad, p.right_pad):

@@ -36,6 +36,7 @@ class Grasp:
     flippable = True
 
     def __init__(self, world):
+        self.robot = world.robot
         R_WO = world.X_WO.rotation
         up = int(np.argmax(np.abs(R_WO[2])))          # object axis closest to vertical
         horiz = [i for i in range(3) if i != up]
@@ -66,10 +67,10 @@ class Grasp:
         if front[0] < 0:
             front = -front
         R = hand_rotation(-front if flip else front, -_Z)
-        return tcp_pose_for_pads(R, self.top - self.depth[1] * _Z), min(self.width, WIDTH_MAX)
+        return tcp_pose_for_pads(self.robot, R, self.top - self.depth[1] * _Z), min(self.width, WIDTH_MAX)
 
     def eq(self, world):
-        h = world.panda.hand
+        h = world.robot.hand
         m, Jm = world.pad_midpoint()
         yz, g_yz = world.axis_dot(h, 1, _Z)
         yl, g_yl = world.axis_dot(h, 1, self.l)
@@ -82,12 +83,12 @@ class Grasp:
     def ineq(self, world):
         m, Jm = world.pad_midpoint()
         below = self.top[2] - m[2]
-        down, g_down = world.axis_dot(world.panda.hand, 2, -_Z)
+        down, g_down = world.axis_dot(world.robot.hand, 2, -_Z)
         return (np.array([below - self.depth[0], self.depth[2] - below, down - self._cos_tilt]),
                 np.vstack([-Jm[2], Jm[2], g_down]))
 
     def report(self, world) -> dict[str, float]:
-        R = world.rotation(world.panda.hand)
+        R = world.rotation(world.robot.hand)
         m, _ = world.pad_midpoint()
         below = self.top[2] - m[2]
         depth = max(0.0, self.depth[0] - below, below - self.depth[2])

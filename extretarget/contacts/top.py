@@ -31,6 +31,7 @@ class Top:
     flippable = True      # the hand may face either way about the vertical
 
     def __init__(self, world):
+        self.robot = world.robot
         self.c = top_face_center(world.object_corners_W())
         self.contact_pairs = (world.left_finger_pair, world.right_finger_pair)
         self._cos = np.cos(DOWN_ANGLE)
@@ -40,7 +41,7 @@ class Top:
         """(TCP pose, width) that satisfies the requirement: hand front along world +x (or -x)."""
         front = np.array([-1.0 if flip else 1.0, 0.0, 0.0])
         R = hand_rotation(front, -_Z)
-        return tcp_pose_for_pads(R, self.c + (STANDOFF + self._pad_to_tip) * _Z), 0.0
+        return tcp_pose_for_pads(self.robot, R, self.c + (STANDOFF + self._pad_to_tip) * _Z), 0.0
 
     def eq(self, world):
         m, Jm = world.pad_midpoint()
@@ -53,7 +54,7 @@ class Top:
         k = list(self.contact_pairs)
         d = world.distances[k]
         G = np.vstack([world.distance_gradient(i) for i in k])
-        down, g_down = world.axis_dot(world.panda.hand, 2, -_Z)
+        down, g_down = world.axis_dot(world.robot.hand, 2, -_Z)
         return (np.concatenate([d, STANDOFF_MAX - d, (down - self._cos,)]),
                 np.vstack([G, -G, g_down]))
 
@@ -61,6 +62,6 @@ class Top:
         m, _ = world.pad_midpoint()
         d = world.distances[list(self.contact_pairs)]
         band = max(0.0, -d.min(), d.max() - STANDOFF_MAX)
-        down = np.arccos(np.clip(-world.rotation(world.panda.hand)[2, 2], -1.0, 1.0))
+        down = np.arccos(np.clip(-world.rotation(world.robot.hand)[2, 2], -1.0, 1.0))
         return {"top_mm": 1e3 * max(float(np.linalg.norm(m[:2] - self.c[:2])), band, world.x[7]),
                 "top_deg": float(np.degrees(max(0.0, down - DOWN_ANGLE)))}

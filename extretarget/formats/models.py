@@ -146,11 +146,14 @@ class ObjectSpec(Strict):
 
 
 # ----------------------------------------------------------------------------------- scene
-HOME_Q = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
+HOME_Q = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # inside both models' joint limits
+#: Franka arms retarget_q can plan for (extretarget/robot.py loads their descriptions).
+ROBOT_MODELS = ("panda", "fr3")
+RobotModelName = Literal["panda", "fr3"]
 
 
 class Robot(Strict):
-    model: Literal["panda"] = "panda"
+    model: RobotModelName = "panda"
     home_q: Annotated[list[float], Field(min_length=7, max_length=7)] = Field(
         default_factory=lambda: list(HOME_Q))
 
@@ -278,6 +281,13 @@ class Scene(Strict):
             return None
         corners = geometry.transform_points(X_WO, (obj or self.object).corners_O)
         return float(np.min((corners - self.wall.p_WF) @ self.wall.normal_W))
+
+    def with_robot_model(self, name: str) -> "Scene":
+        """The same scene for robot model `name` (a robot backend plans for the robot that runs it);
+        home_q is kept (the default suits both models)."""
+        if name not in ROBOT_MODELS:
+            raise ValueError(f"unknown robot model {name!r} (known: {', '.join(ROBOT_MODELS)})")
+        return self.model_copy(update={"robot": self.robot.model_copy(update={"model": name})})
 
     def with_moved_start(self, dxy, dyaw: float) -> "Scene":
         """The same scene with the object's initial pose moved by dxy (m) and turned by dyaw (rad)
@@ -443,6 +453,7 @@ class Plan(Strict):
     demo: str
     scene: str
     retarget_x: bool = True
+    robot_model: RobotModelName = "panda"    # the arm its robot_q are for (plans before it: panda)
     steps: Annotated[list[PlanStep], Field(min_length=1)]
     diagnostics: Diagnostics = Field(default_factory=Diagnostics)
 

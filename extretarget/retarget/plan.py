@@ -172,7 +172,7 @@ class Retargeter:
                                   solve_ms=round(ms, 3)))
         plan_path = Path(plan_path) if plan_path is not None else None
         return Plan(demo=_rel(demo_path, plan_path) or demo.name, scene=_rel(scene_path, plan_path) or scene.name,
-                    retarget_x=retarget_x, steps=steps,
+                    retarget_x=retarget_x, robot_model=scene.robot.model, steps=steps,
                     diagnostics=Diagnostics(total_solve_ms=round(sum(s.solve_ms for s in steps), 3),
                                             restarts=restarts))
 

@@ -108,7 +108,7 @@ class PoseTarget:
         return self.X, None
 
     def eq(self, world):
-        t = world.panda.tcp
+        t = world.robot.tcp
         R = self.X.rotation
         J = world.frame_jacobian(t)
         a, ga = world.axis_dot(t, 0, R[:, 1])
@@ -121,7 +121,7 @@ class PoseTarget:
         return np.zeros(0), np.zeros((0, NX))
 
     def report(self, world):
-        X = world.pose(world.panda.tcp)
+        X = world.pose(world.robot.tcp)
         return {"approach_mm": 1e3 * float(np.linalg.norm(X.translation - self.X.translation)),
                 "approach_deg": float(np.degrees(np.linalg.norm(
                     pin.log3(self.X.rotation.T @ X.rotation))))}
@@ -182,7 +182,7 @@ class RobotIK:
         m, _ = self.world.pad_midpoint()
         ray = m - self.world.object_center_W()
         ray /= np.linalg.norm(ray)
-        X_T = self.world.pose(self.world.panda.tcp).copy()
+        X_T = self.world.pose(self.world.robot.tcp).copy()
         X_T.translation = X_T.translation + distance * ray
         return self._run(PoseTarget(X_T), CollisionFree(self.world), x, seed, t0)
 
@@ -253,7 +253,7 @@ class RobotIK:
 
     def _dls(self, X_T: pin.SE3, x0: np.ndarray) -> np.ndarray:
         """Damped least-squares IK of the TCP toward X_T over the 7 arm joints (width fixed)."""
-        model, data, tcp = self.world.model, self.world.data, self.world.panda.tcp
+        model, data, tcp = self.world.model, self.world.data, self.world.robot.tcp
         q = pin_q(x0)
         lo, hi = self.world.lower[:ARM_DOF], self.world.upper[:ARM_DOF]
         damp = DLS_DAMPING * np.eye(6)
