@@ -1,6 +1,6 @@
 """Robustness of retargeting over perturbed test scenes, checked independently.
 
-    python -m extretarget.retarget.evaluate --n 100 --seed 0
+    python -m extretarget.retarget.evaluate --n 100 --seed 0 [--robot fr3]
 
 For each shipped demo/test pair, draws test scenes with the wall at x ∈ [0.65, 0.85] m and yaw ∈
 [-20, 20] deg and the object's initial pose moved by up to ±10 cm and turned by up to ±30 deg
@@ -23,11 +23,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pybullet as p
-import pybullet_data
 
 from .. import geometry
 from ..contacts.clearance import Clearance
 from ..formats import Demo, Plan, Pose, Scene, load_demo, load_scene
+from ..formats.models import ROBOT_MODELS
 from .plan import Infeasible, Retargeter
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -69,14 +69,14 @@ def pybullet_ik_oracle(checker: "PyBulletChecker", ik, requirement: str, X_WO: p
     sampled around the requirement's target (depth ±1.5 cm, tilt ±15 deg about the closing axis,
     both hand yaws, random rest postures), each candidate judged by the requirement's residuals."""
     req = ik.requirement(requirement, X_WO)
-    tcp = checker.joints["panda_grasptarget_hand"][0]
-    lo = [checker.joints[f"panda_joint{i}"][1] for i in range(1, 8)] + [0.0, 0.0]
-    hi = [checker.joints[f"panda_joint{i}"][2] for i in range(1, 8)] + [0.04, 0.04]
+    tcp, X_TL = checker.tcp_link()
+    lo = [checker.joints[n][1] for n in checker.arm_joints] + [0.0, 0.0]
+    hi = [checker.joints[n][2] for n in checker.arm_joints] + [0.04, 0.04]
     for k in range(tries):
         X_T, width = req.target(flip=bool(k % 2)) if getattr(req, "flippable", False) else req.target()
         tilt = pin.utils.rotate("y", math.radians(rng.uniform(-15, 15)))
         R = X_T.rotation @ tilt
-        pos = X_T.translation + np.array([0.0, 0.0, rng.uniform(-0.015, 0.015)])
+        pos = X_T.translation + np.array([0.0, 0.0, rng.uniform(-0.015, 0.015)]) + R @ X_TL.translation
         rest = list(rng.uniform(lo[:7], hi[:7])) + [width / 2, width / 2]
         quat = pin.Quaternion(R).coeffs()                      # xyzw
         q = p.calculateInverseKinematics(checker.robot, tcp, pos.tolist(), quat.tolist(),
@@ -92,17 +92,37 @@ def pybullet_ik_oracle(checker: "PyBulletChecker", ik, requirement: str, X_WO: p
 
 
 class PyBulletChecker:
-    """Robot penetration and joint limits from PyBullet's collision detection (not coal)."""
+    """Robot penetration and joint limits from PyBullet's collision detection (not coal), on the
+    URDF of robot model `robot` as PyBullet itself reads it."""
 
-    def __init__(self):
+    def __init__(self, robot: str = "panda"):
+        from ..robot import description
+        urdf, _ = description(robot)
+        self.prefix = f"{robot}_"
         self.cid = p.connect(p.DIRECT)
-        urdf = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf"
         self.robot = p.loadURDF(str(urdf), useFixedBase=True, physicsClientId=self.cid)
         self.joints = {}
         for j in range(p.getNumJoints(self.robot, physicsClientId=self.cid)):
             info = p.getJointInfo(self.robot, j, physicsClientId=self.cid)
             self.joints[info[1].decode()] = (j, info[8], info[9])
+        self.arm_joints = [f"{self.prefix}joint{i}" for i in range(1, 8)]
+        self.finger_joints = [f"{self.prefix}finger_joint{i}" for i in (1, 2)]
         self.bodies: list[tuple[str, int]] = []
+
+    def tcp_link(self) -> tuple[int, pin.SE3]:
+        """The URDF's link at (or nearest) the TCP, and its pose in the TCP frame: the Panda URDF
+        has the TCP itself (panda_grasptarget), the FR3's has fr3_hand_tcp 1.6 mm above it."""
+        from ..robot import TCP_Z_H
+        hand = self.joints[f"{self.prefix}hand_joint"][0]
+        for joint in (f"{self.prefix}grasptarget_hand", f"{self.prefix}hand_tcp_joint"):
+            if joint in self.joints:
+                j = self.joints[joint][0]
+                (p_H, q_H), (p_L, _) = (p.getLinkState(self.robot, k, computeForwardKinematics=True,
+                                                       physicsClientId=self.cid)[4:6] for k in (hand, j))
+                R_WH = np.array(p.getMatrixFromQuaternion(q_H)).reshape(3, 3)
+                p_HL = R_WH.T @ (np.asarray(p_L) - np.asarray(p_H))
+                return j, pin.SE3(np.eye(3), p_HL - np.array([0.0, 0.0, TCP_Z_H]))
+        raise ValueError(f"no TCP link in {self.prefix[:-1]}'s URDF")
 
     def _box(self, size, X: pin.SE3) -> int:
         shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=(0.5 * np.asarray(size)).tolist(),
@@ -124,13 +144,12 @@ class PyBulletChecker:
 
     def check(self, q8, X_WO: pin.SE3, obj_extents, obj_center) -> dict[str, float]:
         """Joint-limit excess (rad) and the deepest robot penetration (mm) of env and object."""
-        names = [f"panda_joint{i}" for i in range(1, 8)]
         excess = 0.0
-        for name, v in zip(names, q8[:7]):
+        for name, v in zip(self.arm_joints, q8[:7]):
             j, lo, hi = self.joints[name]
             excess = max(excess, lo - v, v - hi)
             p.resetJointState(self.robot, j, v, physicsClientId=self.cid)
-        for name in ("panda_finger_joint1", "panda_finger_joint2"):
+        for name in self.finger_joints:
             j, lo, hi = self.joints[name]
             w = 0.5 * q8[7]
             excess = max(excess, lo - w, w - hi)
@@ -247,18 +266,18 @@ def evaluate_pair(demo: Demo, base: Scene, n: int, seed: int, checker: PyBulletC
     return res
 
 
-def main(n: int = 50, seed: int = 0) -> list[PairResult]:
+def main(n: int = 50, seed: int = 0, robot: str = "panda") -> list[PairResult]:
     from rich.console import Console
     from rich.progress import track
     from rich.table import Table
 
-    checker = PyBulletChecker()
+    checker = PyBulletChecker(robot)
     results = []
     for demo_name, scene_name in track(PAIRS, description="retargeting perturbed scenes"):
         demo = load_demo(ROOT / "demos" / f"{demo_name}.yaml")
-        base = load_scene(ROOT / "scenes" / f"{scene_name}.yaml")
+        base = load_scene(ROOT / "scenes" / f"{scene_name}.yaml").with_robot_model(robot)
         results.append(evaluate_pair(demo, base, n, seed, checker))
-    table = Table(title=f"retargeting over perturbed scenes (n={n} draws per pair, seed {seed})")
+    table = Table(title=f"retargeting for the {robot} over perturbed scenes (n={n} draws per pair, seed {seed})")
     for col in ("demo", "test scene", "valid scenes", "feasible", "solved", "success | feasible",
                 "not shown feasible", "median ms", "p95 ms"):
         table.add_column(col)
@@ -283,5 +302,6 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=50)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--robot", choices=ROBOT_MODELS, default="panda", help="robot model to plan for")
     a = ap.parse_args()
-    main(a.n, a.seed)
+    main(a.n, a.seed, a.robot)
