@@ -49,6 +49,7 @@ def retarget(
     """Retarget a demonstration onto a test scene (remap_x, retarget_x, retarget_q) and write the plan."""
     from .formats import dump_yaml, load_demo, load_scene, to_yaml_dict
     from .retarget.plan import Infeasible, build_plan
+    from .robot import RobotModelUnavailable
 
     try:
         demo_model = load_demo(demo)
@@ -60,6 +61,8 @@ def retarget(
                           demo_path=demo, scene_path=scene, plan_path=output)
     except Infeasible as e:
         fail(f"infeasible: {e}", EXIT_INFEASIBLE)
+    except RobotModelUnavailable as e:
+        fail(f"{scene}: robot.model: {e}")
     dump_yaml(to_yaml_dict(plan), output)
     _print_plan(plan, output)
     if png is not None:

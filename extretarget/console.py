@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 console = Console()
 err_console = Console(stderr=True)
@@ -30,6 +31,7 @@ def parse_pair(text: str, option: str, metavar: str) -> tuple[float, float]:
 
 
 def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
-    """Print one error line (no traceback) and exit with `code`."""
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    """Print one error line (no traceback) and exit with `code`; the message is plain text (an
+    install hint such as '.[franka]' is not rich markup)."""
+    err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)

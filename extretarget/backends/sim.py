@@ -84,6 +84,9 @@ class SimBackend:
     def __init__(self, scene: Scene, *, gui: bool = False, seed: int = 0,
                  pose_noise: tuple[float, float] = (0.0, 0.0), latency: float = 0.0,
                  perception_hz: float = 30.0, physics: Physics = Physics()) -> None:
+        if scene.robot.model != "panda":
+            raise ValueError(f"the sim backend simulates the Panda only; scene {scene.name!r} has robot "
+                             f"model {scene.robot.model!r} (run it on --backend franka, or set robot.model: panda)")
         self.scene = scene
         self.physics = physics
         self.control_dt = physics.substeps * physics.dt
