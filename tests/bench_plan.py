@@ -1,5 +1,5 @@
 """Benchmark: a whole push-pivot-grasp plan (remap_x, retarget_x x 2, retarget_q x 2) over 20
-perturbed initial poses (skipped by the default run).
+perturbed initial poses, for the Panda and the FR3 (skipped by the default run).
 
     python -m pytest tests/bench_plan.py -m benchmark -s
 
@@ -45,14 +45,17 @@ def _time_plans(cases):
 
 
 @pytest.mark.benchmark
-def test_bench_push_pivot_grasp_plan():
+@pytest.mark.parametrize("robot", ["panda", "fr3"])
+def test_bench_push_pivot_grasp_plan(robot):
+    if robot == "fr3":
+        pytest.importorskip("franky_sim", reason="the FR3 description needs the [franka] extra")
     demo = load_demo(DEMOS / "grasping.yaml")
-    scene = load_scene(SCENES / "grasping_test.yaml")
+    scene = load_scene(SCENES / "grasping_test.yaml").with_robot_model(robot)
     retargeter = Retargeter(scene)
     retargeter.plan(demo)                                    # warm up: imports, first allocation
     rng = np.random.default_rng(0)
     times, ok = _time_plans([(retargeter, demo, x0) for x0 in _initial_poses(scene, rng)])
-    print(f"\npush-pivot-grasp plan, {N} perturbed initial poses: median {np.median(times):.2f} ms, "
+    print(f"\n{robot}: push-pivot-grasp plan, {N} perturbed initial poses: median {np.median(times):.2f} ms, "
           f"p95 {np.percentile(times, 95):.2f} ms, max {times.max():.2f} ms, feasible {ok}/{N}")
 
     rng = np.random.default_rng(1)
@@ -63,7 +66,7 @@ def test_bench_push_pivot_grasp_plan():
         cases.append((Retargeter(s), demo, None))
         build.append((time.perf_counter() - t0) * 1e3)
     times2, ok2 = _time_plans(cases)
-    print(f"push-pivot-grasp plan, {N} perturbed walls and poses: median {np.median(times2):.2f} ms, "
+    print(f"{robot}: push-pivot-grasp plan, {N} perturbed walls and poses: median {np.median(times2):.2f} ms, "
           f"p95 {np.percentile(times2, 95):.2f} ms, feasible {ok2}/{N}; "
           f"retargeter construction median {np.median(build):.2f} ms")
     assert ok == N
