@@ -7,14 +7,15 @@ Both come from a maintained robot description, never hand-written (:func:`robot_
 - ``fr3``: Franka Robotics' ``franka_description`` FR3 URDF (xacro-generated, with its collision
   meshes) as shipped by ``franky-sim`` (the ``[franka]`` extra; nothing is downloaded at run time).
 
-Each is loaded once per process and name. Collision geometry is the convex hull of each link's
+Each is loaded once per process and name. Collision geometry is one convex hull per link: of its
 collision mesh — for the Panda the same hulls PyBullet collides with, since it turns ``.obj``
-collision meshes into convex hulls; primitives (the FR3 description's finger boxes) are kept as
-they are. The Panda finger collision mesh is itself convex and the visual finger lies within 0.6 mm
-of it, so it is accurate enough for 1 mm contact. Both arms carry the same Franka Hand: its hand
-hull is the same in both descriptions (tests/test_robot_model.py checks it), and so are the finger
-joints; the FR3 description models each finger as four boxes whose rubber tip ends 0.7 mm below the
-Panda mesh's fingertip.
+collision meshes into convex hulls — or, for the FR3 description's four boxes per finger, of the
+boxes (one hull per finger, as the Panda's finger mesh; it also fills the notch between the screw
+mount and the rubber tip, on the finger's outer side). The Panda finger collision mesh is itself
+convex and the visual finger lies within 0.6 mm of it, so it is accurate enough for 1 mm contact.
+Both arms carry the same Franka Hand: its hand hull is the same in both descriptions
+(tests/test_robot_model.py checks it), and so are the finger joints; the FR3 finger's rubber tip
+ends 0.7 mm below the Panda mesh's fingertip and its pad face lies on the Panda's (within 0.1 mm).
 
 Configuration for users: ``x`` = 8 numbers, the 7 arm joints (rad) and the gripper **width** (m,
 0..0.08, each finger at width / 2). Pinocchio's ``q`` has 9 entries (the two finger joints).
@@ -30,10 +31,6 @@ Frames (all fixed to the hand or the fingers), the same on both models:
   103.4 mm from the hand (Drake's 0.1034 TCP, the FR3 description's ``fr3_hand_tcp``).
 - The flange (``<prefix>link8``) carries the hand; ``RobotModel.X_FT`` is the TCP in the flange
   frame (what a robot backend sets as its end effector).
-
-The finger geometry that makes contact (``left_finger_geom`` / ``right_finger_geom``) is the one
-holding the pad point: the whole finger on the Panda, the rubber tip box on the FR3; the finger's
-other geometries only have to stay clear.
 
 :class:`RobotWorld` is the per-scene collision world of the scene's ``robot.model``: ground
 (half-space z >= 0), wall, obstacles and the object's bounding box at a settable pose, with one
@@ -109,7 +106,7 @@ class RobotModel:
     flange: int
     left_pad: int
     right_pad: int
-    left_finger_geom: int   # geometry ids of the contact geometry of each finger
+    left_finger_geom: int   # geometry ids of the fingers
     right_finger_geom: int
     X_PT: pin.SE3           # TCP pose in the pad-midpoint frame (hand orientation), width-independent
     X_FT: pin.SE3           # TCP pose in the flange frame
@@ -124,21 +121,34 @@ class RobotModel:
         return self.model.frames[self.tcp].name
 
 
-def _contact_geom(model: pin.Model, data: pin.Data, geom: pin.GeometryModel, frame: int,
-                  pad: int) -> int:
-    """The geometry of the finger at `frame` nearest the pad point (the one that makes contact)."""
-    ids = [i for i, go in enumerate(geom.geometryObjects) if go.parentFrame == frame]
-    point = coal.Sphere(1e-6)
-    X_pad = data.oMf[pad]
+def _convex(go: pin.GeometryObject) -> coal.CollisionGeometry:
+    """The convex hull of a mesh collision geometry (a primitive as it is)."""
+    if isinstance(go.geometry, coal.BVHModelBase):
+        go.geometry.buildConvexHull(True, "Qt")
+        return go.geometry.convex
+    return go.geometry
 
-    def dist(i):
-        go = geom.geometryObjects[i]
-        X = data.oMf[frame] * go.placement
-        return coal.distance(go.geometry, coal.Transform3s(X.rotation, X.translation), point,
-                             coal.Transform3s(X_pad.rotation, X_pad.translation),
-                             coal.DistanceRequest(), coal.DistanceResult())
 
-    return min(ids, key=dist)
+def _one_hull_per_link(geom: pin.GeometryModel) -> pin.GeometryModel:
+    """Each link's collision geometry as one convex shape: the hull of its mesh (every Panda link,
+    the FR3's arm links and hand), or the hull of all its shapes (the FR3 description's four boxes
+    per finger, whose hull is to the FR3 finger what the Panda's convex finger mesh is to its
+    finger). One geometry per link keeps the pairs per scene as few as the Panda's."""
+    out = pin.GeometryModel()
+    for frame in dict.fromkeys(go.parentFrame for go in geom.geometryObjects):
+        parts = [go for go in geom.geometryObjects if go.parentFrame == frame]
+        first = parts[0]
+        if len(parts) == 1:
+            shape, X_JG = _convex(first), first.placement
+        else:
+            pts = []
+            for go in parts:
+                g = _convex(go)
+                v = box_corners(2.0 * g.halfSide) if isinstance(g, coal.Box) else np.asarray(g.points())
+                pts.extend(transform_points(go.placement, v))
+            shape, X_JG = coal.Convex.convexHull(pts, True, "Qt"), pin.SE3.Identity()
+        out.addGeometryObject(pin.GeometryObject(first.name, first.parentJoint, frame, X_JG, shape))
+    return out
 
 
 @functools.cache
@@ -159,12 +169,8 @@ def robot_model(name: str = "panda") -> RobotModel:
         parent = model.getFrameId(model.names[jid])
         model.addFrame(pin.Frame(name_, jid, parent, pin.SE3(np.eye(3), np.array([0, 0, PAD_Z_F])),
                                  pin.OP_FRAME))
-    geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(package_dir)])
-    for go in geom.geometryObjects:
-        if isinstance(go.geometry, coal.BVHModelBase):
-            bvh = go.geometry
-            bvh.buildConvexHull(True, "Qt")
-            go.geometry = bvh.convex
+    geom = _one_hull_per_link(pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION,
+                                                   package_dirs=[str(package_dir)]))
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     tcp, left, right = (model.getFrameId(n) for n in (tcp_name, left_name, right_name))
@@ -173,8 +179,8 @@ def robot_model(name: str = "panda") -> RobotModel:
     X_PT = pin.SE3(np.eye(3), data.oMf[tcp].rotation.T @ (data.oMf[tcp].translation - p_mid))
     lower = np.r_[model.lowerPositionLimit[:ARM_DOF], 0.0]
     upper = np.r_[model.upperPositionLimit[:ARM_DOF], WIDTH_MAX]
-    fingers = [_contact_geom(model, data, geom, model.getFrameId(prefix + f), pad)
-               for f, pad in (("leftfinger", left), ("rightfinger", right))]
+    fingers = [next(i for i, go in enumerate(geom.geometryObjects)
+                    if go.parentFrame == model.getFrameId(prefix + f)) for f in ("leftfinger", "rightfinger")]
     return RobotModel(name=name, prefix=prefix, urdf=urdf, model=model, geom=geom, lower=lower,
                       upper=upper, tcp=tcp, hand=hand, flange=flange, left_pad=left, right_pad=right,
                       left_finger_geom=fingers[0], right_finger_geom=fingers[1], X_PT=X_PT,

@@ -8,17 +8,16 @@ import textwrap
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import coal
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from extretarget.formats import Scene, load_demo, load_plan, load_scene
+from extretarget.formats import load_demo, load_plan, load_scene
 from extretarget.formats.models import HOME_Q
 from extretarget.retarget.evaluate import PyBulletChecker, check_plan
 from extretarget.retarget.plan import build_plan
 from extretarget.retarget.robot_ik import RobotIK
-from extretarget.robot import (FINGERTIP_Z_F, PAD_Z_F, TCP_Z_H, RobotModelUnavailable, RobotWorld,
+from extretarget.robot import (FINGERTIP_Z_F, TCP_Z_H, RobotModelUnavailable, RobotWorld,
                                description, pin_q, robot_model)
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -86,27 +85,32 @@ def test_fr3_joint_limits_are_the_descriptions(fr3):
         assert np.all(r.lower[:7] <= HOME_Q) and np.all(np.asarray(HOME_Q) <= r.upper[:7])
 
 
-def test_collision_geometry_loads_as_convex_hulls_and_boxes(fr3):
-    kinds = {type(go.geometry).__name__ for go in fr3.geom.geometryObjects}
-    assert kinds == {"Convex", "Box"}
-    for link in [f"link{i}" for i in range(8)] + ["hand"]:
-        (i,) = fr3.link_geoms(link)
-        assert type(fr3.geom.geometryObjects[i].geometry).__name__ == "Convex"
-    assert len(fr3.link_geoms("leftfinger")) == 4      # the description's four finger boxes
-    # the contact geometry of each finger is its rubber tip, the box holding the pad point
-    assert fr3.geom.geometryObjects[fr3.left_finger_geom].name == "fr3_leftfinger_3"
-    assert fr3.geom.geometryObjects[fr3.right_finger_geom].name == "fr3_rightfinger_3"
+def test_collision_geometry_is_one_convex_hull_per_link(fr3):
+    assert all(type(go.geometry).__name__ == "Convex" for go in fr3.geom.geometryObjects)
+    for link in [f"link{i}" for i in range(8)] + ["hand", "leftfinger", "rightfinger"]:
+        assert len(fr3.link_geoms(link)) == 1, link
+    assert fr3.link_geoms("leftfinger") == [fr3.left_finger_geom]
+    # the finger hull holds every corner of the description's four finger boxes (read from the
+    # URDF's XML here), and no point beyond them: its extent is theirs
+    root = ET.parse(description("fr3")[0]).getroot()
+    link = next(ln for ln in root.iter("link") if ln.get("name") == "fr3_leftfinger")
+    corners = []
+    for c in link.iter("collision"):
+        xyz = [float(v) for v in c.find("origin").get("xyz").split()]
+        rpy = [float(v) for v in c.find("origin").get("rpy").split()]
+        size = np.array([float(v) for v in c.find("geometry/box").get("size").split()])
+        X = pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz))
+        corners.extend(X.act(0.5 * size * np.array([sx, sy, sz])) for sx in (-1, 1) for sy in (-1, 1)
+                       for sz in (-1, 1))
+    corners = np.array(corners)
+    hull = fr3.geom.geometryObjects[fr3.left_finger_geom]
+    for u in np.vstack([np.eye(3), -np.eye(3), np.ones((1, 3)) / np.sqrt(3)]):
+        assert _support(hull, hull.placement, u) == pytest.approx(np.max(corners @ u), abs=1e-9)
 
 
 def _support(go, X_HG: pin.SE3, u: np.ndarray) -> float:
-    """max over the geometry of u · p, in the hand frame (from coal's own vertices / box)."""
-    g = go.geometry
-    if isinstance(g, coal.Box):
-        h = g.halfSide
-        pts = np.array([[sx * h[0], sy * h[1], sz * h[2]] for sx in (-1, 1) for sy in (-1, 1)
-                        for sz in (-1, 1)])
-    else:
-        pts = np.asarray(g.points())
+    """max over the convex geometry of u · p, in its parent frame."""
+    pts = np.asarray(go.geometry.points())
     return float(np.max((pts @ X_HG.rotation.T + X_HG.translation) @ u))
 
 
@@ -141,12 +145,12 @@ def test_the_franka_hand_is_the_same_on_both_models(fr3):
             pytest.approx(_support(panda.geom.geometryObjects[hp], panda.geom.geometryObjects[hp].placement, u),
                           abs=1e-5)
     # fingertip (lowest point along the finger z) within 1 mm of the Panda hull's, the pad face
-    # (the inner face, finger y = 0) within 0.1 mm
-    z, y = np.array([0.0, 0.0, 1.0]), np.array([0.0, -1.0, 0.0])
-    tip = fr3.geom.geometryObjects[fr3.left_finger_geom]
-    assert _support(tip, tip.placement, z) == pytest.approx(FINGERTIP_Z_F, abs=1e-3)
-    assert _support(tip, tip.placement, y) == pytest.approx(0.0, abs=1e-4)
-    assert PAD_Z_F == pytest.approx(tip.placement.translation[2], abs=5e-4)
+    # (the inner face, finger y = 0) within 0.1 mm, the finger's reach along x and y within 1 mm
+    f_p, f_f = (r.geom.geometryObjects[r.left_finger_geom] for r in (panda, fr3))
+    assert _support(f_f, f_f.placement, np.array([0.0, 0.0, 1.0])) == pytest.approx(FINGERTIP_Z_F, abs=1e-3)
+    assert _support(f_f, f_f.placement, np.array([0.0, -1.0, 0.0])) == pytest.approx(0.0, abs=1e-4)
+    for u in (np.array([1.0, 0, 0]), np.array([0, 1.0, 0])):
+        assert _support(f_f, f_f.placement, u) == pytest.approx(_support(f_p, f_p.placement, u), abs=1e-3)
 
 
 def _fr3_scene(name="grasping_test"):
@@ -193,11 +197,11 @@ def test_retarget_q_respects_fr3_limits_where_the_panda_would_not(fr3):
     assert ik["panda"].check("top", q_bad, X)["joint_limits_deg"] == 0.0
 
 
-def test_world_pairs_cover_every_finger_box(fr3):
+def test_world_pairs_are_the_pandas_for_the_fr3(fr3):
     w = RobotWorld(_fr3_scene())
     names = " ".join(w.pair_names)
-    for i in range(4):
-        assert f"fr3_leftfinger_{i}-object" in names and f"fr3_rightfinger_{i}-wall" in names
+    assert "fr3_leftfinger_0-object" in names and "fr3_rightfinger_0-wall" in names
+    assert len(w.pair_names) == len(RobotWorld(load_scene(ROOT / "scenes" / "grasping_test.yaml")).pair_names)
     assert "fr3_hand_0-fr3_link0_0" in names or "fr3_link0_0-fr3_hand_0" in names
 
 
