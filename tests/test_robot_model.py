@@ -70,6 +70,22 @@ def test_fr3_forward_kinematics_matches_mujoco_on_the_mjcf(fr3):
                                    data.oMf[fr3.tcp].translation, atol=1e-6)
 
 
+def test_fr3_shares_the_pandas_kinematics(fr3):
+    """Same link frames at the same q (what lets the plan picture draw an FR3 plan on PyBullet's
+    Panda); the arms differ in joint limits and link meshes."""
+    panda = robot_model("panda")
+    dp, df = panda.model.createData(), fr3.model.createData()
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        q = pin_q(rng.uniform(fr3.lower, fr3.upper))
+        pin.framesForwardKinematics(panda.model, dp, q)
+        pin.framesForwardKinematics(fr3.model, df, q)
+        for link in LINKS + ["link8", "grasptarget", "leftfinger_pad", "rightfinger_pad"]:
+            np.testing.assert_allclose(df.oMf[fr3.model.getFrameId("fr3_" + link)].translation,
+                                       dp.oMf[panda.model.getFrameId("panda_" + link)].translation,
+                                       atol=1e-9, err_msg=link)
+
+
 def test_fr3_joint_limits_are_the_descriptions(fr3):
     """The limits read from the URDF's XML here, not through pinocchio."""
     root = ET.parse(description("fr3")[0]).getroot()

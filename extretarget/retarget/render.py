@@ -41,7 +41,9 @@ def render_plan(plan: Plan, scene: Scene, path: str | Path, camera: dict | None 
     camera = {"target": (float(centre[0]), float(centre[1]), 0.1), "distance": 1.15, "yaw": 15.0,
               "pitch": -25.0, **(camera or {})}
     panels = []
-    with SimBackend(scene) as world:
+    # PyBullet draws the Panda; an FR3 plan is drawn on it: the two arms share their kinematics
+    # (every link frame equal at equal q, tests/test_robot_model.py), not their meshes or limits
+    with SimBackend(scene.with_robot_model("panda")) as world:
         ghosts = [_ghost(world, obj, s.goal.X, GOAL_COLOURS[i % len(GOAL_COLOURS)])
                   for i, s in enumerate(plan.steps)]
         panels.append(("plan: x0 (red) and goals " + ", ".join(
@@ -65,7 +67,8 @@ def render_plan(plan: Plan, scene: Scene, path: str | Path, camera: dict | None 
     for ax, (title, img) in zip(axes.ravel(), panels):
         ax.imshow(img)
         ax.set_title(title, fontsize=9)
-    fig.suptitle(f"{Path(plan.demo).name} -> {Path(plan.scene).name}" + ("" if plan.retarget_x else " (no retarget_x)"), fontsize=10)
+    fig.suptitle(f"{Path(plan.demo).name} -> {Path(plan.scene).name}" + ("" if plan.retarget_x else " (no retarget_x)")
+                 + ("" if plan.robot_model == "panda" else f" ({plan.robot_model} drawn as the Panda)"), fontsize=10)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
