@@ -287,3 +287,14 @@ def test_fr3_without_franky_sim_fails_with_one_line(tmp_path):
             description("fr3")
         finally:
             builtins.__import__ = real
+
+
+def test_execute_refuses_a_plan_made_for_another_arm(tmp_path):
+    from extretarget.execute import run_trial
+    from extretarget.formats import dump_yaml, to_yaml_dict
+    plan = build_plan(load_demo(ROOT / "demos" / "grasping.yaml"), _fr3_scene())
+    path = tmp_path / "plan_fr3.yaml"
+    dump_yaml(to_yaml_dict(plan), path)
+    assert load_plan(path).robot_model == "fr3"
+    with pytest.raises(ValueError, match="made for the fr3, the scene's robot is the panda"):
+        run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml", plan=path)
