@@ -8,11 +8,29 @@ from typing import Optional
 
 import typer
 
-from .console import EXIT_BAD_INPUT, EXIT_INFEASIBLE, console, err_console, fail, parse_pair
+from .console import (EXIT_BAD_INPUT, EXIT_INFEASIBLE, console, err_console, fail, import_pybullet_quietly,
+                      parse_pair)
 from .formats import FormatError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="One-shot transfer of long-horizon extrinsic manipulation through contact retargeting.")
+
+
+import_pybullet_quietly()   # before the command modules below import it
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        console.print(f"extretarget {version('extretarget')}", highlight=False)
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(version: bool = typer.Option(False, "--version", callback=_print_version, is_eager=True,
+                                       help="Print the version and exit.")):
+    pass
 
 
 @app.command()

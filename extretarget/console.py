@@ -29,6 +29,25 @@ def parse_pair(text: str, option: str, metavar: str) -> tuple[float, float]:
     return values
 
 
+def import_pybullet_quietly() -> None:
+    """PyBullet writes its build banner straight to file descriptor 2 when first imported; import it
+    with that descriptor on /dev/null so the banner stays out of the commands' output."""
+    import os
+    import sys
+
+    if "pybullet" in sys.modules:
+        return
+    sys.stderr.flush()
+    saved, devnull = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 2)
+    try:
+        import pybullet  # noqa: F401
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+
+
 def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
     """Print one error line (no traceback) and exit with `code`."""
     err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)

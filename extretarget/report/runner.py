@@ -141,8 +141,11 @@ _WORKER_FN: dict[str, TrialFn] = {}  # per process: the resolved trial function,
 
 def _init_worker(trial_fn) -> None:
     import signal
+    from ..console import import_pybullet_quietly
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the runner's to handle
     _die_with_parent()
+    import_pybullet_quietly()
     _WORKER_FN["fn"] = resolve_trial_fn(trial_fn)
 
 

@@ -1,0 +1,25 @@
+"""The command line as a user sees it: no PyBullet build banner, a --version."""
+
+import subprocess
+import sys
+from importlib.metadata import version
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "extretarget.cli", *args], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_a_command_that_loads_pybullet_prints_no_build_banner(tmp_path):
+    r = _run("retarget", "demos/grasping_pivot.yaml", "scenes/grasping_pivot_test.yaml",
+             "-o", str(tmp_path / "plan.yaml"))
+    assert r.returncode == 0, r.stderr
+    assert "build time" not in r.stdout + r.stderr
+
+
+def test_version():
+    r = _run("--version")
+    assert r.returncode == 0 and r.stdout.strip() == f"extretarget {version('extretarget')}"
