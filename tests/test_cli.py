@@ -23,3 +23,16 @@ def test_a_command_that_loads_pybullet_prints_no_build_banner(tmp_path):
 def test_version():
     r = _run("--version")
     assert r.returncode == 0 and r.stdout.strip() == f"extretarget {version('extretarget')}"
+
+
+def test_writing_a_plan_to_a_device_writes_through_it(tmp_path):
+    import os
+
+    fifo = tmp_path / "plan.fifo"           # stands in for -o /dev/null: not a regular file
+    os.mkfifo(fifo)
+    reader = subprocess.Popen(["cat", str(fifo)], stdout=subprocess.PIPE, text=True)
+    r = _run("retarget", "demos/grasping_pivot.yaml", "scenes/grasping_pivot_test.yaml", "-o", str(fifo))
+    out = reader.communicate(timeout=60)[0]
+    assert r.returncode == 0, r.stderr
+    assert "steps:" in out and not fifo.with_name("plan.fifo.tmp").exists()
+    assert not fifo.is_file()               # still the fifo, not replaced by a file

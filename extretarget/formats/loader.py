@@ -123,7 +123,11 @@ def load(model: type[pydantic.BaseModel], path: str | Path, context: dict | None
 def dump_yaml(data: dict, path: str | Path) -> None:
     """Write atomically: nothing half-written on failure."""
     path = Path(path)
+    text = yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
+    if path.exists() and not path.is_file():     # a device or a pipe (-o /dev/null): never rename over it
+        path.write_text(text)
+        return
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100))
+    tmp.write_text(text)
     tmp.replace(path)
