@@ -298,3 +298,14 @@ def test_execute_refuses_a_plan_made_for_another_arm(tmp_path):
     assert load_plan(path).robot_model == "fr3"
     with pytest.raises(ValueError, match="made for the fr3, the scene's robot is the panda"):
         run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml", plan=path)
+
+
+def test_execute_on_the_sim_backend_with_an_fr3_scene_exits_2_in_one_line(tmp_path):
+    out = tmp_path / "trial.json"
+    r = subprocess.run([sys.executable, "-m", "extretarget.cli", "execute", "demos/grasping.yaml",
+                        str(_fr3_scene_file(tmp_path)), "--backend", "sim", "-o", str(out)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=300)
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert r.returncode == 2, r.stderr
+    assert len(lines) == 1 and "simulates the Panda only" in lines[0], r.stderr
+    assert "Traceback" not in r.stderr and not out.exists()
