@@ -1,0 +1,432 @@
+"""A `Backend` on a real Franka (FR3; a Panda with a franky wheel built for its libfranka) via franky,
+and on anything that speaks libfranka's protocol (franky-sim, `extretarget robot-sim`).
+
+Control. franky runs the impedance laws at 1 kHz in C++ (`CartesianImpedanceTracker`,
+`JointImpedanceTracker`); Python only moves their targets once per `control_dt` (60 Hz, the rate
+the primitives were written for). A command picks the tracker (joint or Cartesian); a new tracker
+preempts the running one in franky without a stop, and a Cartesian tracker is re-made when the
+null-space posture changes (franky fixes a PostureTask's target at construction).
+
+Time. `time()` and the pacing of `step()` follow the robot's own clock (`robot.state.time`): on the
+robot that is real time; a libfranka simulator such as franky-sim runs below real time (0.6-0.9x on
+a loaded machine), and pacing by the wall clock would run the primitives fast in the robot's time.
+
+Safety (robot.yaml `safety`, `collision`, `relative_dynamics_factor`; see `backends.safety`):
+collision thresholds and the dynamics factor are set on connect; every target passes the fence, the
+joint-limit margins and the TCP speed limit before it reaches franky; refused targets stop the robot.
+The pose stream is watched every tick, and between ticks while `step()` waits (every ~1 ms): a
+pose older than `pose_source.max_age` (or an object not seen for longer) stops the robot. A robot
+error (a libfranka reflex, a lost connection) stops the trial with libfranka's reason. Stopping =
+holding: the tracker's target is frozen at the measured pose and franky's TorqueStopMotion brings
+the arm to rest; `SafetyStop` then ends the trial. Errors are never recovered silently: call
+`recover()` (`recover_from_errors`) explicitly.
+
+Contact. A Franka has one external wrench estimate (`O_F_ext_hat_K`, at the TCP, base frame) where
+the simulator separates the fingers' contacts with the object from those with the environment.
+`contact_force(what)` returns the magnitude of its force part (less the bias measured at rest on
+connect) for both "object" and "env". The primitives cope because each asks in a situation where
+only one contact can be what is touched: pull descends onto the object's top face from above (the
+first thing the fingers meet is the object; the ground is an object height below) and, while
+dragging, watches only for the force vanishing (fingers off the object). No primitive asks for
+"env" while touching the object. Which sign libfranka reports is unsettled: only the magnitude is used.
+
+Truth. A robot has no true object pose: outcomes are judged on the observed pose (averaged), and the
+trial JSON says so (`judged_on: observed`).
+"""
+
+from __future__ import annotations
+
+import logging
+import time as _time
+from typing import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from ..formats import Scene
+from ..formats.robot_config import RobotConfig
+from .base import RobotState
+from .pose_stream import PoseSample, ZmqPoseSource
+from .safety import SafetyLimits, SafetyStop
+
+log = logging.getLogger(__name__)
+
+#: Joint stiffness of joint-space moves, Nm/rad (libfranka's joint impedance example gains).
+JOINT_STIFFNESS = np.array([600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0])
+#: Cartesian stiffness when a command gives none (the primitives' free-motion stiffness).
+CARTESIAN_STIFFNESS = np.array([1500.0, 1500.0, 1500.0, 60.0, 60.0, 60.0])
+POSTURE_STIFFNESS = 10.0           # Nm/rad, null space
+GRIPPER_SPEED = 0.05               # m/s
+#: A grasp that ends wider than this holds something: its weight becomes the payload.
+HOLDS_OBJECT_WIDTH = 0.005
+#: Joint damping of the stop (Nms/rad) and its ramp into it (s). On franky-sim (2 loaded cores), from
+#: 0.1 m/s: at rest 0.12-0.19 s (wall) after the stop with these, 0.14-0.35 s with 60-150 / 0.02 s.
+STOP_DAMPING = np.array([300.0, 300.0, 300.0, 300.0, 80.0, 80.0, 30.0])
+STOP_RAMP = 0.005
+REST_SPEED = 0.005                 # m/s of the TCP: at rest
+
+
+def project_tcp_in_flange() -> pin.SE3:
+    """F_T_TCP: the project's TCP (`control.TCP_FRAME`, between the fingertips) in the flange frame
+    (panda_link8 = libfranka's F), from the robot description the planner uses."""
+    from .control import TCP_FRAME, ArmDynamics
+
+    dyn = ArmDynamics()
+    data = dyn.model.createData()
+    pin.framesForwardKinematics(dyn.model, data, pin.neutral(dyn.model))
+    X_WF = data.oMf[dyn.model.getFrameId("panda_link8")]
+    return X_WF.actInv(data.oMf[dyn.model.getFrameId(TCP_FRAME)])
+
+
+def _se3(affine) -> pin.SE3:
+    return pin.SE3(np.asarray(affine.matrix, dtype=float))
+
+
+def _affine(X: pin.SE3):
+    import franky
+
+    return franky.Affine(np.asarray(X.homogeneous, dtype=float))
+
+
+class FrankaBackend:
+    """A `Backend` on franky. Connects on construction (robot, gripper, pose stream), applies the
+    robot.yaml limits, and waits for the first object pose. Use as a context manager: leaving it
+    stops the robot, whatever happened."""
+
+    control_dt = 1.0 / 60.0
+
+    def __init__(self, config: RobotConfig, scene: Scene, *, first_pose_timeout: float = 5.0) -> None:
+        import franky
+
+        self._franky = franky
+        self.config = config
+        self.scene = scene
+        self.max_age = config.pose_source.max_age
+        self.speed_limited_ticks = 0
+        self.stop_record: dict | None = None            # why and how fast the robot was stopped
+        self._tracker = None
+        self._kind: str | None = None                   # "joint" | "cartesian"
+        self._cmd = None                                # the commanded target (not yet limited)
+        self._stiffness = None
+        self._posture = None
+        self._sent = None                               # the last target sent to franky
+        self._grip_cmd: tuple | None = None
+        self._grip_future = None
+        self._grip_pending_load = False
+        self._load = 0.0
+        self._last_seen: PoseSample | None = None
+        self._last_seen_wall = 0.0                      # when it arrived, wall clock
+        self._stopped = False
+        self.steps = 0
+
+        realtime = franky.RealtimeConfig.Enforce if config.realtime == "enforce" else franky.RealtimeConfig.Ignore
+        self.robot = franky.Robot(config.fci_host, relative_dynamics_factor=config.relative_dynamics_factor,
+                                  realtime_config=realtime)
+        self.robot.set_collision_behavior(list(config.collision.torque_thresholds),
+                                          list(config.collision.force_thresholds))
+        # TCP = the project's TCP frame: NE_T_EE = F_T_NE^-1 F_T_TCP (F_T_NE is the hand set in Desk).
+        F_T_NE = _se3(self.robot.state.F_T_NE)
+        self.NE_T_EE = F_T_NE.actInv(project_tcp_in_flange())
+        self.robot.set_ee(self.NE_T_EE.homogeneous.flatten(order="F").tolist())
+        self._set_load(0.0)
+        self.limits = SafetyLimits(config.safety, *self._joint_limits())
+        self.gripper = franky.Gripper(config.gripper)
+        name = config.pose_source.object or scene.object.name
+        X_WC = config.X_WC.X if config.X_WC is not None else None
+        self.poses = ZmqPoseSource(config.pose_source.address, name, X_WC=X_WC)
+        self._t0 = self._robot_time()
+        self._t_tick = 0.0
+        self._read_state()
+        self.wrench_bias = self._wrench()
+        self.q_connect = self._state.q.copy()
+        self._wait_first_pose(first_pose_timeout)
+
+    # ------------------------------------------------------------------------------ connection
+    def _joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """The connected robot's own joint limits (the URDF it serves: FR3 or Panda)."""
+        model = pin.buildModelFromXML(self.robot.model_urdf)
+        return model.lowerPositionLimit[:7].copy(), model.upperPositionLimit[:7].copy()
+
+    def _wait_first_pose(self, timeout: float) -> None:
+        deadline = _time.monotonic() + timeout
+        while _time.monotonic() < deadline:
+            self._poll_poses()
+            if self._last_seen is not None and self._pose_age() <= self.max_age:
+                return
+            _time.sleep(0.005)
+        raise SafetyStop(f"pose stream: no fresh pose of '{self.poses.object}' on "
+                         f"{self.config.pose_source.address} within {timeout:.0f} s")
+
+    def recover(self) -> bool:
+        """libfranka's automatic error recovery, on request only (never called by the backend)."""
+        return bool(self.robot.recover_from_errors())
+
+    def close(self) -> None:
+        """Stop the robot (graceful torque stop) and let go of the sockets; the gripper keeps its grip."""
+        try:
+            self._end_tracker()
+        finally:
+            self.poses.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # ------------------------------------------------------------------------------ observation
+    def _robot_time(self) -> float:
+        return self.robot.state.time.to_sec()
+
+    def time(self) -> float:
+        return self._robot_time() - self._t0
+
+    def _read_state(self) -> None:
+        s = self.robot.state
+        cart = self.robot.current_cartesian_state
+        tw = cart.velocity.end_effector_twist
+        self._state = RobotState(q=np.asarray(s.q, dtype=float), dq=np.asarray(s.dq, dtype=float),
+                                 width=float(self.gripper.width),
+                                 X_WE=_se3(s.O_T_EE), v_WE=np.r_[tw.linear, tw.angular])
+        self._F_ext = np.asarray(s.O_F_ext_hat_K, dtype=float)
+
+    def robot_state(self) -> RobotState:
+        return self._state
+
+    def _wrench(self) -> np.ndarray:
+        return self._F_ext.copy()
+
+    def contact_force(self, what: str) -> float:
+        """|f| of the one wrench estimate, for "object" and "env" alike (module docstring)."""
+        return float(np.linalg.norm(self._F_ext[:3] - self.wrench_bias[:3]))
+
+    def _poll_poses(self) -> None:
+        s = self.poses.latest()
+        if s is not None and s.seen and (self._last_seen is None or s.t > self._last_seen.t):
+            self._last_seen, self._last_seen_wall = s, _time.time()
+
+    def _pose_age(self) -> float:
+        """Age of the newest pose in which the object was seen (capture time, publisher's clock:
+        the tracker PC and this one must be NTP/PTP synchronised)."""
+        return _time.time() - self._last_seen.t if self._last_seen is not None else float("inf")
+
+    def observe_object(self) -> pin.SE3:
+        self._watch()
+        return self._last_seen.X
+
+    # ------------------------------------------------------------------------------ commands
+    def command_joint(self, q_target: Sequence[float], stiffness: Sequence[float] | None = None) -> None:
+        from .control import tcp_pose
+
+        q = np.asarray(q_target, dtype=float)[:7]
+        self._refuse_unless(lambda: (self.limits.check_joints(q), self.limits.check_tcp(
+            tcp_pose(q).translation, "TCP of the joint target")))
+        self._set_command("joint", q, JOINT_STIFFNESS if stiffness is None else np.asarray(stiffness, dtype=float), None)
+
+    def command_cartesian(self, X_WE_target: pin.SE3, stiffness: Sequence[float] | None = None,
+                          q_null: Sequence[float] | None = None) -> None:
+        self._refuse_unless(lambda: self.limits.check_tcp(X_WE_target.translation))
+        K = CARTESIAN_STIFFNESS if stiffness is None else np.asarray(stiffness, dtype=float)
+        self._set_command("cartesian", X_WE_target.copy(), K,
+                          None if q_null is None else np.asarray(q_null, dtype=float)[:7])
+
+    def _refuse_unless(self, check) -> None:
+        try:
+            check()
+        except SafetyStop as e:
+            self.halt(e.reason)
+            raise
+
+    def _set_command(self, kind: str, target, stiffness, posture) -> None:
+        if self._stopped:
+            raise SafetyStop(self.stop_record["reason"] if self.stop_record else "robot stopped")
+        self._cmd, self._kind_cmd = target, kind
+        self._stiffness_cmd, self._posture_cmd = stiffness, posture
+
+    def command_gripper(self, width: float, force: float = 40.0) -> None:
+        """Closing: franky's grasp (squeezes with `force` on whatever is between the fingers, any
+        width from 0 to 8 cm accepted); opening: a move. Asynchronous (a blocking gripper call would
+        stall the 60 Hz loop and its watchdog); a command is sent once, not every tick."""
+        width = float(np.clip(width, 0.0, self.gripper.max_width or 0.08))
+        key = (round(width, 4), round(float(force), 1))
+        if key == self._grip_cmd:
+            return
+        self._grip_cmd = key
+        if width < self._state.width - 1e-3:
+            self._grip_future = self.gripper.grasp_async(width, GRIPPER_SPEED, float(force),
+                                                         epsilon_inner=1.0, epsilon_outer=1.0)
+            self._grip_pending_load = True
+        else:
+            self._grip_future = self.gripper.move_async(width, GRIPPER_SPEED)
+            self._grip_pending_load = False
+            if self._load:
+                self._pause_and_set_load(0.0)
+
+    def _poll_gripper(self) -> None:
+        """When a grasp has closed on something, its weight becomes the payload (set_load)."""
+        f = self._grip_future
+        if f is None or not self._grip_pending_load or not f.wait(0.0):
+            return
+        self._grip_pending_load = False
+        if self._state.width > HOLDS_OBJECT_WIDTH:
+            self._pause_and_set_load(float(self.scene.object.mass))
+
+    def _pause_and_set_load(self, mass: float) -> None:
+        """libfranka takes set_load only with no motion running: the arm is brought to rest (it is
+        still at a grasp or release), the load set, and the next step restarts the tracker."""
+        self._end_tracker()
+        self._set_load(mass)
+
+    def _set_load(self, mass: float) -> None:
+        obj = self.scene.object
+        # The held object's centre is about at the TCP; its inertia about the box axes (aligned
+        # with the flange, an approximation).
+        F_x_C = project_tcp_in_flange().translation if mass > 0 else np.zeros(3)
+        inertia = pin.Inertia.FromBox(mass, *obj.extents).inertia if mass > 0 else np.zeros((3, 3))
+        self.robot.set_load(float(mass), F_x_C.tolist(), inertia.flatten(order="F").tolist())
+        self._load = mass
+
+    # ------------------------------------------------------------------------------ the loop
+    def step(self) -> None:
+        """Send the current (limited) target, then wait until the robot clock reaches the next tick,
+        watching the pose stream and the robot meanwhile."""
+        if self._stopped:
+            raise SafetyStop(self.stop_record["reason"] if self.stop_record else "robot stopped")
+        self._poll_gripper()
+        self._send()
+        t_next = self._t_tick + self.control_dt
+        while True:
+            self._watch()
+            now = self.time()
+            if now >= t_next:
+                break
+            _time.sleep(0.001)
+        # After a pause (planning between primitives) start afresh rather than catch up.
+        self._t_tick = t_next if now - t_next < self.control_dt else now
+        self.steps += 1
+        self._read_state()
+
+    def _send(self) -> None:
+        if self._cmd is None:
+            return
+        franky = self._franky
+        kind = self._kind_cmd
+        posture_changed = (kind == "cartesian" and (
+            (self._posture is None) != (self._posture_cmd is None) or
+            (self._posture is not None and np.max(np.abs(self._posture - self._posture_cmd)) > 1e-3)))
+        if self._tracker is None or kind != self._kind or posture_changed:
+            self._start_tracker(kind)
+        elif not np.array_equal(self._stiffness_cmd, self._stiffness):
+            self._set_gains()
+        dt = self.control_dt
+        if kind == "cartesian":
+            X, slowed = self.limits.limit_pose(self._sent, self._cmd, dt)
+            self._tracker.set_target(_affine(X))
+        else:
+            from .control import tcp_pose
+
+            s = self.limits.limit_step(tcp_pose(self._sent).translation, tcp_pose(self._cmd).translation, dt)
+            slowed = s < 1.0
+            X = self._sent + s * (self._cmd - self._sent)
+            self._tracker.set_target(X)
+        self.speed_limited_ticks += int(slowed)
+        self._sent = X
+
+    def _start_tracker(self, kind: str) -> None:
+        franky = self._franky
+        lo, hi = self.limits.q_lo, self.limits.q_hi
+        K = self._stiffness_cmd
+        if kind == "cartesian":
+            posture = (None if self._posture_cmd is None
+                       else franky.PostureTask(self._posture_cmd, POSTURE_STIFFNESS))
+            self._tracker = franky.CartesianImpedanceTracker(
+                self.robot, gains=franky.CartesianImpedanceGains.diagonal(K), posture_task=posture,
+                lower_joint_limits=lo, upper_joint_limits=hi)
+            self._sent = self._state.X_WE.copy()
+        else:
+            self._tracker = franky.JointImpedanceTracker(self.robot, stiffness=K,
+                                                         lower_joint_limits=lo, upper_joint_limits=hi)
+            self._sent = self._state.q.copy()
+        self._kind, self._stiffness, self._posture = kind, K.copy(), self._posture_cmd
+
+    def _set_gains(self) -> None:
+        K = self._stiffness_cmd
+        if self._kind == "cartesian":
+            self._tracker.set_gains(gains=self._franky.CartesianImpedanceGains.diagonal(K))
+        else:
+            self._tracker.set_gains(stiffness=K)
+        self._stiffness = K.copy()
+
+    def _end_tracker(self) -> None:
+        """Bring the arm to rest with a damping-only torque law (franky's TorqueStopMotion)."""
+        if self._tracker is None:
+            return
+        tracker, self._tracker, self._kind = self._tracker, None, None
+        tracker.stop(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP))
+
+    # ------------------------------------------------------------------------------ watchdog
+    def _watch(self) -> None:
+        if self._stopped:
+            raise SafetyStop(self.stop_record["reason"])
+        if self._tracker is not None and not self.robot.is_in_control:
+            self._robot_fault()
+        self._poll_poses()
+        age = self._pose_age()
+        if age > self.max_age:
+            what = "not seen" if self.poses.latest() is not None and not self.poses.latest().seen else "no new pose"
+            self.halt(f"pose stream: {what} of '{self.poses.object}' for {age * 1000:.0f} ms "
+                      f"(limit pose_source.max_age = {self.max_age * 1000:.0f} ms)")
+            raise SafetyStop(self.stop_record["reason"])
+
+    def _robot_fault(self) -> None:
+        """The tracker lost control: libfranka's exception (a reflex, a network loss) says why."""
+        self._tracker, self._kind = None, None
+        try:
+            self.robot.join_motion()
+            reason = "the robot left control without an error"
+        except Exception as e:         # franky.ControlException and kin: the libfranka reason
+            reason = f"{type(e).__name__}: {e}"
+        errors = self.robot.state.last_motion_errors
+        self._stopped = True
+        self.stop_record = {"reason": f"robot error (libfranka): {reason}; errors: {errors}; "
+                                      "not recovered (recover_from_errors only when asked)"}
+        raise SafetyStop(self.stop_record["reason"])
+
+    def halt(self, reason: str) -> dict:
+        """Stop now: freeze the target at the measured pose, bring the arm to rest, and record the
+        reason with the times from the last pose (publisher's capture time) to the hold and to rest."""
+        if self._stopped:
+            return self.stop_record
+        t_halt, r_halt = _time.time(), self.time()
+        if self._tracker is not None and self.robot.is_in_control:
+            self.robot.move(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP),
+                            asynchronous=True)
+        t_rest = None
+        deadline = t_halt + 1.0
+        while _time.time() < deadline:
+            v = np.asarray(self.robot.current_cartesian_state.velocity.end_effector_twist.linear)
+            if np.linalg.norm(v) < REST_SPEED:
+                t_rest, r_rest = _time.time(), self.time()
+                break
+            _time.sleep(0.001)
+        if self._tracker is not None:
+            self._tracker, self._kind = None, None
+            try:
+                self.robot.join_motion()
+            except Exception as e:      # a stop that faults is reported, not raised over the reason
+                log.warning("stopping the tracker: %s", e)
+        self._stopped = True
+        t_pose = self._last_seen.t if self._last_seen is not None else None
+        self.stop_record = {
+            "reason": reason,
+            "last_pose_to_hold_s": None if t_pose is None else round(t_halt - t_pose, 4),
+            "last_pose_to_rest_s": None if (t_pose is None or t_rest is None) else round(t_rest - t_pose, 4),
+            "hold_to_rest_s": None if t_rest is None else round(t_rest - t_halt, 4),
+            "hold_to_rest_robot_clock_s": None if t_rest is None else round(r_rest - r_halt, 4),
+            "clock": "wall (Unix) from the pose's capture time; the robot clock for hold_to_rest_robot_clock_s",
+        }
+        log.warning("robot stopped: %s", reason)
+        return self.stop_record
+
+
+__all__ = ["FrankaBackend", "project_tcp_in_flange"]
