@@ -8,6 +8,7 @@
         run π_σi until x ∈ G_i or its time limit      (the primitive's own success check)
         withdraw
     success = the scene's task goal 𝒢 (FORMATS.md `goal`) on the true object pose
+              (on a robot, which has none: on the observed pose; `judged_pose`)
 
 Every outcome is a `formats.TrialResult`: infeasible plans, unreachable goals, an object knocked off
 the table or a primitive that times out give `success: false` with the reason and the failing
@@ -90,13 +91,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
             from .render import Recorder
             recorder = Recorder(backend)
         try:
-            _execute(backend, scene_m, plan_m, seed, result, push, push_policy)
-            result.success, reason = _task_success(backend, scene_m, plan_m)
-            if not result.success:
-                result.failure_reason = reason
-                result.failed_primitive = plan_m.steps[-1].primitive
-        except _Failed as e:
-            result.failure_reason, result.failed_primitive = e.reason, e.primitive
+            run_plan(backend, scene_m, plan_m, seed, result, push, push_policy)
         except ObjectKnockedOff as e:
             current = result.steps[-1].primitive if result.steps else plan_m.steps[0].primitive
             result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current
@@ -109,8 +104,29 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     return result
 
 
+def run_plan(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
+             push_policy: Path | None = None, before_step=None) -> None:
+    """Algorithm 1 on any `Backend`, then the task goal; fills `result` (success or the failing
+    primitive and why). `before_step(i, step)` runs before each primitive (--confirm)."""
+    try:
+        _execute(backend, scene, plan, seed, result, push, push_policy, before_step)
+        result.success, reason = _task_success(backend, scene, plan)
+        if not result.success:
+            result.failure_reason = reason
+            result.failed_primitive = plan.steps[-1].primitive
+    except _Failed as e:
+        result.failure_reason, result.failed_primitive = e.reason, e.primitive
+
+
+def judged_pose(backend) -> pin.SE3:
+    """The object pose outcomes are judged on: a simulator's true pose (`object_pose`); a robot has
+    none, so there the observed pose averaged over 0.3 s with the hand held (TrialResult.judged_on)."""
+    truth = getattr(backend, "object_pose", None)
+    return truth() if truth is not None else observe_mean(backend)
+
+
 def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
-             push_policy: Path | None = None) -> None:
+             push_policy: Path | None = None, before_step=None) -> None:
     from .retarget.robot_ik import RobotIK
 
     ik = RobotIK(scene)
@@ -118,7 +134,9 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
     for i, step in enumerate(plan.steps):
         prim = REGISTRY[step.primitive]
         log.info("step %d/%d: %s", i + 1, len(plan.steps), step.primitive)
-        t0, n0 = backend.time(), backend.steps
+        if before_step is not None:
+            before_step(i, step)
+        t0 = backend.time()
         X_obs = _on_ground(observe_mean(backend), scene)   # robot still: averaged tracker frames
         q = None
         if prim.robot_object is not None:
@@ -146,13 +164,13 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
         except PrimitiveFailed as e:
             out = None
             reason = str(e)
-        X = backend.object_pose()
+        X = judged_pose(backend)
         pos_err = float(np.linalg.norm(X.translation - step.goal.X.translation))
         rot_err = math.degrees(geometry.rotation_angle(X.rotation, step.goal.X.rotation))
         ok = out is not None and out.success
         reason = (out.reason if out is not None else reason) if not ok else None
         result.steps.append(StepResult(primitive=step.primitive, success=ok, failure_reason=reason,
-                                       steps=round((backend.steps - n0) * backend.physics.dt / backend.control_dt),
+                                       steps=round((backend.time() - t0) / backend.control_dt),
                                        sim_time=backend.time() - t0, final_pos_err=pos_err,
                                        final_rot_err_deg=rot_err))
         if not ok:
@@ -182,21 +200,22 @@ def _on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
 
 
 def _task_success(backend, scene: Scene, plan) -> tuple[bool, str | None]:
-    """The task goal 𝒢 on the true object pose (FORMATS.md `goal`; default per its rules)."""
+    """The task goal 𝒢 on the judged object pose (`judged_pose`: the true one in simulation;
+    FORMATS.md `goal`; default per its rules)."""
     goal = scene.goal
     last = plan.steps[-1]
     if goal is None:
         goal = LiftedGoal(kind="lifted") if last.primitive == "grasp" else None
     if isinstance(goal, LiftedGoal):
-        X0 = backend.object_pose()
+        X0 = judged_pose(backend)
         hold(backend, goal.hold_s)
-        X = backend.object_pose()
+        X = judged_pose(backend)
         rest = geometry.rest_height(X.rotation, scene.object.corners_O)
         lift = min(X.translation[2], X0.translation[2]) - rest
         if lift >= goal.height:
             return True, None
         return False, f"task goal: object lifted {lift * 100:.1f} cm, needs {goal.height * 100:.0f} cm"
-    X = backend.object_pose()
+    X = judged_pose(backend)
     if isinstance(goal, RegionGoal):
         c = X.act(np.asarray(scene.object.center_O, dtype=float))
         if np.all(c >= goal.min) and np.all(c <= goal.max):
@@ -216,4 +235,4 @@ def _task_success(backend, scene: Scene, plan) -> tuple[bool, str | None]:
     return False, "task goal: final pose outside the last goal"
 
 
-__all__ = ["run_trial"]
+__all__ = ["run_trial", "run_plan", "judged_pose"]

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Literal, Union
+from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 import pinocchio as pin
@@ -476,3 +476,10 @@ class TrialResult(Strict):
     wall_time: float = 0.0
     sim_time: float = 0.0
     key: str | None = None               # hash of the full trial configuration (report runner)
+    # Robot backends (issue 16): what success and the step errors were judged on ("true" pose in
+    # simulation, "observed" on a robot), whether the trial was aborted (Ctrl-C, an exception, a
+    # safety stop) and the stop's record (reason, times from the last pose), a dry run's motions.
+    judged_on: Literal["true", "observed"] = "true"
+    aborted: bool = False
+    safety_stop: dict[str, Any] | None = None
+    dry_run: dict[str, Any] | None = None
