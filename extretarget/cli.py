@@ -104,7 +104,7 @@ app.command("train-push")(_train_push)
 def execute(
     demo: Path = typer.Argument(..., help="Demo YAML (its scene is the demo scene)."),
     scene: Path = typer.Argument(..., help="Test scene YAML."),
-    backend: str = typer.Option("sim", "--backend", help="Where to run: sim (PyBullet)."),
+    backend: str = typer.Option("sim", "--backend", help="Where to run: sim (PyBullet) or franka (franky; needs --robot)."),
     plan: Optional[Path] = typer.Option(None, "--plan", help="Run a saved plan instead of retargeting."),
     object_name: Optional[str] = typer.Option(None, "--object", help="Catalogue object replacing the scene's."),
     seed: int = typer.Option(0, "--seed", help="Seed of perception noise and solver restarts."),
@@ -119,16 +119,28 @@ def execute(
     video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
     gui: bool = typer.Option(False, "--gui", help="Show the PyBullet GUI."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
+    robot: Optional[Path] = typer.Option(None, "--robot", help="robot.yaml (--backend franka): FCI, pose stream, limits."),
+    dry_run: bool = typer.Option(False, "--dry-run", help="franka: connect, plan, print every motion; move nothing."),
+    confirm: bool = typer.Option(False, "--confirm", help="franka: wait for Enter before each primitive."),
 ):
-    """Run the retargeted task on a simulated Panda (paper Algorithm 1) and report the outcome."""
+    """Run the retargeted task (paper Algorithm 1) on a simulated Panda or a Franka and report the outcome."""
     import logging
 
     from rich.logging import RichHandler
 
     from .execute import run_trial
 
-    if backend != "sim":
-        fail(f"unknown backend {backend!r} (available: sim)")
+    if backend not in ("sim", "franka"):
+        fail(f"unknown backend {backend!r} (available: sim, franka)")
+    if backend == "franka":
+        from .franka_cli import execute_franka
+        execute_franka(demo, scene, robot, plan=plan, object_name=object_name, seed=seed,
+                       retarget_x=not no_retarget_x, push=push, push_policy=push_policy, dry_run=dry_run,
+                       confirm=confirm, output=output, pose_noise=pose_noise, start_jitter=start_jitter,
+                       video=video, gui=gui)
+        return
+    if robot is not None or dry_run or confirm:
+        fail("--robot, --dry-run and --confirm need --backend franka")
     noise = parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
     jitter = parse_pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
     if push_policy is not None and push != "learned":

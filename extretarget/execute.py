@@ -137,24 +137,8 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
         if before_step is not None:
             before_step(i, step)
         t0 = backend.time()
-        X_obs = _on_ground(observe_mean(backend), scene)   # robot still: averaged tracker frames
-        q = None
-        if prim.robot_object is not None:
-            q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
-            # A contact configuration with a collision-free way in along the approach normal; other
-            # seeds if the first has none; else move_robot_to comes down on it from above.
-            for k in range(3):
-                r = ik.solve(prim.robot_object, X_obs, seed=seed + k, q_seed=q_seed if k == 0 else None)
-                q_pre = pre_contact(ik, r.q, X_obs, seed=seed) if r.success else None
-                if q_pre is not None:
-                    break
-            if not r.success:
-                raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
-                                              f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-            move_robot_to(backend, r.q, q_pre=q_pre, home_q=home)
-            q = r.q
-        else:
-            move_joints(backend, home)
+        X_obs = on_ground(observe_mean(backend), scene)   # robot still: averaged tracker frames
+        q = relocate(backend, ik, step, X_obs, seed, home)
         task = Task(goal=step.goal, scene=scene, robot_q=q,
                     time_limit=TIME_LIMITS.get(step.primitive, 20.0),
                     posture_at=ik_posture(scene, seed, ik))
@@ -179,7 +163,29 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
             retreat(backend, up=0.05)
 
 
-def _on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
+def relocate(backend, ik, step, X_obs: pin.SE3, seed: int, home) -> np.ndarray | None:
+    """retarget_q at the observed pose and move_robot_to there (home first); a primitive without
+    σ^q starts from home. Returns the contact configuration (None without σ^q)."""
+    prim = REGISTRY[step.primitive]
+    if prim.robot_object is None:
+        move_joints(backend, home)
+        return None
+    q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
+    # A contact configuration with a collision-free way in along the approach normal; other
+    # seeds if the first has none; else move_robot_to comes down on it from above.
+    for k in range(3):
+        r = ik.solve(prim.robot_object, X_obs, seed=seed + k, q_seed=q_seed if k == 0 else None)
+        q_pre = pre_contact(ik, r.q, X_obs, seed=seed) if r.success else None
+        if q_pre is not None:
+            break
+    if not r.success:
+        raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
+                                      f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
+    move_robot_to(backend, r.q, q_pre=q_pre, home_q=home)
+    return r.q
+
+
+def on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
     """A tracked pose of an object resting on a face, refined onto the ground (as the authors
     refine every tracker pose "on table"): the face exactly down, the box touching the ground.
     Tracker noise otherwise tilts the contact configurations retarget_q computes (an approach

@@ -162,7 +162,8 @@ class FrankaBackend:
         return bool(self.robot.recover_from_errors())
 
     def close(self) -> None:
-        """Stop the robot (graceful torque stop) and let go of the sockets; the gripper keeps its grip."""
+        """Stop the robot (graceful torque stop) and let go of the sockets; the gripper keeps its grip
+        (the robot connection stays readable: `robot.state`)."""
         try:
             self._end_tracker()
         finally:
@@ -363,6 +364,18 @@ class FrankaBackend:
             return
         tracker, self._tracker, self._kind = self._tracker, None, None
         tracker.stop(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP))
+        self._wait_rest()
+
+    def _wait_rest(self, timeout: float = 1.0) -> float | None:
+        """Wait until the TCP moves slower than REST_SPEED; the wall time it was reached (None: not
+        within `timeout`)."""
+        deadline = _time.time() + timeout
+        while _time.time() < deadline:
+            v = np.asarray(self.robot.current_cartesian_state.velocity.end_effector_twist.linear)
+            if np.linalg.norm(v) < REST_SPEED:
+                return _time.time()
+            _time.sleep(0.001)
+        return None
 
     # ------------------------------------------------------------------------------ watchdog
     def _watch(self) -> None:
@@ -401,14 +414,8 @@ class FrankaBackend:
         if self._tracker is not None and self.robot.is_in_control:
             self.robot.move(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP),
                             asynchronous=True)
-        t_rest = None
-        deadline = t_halt + 1.0
-        while _time.time() < deadline:
-            v = np.asarray(self.robot.current_cartesian_state.velocity.end_effector_twist.linear)
-            if np.linalg.norm(v) < REST_SPEED:
-                t_rest, r_rest = _time.time(), self.time()
-                break
-            _time.sleep(0.001)
+        t_rest = self._wait_rest()
+        r_rest = self.time()
         if self._tracker is not None:
             self._tracker, self._kind = None, None
             try:

@@ -1,0 +1,294 @@
+"""The franka backend against a real libfranka-protocol server (franky-sim's MuJoCo FR3, started in a
+subprocess) and a local pose publisher: watchdog, fence, speed limit, dry run, abort.
+
+Skipped (with the reason) when franky / franky-sim / pyzmq are not installed; the README's test
+command installs them (`pip install -e ".[test,ray,franka]"`). franky-sim runs below real time on
+a loaded machine; the backend paces by the robot's clock, the watchdog by the wall clock.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+for _mod in ("franky", "franky_sim", "zmq", "mujoco"):
+    pytest.importorskip(_mod, reason=f"{_mod} not installed (pip install -e '.[franka]')")
+
+from extretarget.backends.franka import FrankaBackend  # noqa: E402
+from extretarget.backends.pose_stream import PosePublisher, PoseSample  # noqa: E402
+from extretarget.backends.safety import SafetyStop  # noqa: E402
+from extretarget.formats import load_scene  # noqa: E402
+from extretarget.formats.robot_config import RobotConfig  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+DEMO, SCENE = ROOT / "demos/grasping_pivot.yaml", ROOT / "scenes/grasping_pivot_test.yaml"
+#: franky-sim's own start configuration (not the scene's home: the trial moves the arm there).
+SIM_START_Q = [0.6, -0.3, 0.0, -2.2, 0.0, 1.9, 0.785]
+
+_SERVER = """
+import json, sys
+from franky_sim import SimulationServer
+from franky_sim.mujoco_simulator import MujocoSimulator
+with MujocoSimulator() as sim:
+    sim.add_robot(initial_q=json.loads(sys.argv[1]), initial_hand_width=0.08)
+    with SimulationServer(sim) as server:
+        server.run_async()
+        print(server.robot_servers[0].hostname, flush=True)
+        sys.stdin.read()          # until the test closes the pipe
+"""
+
+
+@pytest.fixture
+def sim_host():
+    """A fresh franky-sim server (its own loopback address: the first free 127.x.y.z)."""
+    proc = subprocess.Popen([sys.executable, "-c", _SERVER, json.dumps(SIM_START_Q)], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, text=True)
+    host = proc.stdout.readline().strip()
+    if not host:
+        proc.kill()
+        pytest.fail("franky-sim server did not start")
+    yield host
+    proc.stdin.close()
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
+_PUBLISHER = """
+import sys, time, json
+import numpy as np, pinocchio as pin
+from extretarget.backends.pose_stream import PosePublisher, PoseSample
+address, name, xyz, quat, hz = sys.argv[1], sys.argv[2], json.loads(sys.argv[3]), json.loads(sys.argv[4]), float(sys.argv[5])
+X = pin.XYZQUATToSE3(np.r_[xyz, quat])
+import threading
+stop = threading.Event()
+threading.Thread(target=lambda: (sys.stdin.readline(), stop.set()), daemon=True).start()
+with PosePublisher(address) as pub:
+    t = None
+    while not stop.is_set():
+        t = time.time()
+        pub.publish(PoseSample(t, name, X))
+        time.sleep(1.0 / hz)
+    print(repr(t), flush=True)
+"""
+
+
+class Publisher:
+    """The object's pose at `hz` from its own process (as a tracker would run), until `stop()`,
+    which returns the capture time of the last pose sent (wall clock, as a tracker stamps it)."""
+
+    def __init__(self, address: str, name: str, X: pin.SE3, hz: float = 100.0):
+        xyzquat = pin.SE3ToXYZQUAT(X)
+        self.proc = subprocess.Popen([sys.executable, "-c", _PUBLISHER, address, name,
+                                      json.dumps(xyzquat[:3].tolist()), json.dumps(xyzquat[3:].tolist()), str(hz)],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        self.last_t = None
+
+    def stop(self) -> float:
+        if self.last_t is None:
+            self.proc.stdin.write("stop\n")
+            self.proc.stdin.flush()
+            self.last_t = float(self.proc.stdout.readline())
+        return self.last_t
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.stop()
+        self.proc.wait(10)
+
+
+_PORTS = iter(range(55811, 55899))
+
+
+@pytest.fixture
+def cell(sim_host):
+    """(config, scene, publisher): a robot.yaml for the server and a pose stream of the scene object."""
+    scene = load_scene(SCENE)
+    address = f"tcp://127.0.0.1:{next(_PORTS)}"
+    pub = Publisher(address, scene.object.name, scene.initial_pose.X)
+    cfg = RobotConfig(fci_host=sim_host, realtime="ignore",
+                      pose_source={"address": address, "max_age": 0.08})
+    yield cfg, scene, pub
+    pub.close()
+
+
+@pytest.fixture
+def spy(monkeypatch):
+    """Every target that reaches franky's trackers, and every tracker made."""
+    import franky
+
+    sent = {"cartesian": [], "joint": [], "trackers": 0}
+    for cls, kind in ((franky.CartesianImpedanceTracker, "cartesian"), (franky.JointImpedanceTracker, "joint")):
+        orig_set, orig_init = cls.set_target, cls.__init__
+
+        def set_target(self, target, *a, _orig=orig_set, _kind=kind, **kw):
+            sent[_kind].append(np.array(target.translation if _kind == "cartesian" else target, dtype=float))
+            return _orig(self, target, *a, **kw)
+
+        def init(self, *a, _orig=orig_init, **kw):
+            sent["trackers"] += 1
+            return _orig(self, *a, **kw)
+
+        monkeypatch.setattr(cls, "set_target", set_target)
+        monkeypatch.setattr(cls, "__init__", init)
+    return sent
+
+
+def _move(backend, X0: pin.SE3, v: float, seconds: float, on_tick=None):
+    """The TCP setpoint along y at v m/s for `seconds` of robot time."""
+    t0 = backend.time()
+    while backend.time() - t0 < seconds:
+        t = backend.time() - t0
+        backend.command_cartesian(pin.SE3(X0.rotation, X0.translation + [0.0, v * t, 0.0]))
+        backend.step()
+        if on_tick is not None:
+            on_tick(t)
+
+
+def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
+    cfg, scene, pub = cell
+    with FrankaBackend(cfg, scene) as b:
+        X0 = b.robot_state().X_WE
+        _move(b, X0, 0.1, 0.8)                       # up to speed
+        v_before = float(np.linalg.norm(b.robot_state().v_WE[:3]))
+        t_last = pub.stop()
+        with pytest.raises(SafetyStop, match="pose stream") as e:
+            _move(b, b.robot_state().X_WE, 0.1, 2.0)
+        rec = b.stop_record
+        p_stop = np.asarray(b.robot.state.O_T_EE.translation)
+        time.sleep(0.3)
+        drift = float(np.linalg.norm(np.asarray(b.robot.state.O_T_EE.translation) - p_stop))
+        in_control = b.robot.is_in_control
+        last_seen = b._last_seen.t
+    print(f"\nwatchdog: TCP at {v_before:.3f} m/s; {rec}; drift 0.3 s after rest {drift * 1000:.2f} mm")
+    assert v_before > 0.05                           # it was moving when the stream stopped
+    assert last_seen == t_last                       # timed from the very last pose published
+    assert "80 ms" in e.value.reason
+    assert rec["last_pose_to_hold_s"] <= 0.1         # max_age 0.08 + the ~1 ms polling
+    assert rec["last_pose_to_rest_s"] is not None    # the TCP came below 5 mm/s
+    assert not in_control and drift < 0.002
+
+
+def test_fence_refuses_a_target_5_cm_outside_before_it_reaches_franky(cell, spy):
+    cfg, scene, pub = cell
+    x_max = cfg.safety.workspace.max[0]
+    with FrankaBackend(cfg, scene) as b:
+        X = b.robot_state().X_WE
+        b.command_cartesian(X)
+        b.step()                                     # a valid target: sent
+        assert len(spy["cartesian"]) == 1
+        outside = pin.SE3(X.rotation, np.array([x_max + 0.05, X.translation[1], X.translation[2]]))
+        with pytest.raises(SafetyStop, match="5.0 cm outside the workspace"):
+            b.command_cartesian(outside)
+        with pytest.raises(SafetyStop):              # stopped: nothing more is taken
+            b.step()
+        p = np.asarray(b.robot.state.O_T_EE.translation)
+    sent = np.array(spy["cartesian"])
+    assert len(sent) == 1 and np.all(sent[:, 0] <= x_max)
+    assert p[0] < x_max
+
+
+def test_joint_targets_inside_the_margins_only(cell, spy):
+    cfg, scene, pub = cell
+    with FrankaBackend(cfg, scene) as b:
+        q = b.robot_state().q
+        bad = q.copy()
+        bad[0] = b.limits.q_upper[0] - 0.5 * cfg.safety.joint_margin
+        with pytest.raises(SafetyStop, match="joint limits: joint target joint 1"):
+            b.command_joint(bad)
+    assert spy["joint"] == [] and spy["trackers"] == 0
+    assert np.allclose(b.limits.q_upper[:2], [2.9007, 1.8361])   # the FR3's, from the robot's own URDF
+
+
+def test_the_tcp_setpoint_speed_is_limited(cell, spy):
+    cfg, scene, pub = cell
+    with FrankaBackend(cfg, scene) as b:
+        X = b.robot_state().X_WE
+        b.command_cartesian(pin.SE3(X.rotation, X.translation + [0.0, 0.10, 0.0]))   # 10 cm at once
+        for _ in range(10):
+            b.step()
+        limited = b.speed_limited_ticks
+    steps = np.linalg.norm(np.diff(np.array(spy["cartesian"]), axis=0), axis=1)
+    assert limited == 10
+    assert np.allclose(steps, cfg.safety.max_tcp_speed / 60.0, rtol=1e-6)
+
+
+def test_dry_run_prints_the_motions_and_moves_nothing(cell, spy, capsys):
+    from extretarget.robot_trial import run_robot_trial
+
+    cfg, scene, pub = cell
+    res = run_robot_trial(DEMO, SCENE, cfg, dry_run_only=True)
+    out = capsys.readouterr().out
+    dry = res.dry_run
+    print(out)
+    assert spy["trackers"] == 0 and spy["joint"] == [] and spy["cartesian"] == []
+    assert dry["max_joint_change_rad"] < 1e-4
+    assert dry["refused"] is None and not res.success and res.failure_reason == "dry run: nothing executed"
+    kinds = [m["kind"] for m in dry["motions"]]
+    assert kinds[:4] == ["gripper", "joint", "joint", "cartesian"]   # open, home, pre-contact, in
+    assert np.allclose(dry["motions"][1]["start"], SIM_START_Q, atol=1e-3)
+    assert np.allclose(dry["motions"][1]["end"], scene.robot.home_q, atol=1e-3)
+    assert "move_robot_to" in out and "pivot" in out and "nothing sent" in out
+
+
+@pytest.mark.parametrize("fault, reason", [
+    (RuntimeError("injected fault"), "aborted: RuntimeError: injected fault"),
+    (KeyboardInterrupt(), "aborted by the operator (Ctrl-C); robot stopped")])
+def test_an_exception_mid_motion_stops_the_robot_and_the_trial_records_the_abort(cell, monkeypatch, fault, reason):
+    from extretarget.robot_trial import run_robot_trial
+
+    cfg, scene, pub = cell
+    made = []
+    orig_init, orig_step = FrankaBackend.__init__, FrankaBackend.step
+
+    def init(self, *a, **kw):
+        made.append(self)
+        orig_init(self, *a, **kw)
+
+    def step(self):
+        orig_step(self)
+        if self.steps == 40:                      # moving toward home
+            raise fault
+
+    monkeypatch.setattr(FrankaBackend, "__init__", init)
+    monkeypatch.setattr(FrankaBackend, "step", step)
+    res = run_robot_trial(DEMO, SCENE, cfg)
+    b = made[0]
+    speed = float(np.linalg.norm(b.robot.current_cartesian_state.velocity.end_effector_twist.linear))
+    moved = float(np.max(np.abs(np.asarray(b.robot.state.q) - b.q_connect)))
+    in_control = b.robot.is_in_control
+    made.clear()
+    del b                                            # disconnect (the server serves one client)
+    doc = json.loads(res.model_dump_json())
+    assert doc["aborted"] and not doc["success"]
+    assert doc["failure_reason"] == reason
+    assert doc["failed_primitive"] == "pivot" and doc["judged_on"] == "observed"
+    assert moved > 0.01                              # it was moving ...
+    assert not in_control and speed < 0.005          # ... and is stopped
+
+
+def test_the_trial_json_says_why_when_the_pose_stream_stops(cell, monkeypatch):
+    from extretarget.robot_trial import run_robot_trial
+
+    cfg, scene, pub = cell
+    orig_step = FrankaBackend.step
+
+    def step(self):
+        orig_step(self)
+        if self.steps == 30:                      # mid-motion: the tracker goes quiet
+            threading.Thread(target=pub.stop, daemon=True).start()
+
+    monkeypatch.setattr(FrankaBackend, "step", step)
+    res = run_robot_trial(DEMO, SCENE, cfg)
+    assert res.aborted and res.failure_reason.startswith("pose stream: no new pose of")
+    assert res.safety_stop["reason"] == res.failure_reason
+    assert res.safety_stop["last_pose_to_hold_s"] <= 0.1

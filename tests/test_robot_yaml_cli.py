@@ -1,0 +1,61 @@
+"""`execute --backend franka`: robot.yaml errors are one line (file:line: field: message), exit 2,
+before anything connects; the safety limits' arithmetic (no robot needed)."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from typer.testing import CliRunner
+
+from extretarget.backends.safety import SafetyLimits, SafetyStop
+from extretarget.cli import app
+from extretarget.formats.robot_config import Safety
+
+DEMO, SCENE = "demos/grasping_pivot.yaml", "scenes/grasping_pivot_test.yaml"
+
+BAD = {
+    "no_host.yaml": ("model: fr3\nrealtime: ignore\n", ":1: fci_host: Field required"),
+    "model.yaml": ("model: ur5\nfci_host: 127.0.0.1\n", ":1: model: Input should be 'fr3' or 'panda'"),
+    "address.yaml": ("fci_host: 127.0.0.1\npose_source:\n  address: 127.0.0.1:5557\n",
+                     ":3: pose_source: address must be a ZeroMQ endpoint"),
+    "fence.yaml": ("fci_host: 127.0.0.1\nsafety:\n  workspace: {min: [0.9, -0.6, 0.0], max: [0.15, 0.6, 0.6]}\n",
+                   ":3: safety.workspace: workspace.min must be below workspace.max"),
+    "thresholds.yaml": ("fci_host: 127.0.0.1\ncollision:\n  torque_thresholds: [20, 20, 18]\n",
+                        ":3: collision.torque_thresholds: List should have at least 7 items"),
+    "unknown.yaml": ("fci_host: 127.0.0.1\nrelative_dynamics_factor: 0.1\nmax_speed: 2\n", ":3: max_speed: unknown key"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD))
+def test_malformed_robot_yaml_is_one_line_and_exit_2(tmp_path, name):
+    text, expected = BAD[name]
+    path = tmp_path / name
+    path.write_text(text)
+    out = tmp_path / "trial.json"
+    res = CliRunner().invoke(app, ["execute", DEMO, SCENE, "--backend", "franka", "--robot", str(path), "-o", str(out)])
+    lines = res.output.strip().splitlines()
+    assert res.exit_code == 2, res.output
+    assert len(lines) == 1 and lines[0].startswith(f"error: {path}{expected.split(':')[0]}"), res.output
+    assert expected in lines[0].replace(str(path), "") and "Traceback" not in res.output
+    assert not out.exists()
+
+
+def test_robot_options_need_the_franka_backend_and_a_robot_yaml():
+    res = CliRunner().invoke(app, ["execute", DEMO, SCENE, "--dry-run"])
+    assert res.exit_code == 2 and "need --backend franka" in res.output
+    res = CliRunner().invoke(app, ["execute", DEMO, SCENE, "--backend", "franka"])
+    assert res.exit_code == 2 and "needs --robot robot.yaml" in res.output
+
+
+def test_limits_fence_margins_and_speed():
+    lim = SafetyLimits(Safety(), np.full(7, -2.0), np.full(7, 2.0))
+    lim.check_tcp([0.5, 0.0, 0.2])
+    with pytest.raises(SafetyStop, match="5.0 cm outside"):
+        lim.check_tcp([0.95, 0.0, 0.2])                    # workspace max x 0.9
+    lim.check_joints(np.full(7, 1.94))
+    with pytest.raises(SafetyStop, match="joint 3 = 1.960"):
+        lim.check_joints([0, 0, 1.96, 0, 0, 0, 0])         # margin 0.05
+    X0 = pin.SE3(np.eye(3), np.zeros(3))
+    X, slowed = lim.limit_pose(X0, pin.SE3(np.eye(3), np.array([0.1, 0.0, 0.0])), 1 / 60)
+    assert slowed and np.isclose(X.translation[0], 0.25 / 60)
+    X, slowed = lim.limit_pose(X0, pin.SE3(np.eye(3), np.array([0.001, 0.0, 0.0])), 1 / 60)
+    assert not slowed and X.translation[0] == 0.001
