@@ -70,13 +70,20 @@ from extretarget.backends.pose_stream import PosePublisher, PoseSample
 address, name, xyz, quat, hz = sys.argv[1], sys.argv[2], json.loads(sys.argv[3]), json.loads(sys.argv[4]), float(sys.argv[5])
 X = pin.XYZQUATToSE3(np.r_[xyz, quat])
 import threading
-stop = threading.Event()
-threading.Thread(target=lambda: (sys.stdin.readline(), stop.set()), daemon=True).start()
+stop, unseen = threading.Event(), threading.Event()
+
+def commands():
+    for line in sys.stdin:
+        (unseen if line.strip() == "unseen" else stop).set()
+        if stop.is_set():
+            return
+
+threading.Thread(target=commands, daemon=True).start()
 with PosePublisher(address) as pub:
     t = None
     while not stop.is_set():
         t = time.time()
-        pub.publish(PoseSample(t, name, X))
+        pub.publish(PoseSample(t, name, None if unseen.is_set() else X))
         time.sleep(1.0 / hz)
     print(repr(t), flush=True)
 """
@@ -100,6 +107,11 @@ class Publisher:
             self.last_t = float(self.proc.stdout.readline())
         return self.last_t
 
+    def unseen(self):
+        """From now on the tracker reports the object as not seen (`seen: false`)."""
+        self.proc.stdin.write("unseen\n")
+        self.proc.stdin.flush()
+
     def close(self):
         if self.proc.poll() is None:
             self.stop()
@@ -111,12 +123,14 @@ _PORTS = iter(range(55811, 55899))
 
 @pytest.fixture
 def cell(sim_host):
-    """(config, scene, publisher): a robot.yaml for the server and a pose stream of the scene object."""
+    """(config, scene, publisher): a robot.yaml for the server and a pose stream of the scene object.
+    max_age 2 s: with ~5 jobs on 2 cores (load 9) the publisher process is at times not scheduled for
+    0.1-0.4 s (measured gaps: 115, 167, 424 ms), which would stop tests not about the watchdog."""
     scene = load_scene(SCENE)
     address = f"tcp://127.0.0.1:{next(_PORTS)}"
     pub = Publisher(address, scene.object.name, scene.initial_pose.X)
     cfg = RobotConfig(fci_host=sim_host, realtime="ignore",
-                      pose_source={"address": address, "max_age": 0.08})
+                      pose_source={"address": address, "max_age": 2.0})
     yield cfg, scene, pub
     pub.close()
 
@@ -154,8 +168,13 @@ def _move(backend, X0: pin.SE3, v: float, seconds: float, on_tick=None):
             on_tick(t)
 
 
+def _with_max_age(cfg: RobotConfig, max_age: float) -> RobotConfig:
+    return cfg.model_copy(update={"pose_source": cfg.pose_source.model_copy(update={"max_age": max_age})})
+
+
 def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
     cfg, scene, pub = cell
+    cfg = _with_max_age(cfg, 0.08)
     with FrankaBackend(cfg, scene) as b:
         X0 = b.robot_state().X_WE
         _move(b, X0, 0.1, 0.8)                       # up to speed
@@ -176,6 +195,18 @@ def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
     assert rec["last_pose_to_hold_s"] <= 0.1         # max_age 0.08 + the ~1 ms polling
     assert rec["last_pose_to_rest_s"] is not None    # the TCP came below 5 mm/s
     assert not in_control and drift < 0.002
+
+
+def test_an_object_reported_not_seen_stops_the_robot_too(cell):
+    cfg, scene, pub = cell
+    cfg = _with_max_age(cfg, 0.5)
+    with FrankaBackend(cfg, scene) as b:
+        X0 = b.robot_state().X_WE
+        _move(b, X0, 0.05, 0.3)
+        pub.unseen()
+        with pytest.raises(SafetyStop, match="pose stream: not seen of 'cracker' for 5"):
+            _move(b, b.robot_state().X_WE, 0.05, 2.0)
+        assert not b.robot.is_in_control
 
 
 def test_fence_refuses_a_target_5_cm_outside_before_it_reaches_franky(cell, spy):
@@ -280,6 +311,7 @@ def test_the_trial_json_says_why_when_the_pose_stream_stops(cell, monkeypatch):
     from extretarget.robot_trial import run_robot_trial
 
     cfg, scene, pub = cell
+    cfg = _with_max_age(cfg, 0.5)
     orig_step = FrankaBackend.step
 
     def step(self):
@@ -291,4 +323,5 @@ def test_the_trial_json_says_why_when_the_pose_stream_stops(cell, monkeypatch):
     res = run_robot_trial(DEMO, SCENE, cfg)
     assert res.aborted and res.failure_reason.startswith("pose stream: no new pose of")
     assert res.safety_stop["reason"] == res.failure_reason
-    assert res.safety_stop["last_pose_to_hold_s"] <= 0.1
+    # Not sooner than the limit (the latency itself is measured above, unloaded by planning).
+    assert res.safety_stop["last_pose_to_hold_s"] >= cfg.pose_source.max_age

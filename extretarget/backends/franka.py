@@ -386,7 +386,8 @@ class FrankaBackend:
         self._poll_poses()
         age = self._pose_age()
         if age > self.max_age:
-            what = "not seen" if self.poses.latest() is not None and not self.poses.latest().seen else "no new pose"
+            newest = self.poses.latest()
+            what = "not seen" if newest is not None and not newest.seen else "no new pose"
             self.halt(f"pose stream: {what} of '{self.poses.object}' for {age * 1000:.0f} ms "
                       f"(limit pose_source.max_age = {self.max_age * 1000:.0f} ms)")
             raise SafetyStop(self.stop_record["reason"])
