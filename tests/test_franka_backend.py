@@ -34,7 +34,8 @@ DEMO, SCENE = ROOT / "demos/grasping_pivot.yaml", ROOT / "scenes/grasping_pivot_
 SIM_START_Q = [0.6, -0.3, 0.0, -2.2, 0.0, 1.9, 0.785]
 
 _SERVER = """
-import json, sys
+import json, os, sys
+os.nice(10)   # the CPU hog of the cell yields to the pose publisher and the control loop
 from franky_sim import SimulationServer
 from franky_sim.mujoco_simulator import MujocoSimulator
 with MujocoSimulator() as sim:
@@ -174,11 +175,13 @@ def _with_max_age(cfg: RobotConfig, max_age: float) -> RobotConfig:
 
 def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
     cfg, scene, pub = cell
-    cfg = _with_max_age(cfg, 0.08)
     with FrankaBackend(cfg, scene) as b:
         X0 = b.robot_state().X_WE
         _move(b, X0, 0.1, 0.8)                       # up to speed
         v_before = float(np.linalg.norm(b.robot_state().v_WE[:3]))
+        # The limit under test from here on (a loaded machine starves the publisher at times, so a
+        # tight limit from the start would stop the robot before the stream does).
+        b.max_age = 0.08
         t_last = pub.stop()
         with pytest.raises(SafetyStop, match="pose stream") as e:
             _move(b, b.robot_state().X_WE, 0.1, 2.0)
