@@ -31,6 +31,11 @@ def execute_franka(demo: Path, scene: Path, robot: Path | None, *, plan, object_
         cfg = load_robot_config(robot)
     except FormatError as e:
         fail(str(e))
+    import importlib.util
+
+    for module in ("franky", "zmq"):
+        if importlib.util.find_spec(module) is None:
+            fail(f"--backend franka needs {module} (pip install -e \".[franka]\"; a Panda: README, Real robot bring-up)")
     if output is not None:
         output.parent.mkdir(parents=True, exist_ok=True)
     logging.basicConfig(level=logging.INFO, format="%(message)s", handlers=[
