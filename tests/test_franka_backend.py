@@ -212,6 +212,28 @@ def test_an_object_reported_not_seen_stops_the_robot_too(cell):
         assert not b.robot.is_in_control
 
 
+def test_a_grasp_on_something_sets_the_payload_and_tracking_resumes(cell, monkeypatch):
+    cfg, scene, pub = cell
+    with FrankaBackend(cfg, scene) as b:
+        X0 = b.robot_state().X_WE
+        b.command_gripper(0.0, 40.0)                 # closes on nothing: no payload
+        _move(b, X0, 0.05, 1.0)
+        b._grip_future.wait(5.0)
+        b.step()
+        assert b.robot.state.m_load == 0.0
+        monkeypatch.setattr(type(b.gripper), "width", property(lambda self: 0.05))   # "holding" 5 cm
+        b._read_state()
+        b._grip_cmd = None
+        b.command_gripper(0.0, 40.0)
+        b._grip_future.wait(5.0)
+        X1 = b.robot_state().X_WE
+        _move(b, X1, 0.05, 1.0)                      # the load is set on the way, then tracking resumes
+        moved = b.robot_state().X_WE.translation[1] - X1.translation[1]
+        m_load = b.robot.state.m_load
+    assert np.isclose(m_load, scene.object.mass, atol=1e-3)
+    assert moved > 0.03
+
+
 def test_fence_refuses_a_target_5_cm_outside_before_it_reaches_franky(cell, spy):
     cfg, scene, pub = cell
     x_max = cfg.safety.workspace.max[0]

@@ -115,7 +115,6 @@ class FrankaBackend:
         self._grip_pending_load = False
         self._load = 0.0
         self._last_seen: PoseSample | None = None
-        self._last_seen_wall = 0.0                      # when it arrived, wall clock
         self._stopped = False
         self.steps = 0
 
@@ -204,7 +203,7 @@ class FrankaBackend:
     def _poll_poses(self) -> None:
         s = self.poses.latest()
         if s is not None and s.seen and (self._last_seen is None or s.t > self._last_seen.t):
-            self._last_seen, self._last_seen_wall = s, _time.time()
+            self._last_seen = s
 
     def _pose_age(self) -> float:
         """Age of the newest pose in which the object was seen (capture time, publisher's clock:
