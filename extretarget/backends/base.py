@@ -1,8 +1,10 @@
 """The interface primitives drive: observe, command, advance time.
 
 Controllers (`extretarget.primitives.*`) talk only to a `Backend`, never to a simulator, so the same
-closed-loop code can later drive a real Franka (a hardware backend would wrap libfranka/deoxys and a
-pose tracker behind the same methods). All poses are `pin.SE3` in the world frame W (robot base).
+closed-loop code drives a real Franka: `sim.SimBackend` (PyBullet) and `franka.FrankaBackend`
+(franky + a ZeroMQ pose stream) implement it. All poses are `pin.SE3` in the world frame W (robot base).
+A simulator may also offer `object_pose()`, the true X_WO; `execute.judged_pose` judges outcomes on
+it where it exists and on the averaged observed pose where it does not (a robot).
 """
 
 from __future__ import annotations
