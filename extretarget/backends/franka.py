@@ -136,9 +136,13 @@ class FrankaBackend:
         self._t0 = self._robot_time()
         self._t_tick = 0.0
         self._read_state()
-        self.wrench_bias = self._wrench()
+        self.wrench_bias = self._F_ext.copy()           # at rest, in free space
         self.q_connect = self._state.q.copy()
-        self._wait_first_pose(first_pose_timeout)
+        try:
+            self._wait_first_pose(first_pose_timeout)
+        except SafetyStop:
+            self.poses.close()
+            raise
 
     # ------------------------------------------------------------------------------ connection
     def _joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
@@ -192,9 +196,6 @@ class FrankaBackend:
 
     def robot_state(self) -> RobotState:
         return self._state
-
-    def _wrench(self) -> np.ndarray:
-        return self._F_ext.copy()
 
     def contact_force(self, what: str) -> float:
         """|f| of the one wrench estimate, for "object" and "env" alike (module docstring)."""
