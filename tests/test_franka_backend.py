@@ -48,20 +48,26 @@ with MujocoSimulator() as sim:
 
 
 @pytest.fixture
-def sim_host():
-    """A fresh franky-sim server (its own loopback address: the first free 127.x.y.z)."""
+def sim_server():
+    """A fresh franky-sim server (its own loopback address: the first free 127.x.y.z): (host, process)."""
     proc = subprocess.Popen([sys.executable, "-c", _SERVER, json.dumps(SIM_START_Q)], stdin=subprocess.PIPE,
                             stdout=subprocess.PIPE, text=True)
     host = proc.stdout.readline().strip()
     if not host:
         proc.kill()
         pytest.fail("franky-sim server did not start")
-    yield host
-    proc.stdin.close()
-    try:
-        proc.wait(5)
-    except subprocess.TimeoutExpired:
-        proc.kill()
+    yield host, proc
+    if proc.poll() is None:
+        proc.stdin.close()
+        try:
+            proc.wait(5)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+@pytest.fixture
+def sim_host(sim_server):
+    return sim_server[0]
 
 
 _PUBLISHER = """
@@ -350,3 +356,18 @@ def test_the_trial_json_says_why_when_the_pose_stream_stops(cell, monkeypatch):
     assert res.safety_stop["reason"] == res.failure_reason
     # Not sooner than the limit (the latency itself is measured above, unloaded by planning).
     assert res.safety_stop["last_pose_to_hold_s"] >= cfg.pose_source.max_age
+
+
+def test_a_libfranka_error_mid_motion_is_a_failed_trial_with_its_reason(cell, sim_server):
+    """franky-sim raises no reflexes; a robot that goes away mid-motion (the server killed) is a
+    libfranka error all the same: the tracker loses control and the stop says what libfranka said."""
+    cfg, scene, pub = cell
+    b = FrankaBackend(cfg, scene)
+    X0 = b.robot_state().X_WE
+    _move(b, X0, 0.05, 0.3)
+    sim_server[1].kill()
+    with pytest.raises(SafetyStop, match=r"robot error \(libfranka\): .*not recovered") as e:
+        _move(b, b.robot_state().X_WE, 0.05, 5.0)
+    print(f"\n{e.value.reason}")
+    assert b.stop_record["reason"] == e.value.reason
+    b.close()                                        # with the link gone: logged, not raised

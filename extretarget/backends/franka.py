@@ -169,6 +169,8 @@ class FrankaBackend:
         (the robot connection stays readable: `robot.state`)."""
         try:
             self._end_tracker()
+        except Exception as e:      # a lost link: the robot itself stops a motion it no longer hears
+            log.warning("stopping the robot: %s: %s", type(e).__name__, e)
         finally:
             self.poses.close()
 
@@ -180,14 +182,20 @@ class FrankaBackend:
 
     # ------------------------------------------------------------------------------ observation
     def _robot_time(self) -> float:
-        return self.robot.state.time.to_sec()
+        try:
+            return self.robot.state.time.to_sec()
+        except Exception as e:          # franky raises RuntimeError("Net Exception") once the link is gone
+            self._robot_fault(f"{type(e).__name__}: {e}")
 
     def time(self) -> float:
         return self._robot_time() - self._t0
 
     def _read_state(self) -> None:
-        s = self.robot.state
-        cart = self.robot.current_cartesian_state
+        try:
+            s = self.robot.state
+            cart = self.robot.current_cartesian_state
+        except Exception as e:
+            self._robot_fault(f"{type(e).__name__}: {e}")
         tw = cart.velocity.end_effector_twist
         self._state = RobotState(q=np.asarray(s.q, dtype=float), dq=np.asarray(s.dq, dtype=float),
                                  width=float(self.gripper.width),
@@ -392,17 +400,22 @@ class FrankaBackend:
                       f"(limit pose_source.max_age = {self.max_age * 1000:.0f} ms)")
             raise SafetyStop(self.stop_record["reason"])
 
-    def _robot_fault(self) -> None:
-        """The tracker lost control: libfranka's exception (a reflex, a network loss) says why."""
+    def _robot_fault(self, reason: str | None = None) -> None:
+        """The robot stopped us: the tracker lost control (a reflex: libfranka's exception says why)
+        or the link to the robot is gone (`reason`). Recorded, raised, never recovered here."""
         self._tracker, self._kind = None, None
-        try:
-            self.robot.join_motion()
-            reason = "the robot left control without an error"
-        except Exception as e:         # franky.ControlException and kin: the libfranka reason
-            reason = f"{type(e).__name__}: {e}"
-        errors = self.robot.state.last_motion_errors
+        if reason is None:
+            try:
+                self.robot.join_motion()
+                reason = "the robot left control without an error"
+            except Exception as e:     # franky.ControlException and kin: the libfranka reason
+                reason = f"{type(e).__name__}: {e}"
+            try:
+                reason += f"; errors: {self.robot.state.last_motion_errors}"
+            except Exception:          # the link may be gone too
+                pass
         self._stopped = True
-        self.stop_record = {"reason": f"robot error (libfranka): {reason}; errors: {errors}; "
+        self.stop_record = {"reason": f"robot error (libfranka): {reason}; "
                                       "not recovered (recover_from_errors only when asked)"}
         raise SafetyStop(self.stop_record["reason"])
 
