@@ -371,3 +371,19 @@ def test_a_libfranka_error_mid_motion_is_a_failed_trial_with_its_reason(cell, si
     print(f"\n{e.value.reason}")
     assert b.stop_record["reason"] == e.value.reason
     b.close()                                        # with the link gone: logged, not raised
+
+
+def test_confirm_asks_before_the_first_primitive_and_ctrl_c_there_moves_nothing(cell, spy):
+    from extretarget.robot_trial import run_robot_trial
+
+    cfg, scene, pub = cell
+    asked = []
+
+    def confirm(i, step):
+        asked.append((i, step.primitive, spy["trackers"]))
+        raise KeyboardInterrupt                      # the operator answers Ctrl-C
+
+    res = run_robot_trial(DEMO, SCENE, cfg, confirm=confirm)
+    assert asked == [(0, "pivot", 0)]                # asked first, before any motion
+    assert res.aborted and res.failed_primitive == "pivot" and "Ctrl-C" in res.failure_reason
+    assert spy["trackers"] == 0 and spy["joint"] == [] and spy["cartesian"] == []
