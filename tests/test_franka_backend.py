@@ -387,3 +387,26 @@ def test_confirm_asks_before_the_first_primitive_and_ctrl_c_there_moves_nothing(
     assert asked == [(0, "pivot", 0)]                # asked first, before any motion
     assert res.aborted and res.failed_primitive == "pivot" and "Ctrl-C" in res.failure_reason
     assert spy["trackers"] == 0 and spy["joint"] == [] and spy["cartesian"] == []
+
+
+def test_connect_sets_the_collision_thresholds_dynamics_factor_and_tcp(cell, monkeypatch):
+    """franky-sim accepts set_collision_behavior and ignores it (no reflexes), so a spy shows the call."""
+    import franky
+
+    calls = []
+    orig = franky.Robot.set_collision_behavior
+    monkeypatch.setattr(franky.Robot, "set_collision_behavior",
+                        lambda self, *a: (calls.append([list(x) for x in a]), orig(self, *a))[1])
+    cfg, scene, pub = cell
+    cfg = cfg.model_copy(update={"relative_dynamics_factor": 0.1})
+    with FrankaBackend(cfg, scene) as b:
+        rdf = b.robot.relative_dynamics_factor
+        X = b.robot_state().X_WE
+        ne = np.asarray(b.robot.state.NE_T_EE.translation)
+    assert calls == [[list(cfg.collision.torque_thresholds), list(cfg.collision.force_thresholds)]]
+    assert np.isclose(rdf.velocity, 0.1) and np.isclose(rdf.acceleration, 0.1) and np.isclose(rdf.jerk, 0.1)
+    # The EE is the project's TCP: the robot's O_T_EE equals the planner's forward kinematics at q.
+    from extretarget.backends.control import tcp_pose
+
+    assert np.allclose(ne, [0.0, 0.0, 0.105 - 0.1034], atol=1e-6)
+    assert np.allclose(X.translation, tcp_pose(np.asarray(b.robot.state.q)).translation, atol=2e-3)

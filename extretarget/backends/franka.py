@@ -12,8 +12,10 @@ robot that is real time; a libfranka simulator such as franky-sim runs below rea
 a loaded machine), and pacing by the wall clock would run the primitives fast in the robot's time.
 
 Safety (robot.yaml `safety`, `collision`, `relative_dynamics_factor`; see `backends.safety`):
-collision thresholds and the dynamics factor are set on connect; every target passes the fence, the
-joint-limit margins and the TCP speed limit before it reaches franky; refused targets stop the robot.
+collision thresholds and the dynamics factor are set on connect (franky applies the factor to its
+motion generators, not to the impedance trackers this backend streams to: here the TCP setpoint
+speed limit is what caps the speed); every target passes the fence, the joint-limit margins and the
+TCP speed limit before it reaches franky; refused targets stop the robot.
 The pose stream is watched every tick, and between ticks while `step()` waits (every ~1 ms): a
 pose older than `pose_source.max_age` (or an object not seen for longer) stops the robot. A robot
 error (a libfranka reflex, a lost connection) stops the trial with libfranka's reason. Stopping =
