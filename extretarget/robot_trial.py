@@ -29,16 +29,9 @@ log = logging.getLogger(__name__)
 
 
 def scene_for_robot(scene: Scene, model: str) -> Scene:
-    """The scene with the robot model that will run the plan (retarget_q's kinematics and limits).
-    The one place the model is chosen. Pending branch `fr3-model` (Scene.with_robot_model): until it
-    is merged the scene API knows only the Panda, whose kinematics the FR3 shares (joint limits
-    differ; the backend enforces the connected robot's own limits on every target)."""
-    with_model = getattr(scene, "with_robot_model", None)
-    if with_model is not None:
-        return with_model(model)
-    if model != "panda":
-        log.warning("planning with the Panda model for an %s (branch fr3-model not merged)", model.upper())
-    return scene
+    """The scene with the robot model that will run the plan (retarget_q's kinematics and limits):
+    the one place the model is chosen."""
+    return scene.with_robot_model(model)
 
 
 # ----------------------------------------------------------------------------------- dry run

@@ -68,18 +68,6 @@ STOP_RAMP = 0.005
 REST_SPEED = 0.005                 # m/s of the TCP: at rest
 
 
-def project_tcp_in_flange() -> pin.SE3:
-    """F_T_TCP: the project's TCP (`control.TCP_FRAME`, between the fingertips) in the flange frame
-    (panda_link8 = libfranka's F), from the robot description the planner uses."""
-    from .control import TCP_FRAME, ArmDynamics
-
-    dyn = ArmDynamics()
-    data = dyn.model.createData()
-    pin.framesForwardKinematics(dyn.model, data, pin.neutral(dyn.model))
-    X_WF = data.oMf[dyn.model.getFrameId("panda_link8")]
-    return X_WF.actInv(data.oMf[dyn.model.getFrameId(TCP_FRAME)])
-
-
 def _se3(affine) -> pin.SE3:
     return pin.SE3(np.asarray(affine.matrix, dtype=float))
 
@@ -126,8 +114,11 @@ class FrankaBackend:
         self.robot.set_collision_behavior(list(config.collision.torque_thresholds),
                                           list(config.collision.force_thresholds))
         # TCP = the project's TCP frame: NE_T_EE = F_T_NE^-1 F_T_TCP (F_T_NE is the hand set in Desk).
+        from ..robot import robot_model
+
+        self.F_T_TCP = robot_model(config.model).X_FT
         F_T_NE = _se3(self.robot.state.F_T_NE)
-        self.NE_T_EE = F_T_NE.actInv(project_tcp_in_flange())
+        self.NE_T_EE = F_T_NE.actInv(self.F_T_TCP)
         self.robot.set_ee(self.NE_T_EE.homogeneous.flatten(order="F").tolist())
         self._set_load(0.0)
         self.limits = SafetyLimits(config.safety, *self._joint_limits())
@@ -292,7 +283,7 @@ class FrankaBackend:
         obj = self.scene.object
         # The held object's centre is about at the TCP; its inertia about the box axes (aligned
         # with the flange, an approximation).
-        F_x_C = project_tcp_in_flange().translation if mass > 0 else np.zeros(3)
+        F_x_C = self.F_T_TCP.translation if mass > 0 else np.zeros(3)
         inertia = pin.Inertia.FromBox(mass, *obj.extents).inertia if mass > 0 else np.zeros((3, 3))
         self.robot.set_load(float(mass), F_x_C.tolist(), inertia.flatten(order="F").tolist())
         self._load = mass
@@ -452,4 +443,4 @@ class FrankaBackend:
         return self.stop_record
 
 
-__all__ = ["FrankaBackend", "project_tcp_in_flange"]
+__all__ = ["FrankaBackend"]
