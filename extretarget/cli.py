@@ -99,6 +99,11 @@ from .learn.cli import train_push as _train_push  # noqa: E402
 
 app.command("train-push")(_train_push)
 
+# ----------------------------------------------------------------------------- robot-sim (issue 16)
+from .robot_sim_cli import robot_sim as _robot_sim  # noqa: E402
+
+app.command("robot-sim")(_robot_sim)
+
 # ----------------------------------------------------------------------------- execute (issue 3)
 @app.command()
 def execute(

@@ -182,21 +182,36 @@ def _on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
 
 
 def _task_success(backend, scene: Scene, plan) -> tuple[bool, str | None]:
-    """The task goal 𝒢 on the true object pose (FORMATS.md `goal`; default per its rules)."""
-    goal = scene.goal
-    last = plan.steps[-1]
-    if goal is None:
-        goal = LiftedGoal(kind="lifted") if last.primitive == "grasp" else None
+    """The task goal 𝒢 on the true object pose (FORMATS.md `goal`; default per its rules); a
+    lifted goal is judged over a hold of `hold_s`."""
+    goal = task_goal(scene, plan)
+    X0 = None
     if isinstance(goal, LiftedGoal):
         X0 = backend.object_pose()
         hold(backend, goal.hold_s)
-        X = backend.object_pose()
-        rest = geometry.rest_height(X.rotation, scene.object.corners_O)
-        lift = min(X.translation[2], X0.translation[2]) - rest
+    return judge_goal(goal, scene, backend.object_pose(), X_before=X0)
+
+
+def task_goal(scene: Scene, plan=None):
+    """The task goal 𝒢 of `scene` (FORMATS.md `goal`): its own, else lifted after a final grasp,
+    else the plan's last goal G_n. A scene without a goal needs the plan."""
+    if scene.goal is not None:
+        return scene.goal
+    if plan is None:
+        raise ValueError(f"scene {scene.name!r} has no task goal: its default comes from the plan")
+    last = plan.steps[-1]
+    return LiftedGoal(kind="lifted") if last.primitive == "grasp" else last.goal
+
+
+def judge_goal(goal, scene: Scene, X: pin.SE3, X_before: pin.SE3 | None = None) -> tuple[bool, str | None]:
+    """Whether the true object pose X meets `goal` (from `task_goal`), and why not. A lifted object
+    counts at its lower height of X and X_before (the pose before a hold), if given."""
+    if isinstance(goal, LiftedGoal):
+        z = X.translation[2] if X_before is None else min(X.translation[2], X_before.translation[2])
+        lift = z - geometry.rest_height(X.rotation, scene.object.corners_O)
         if lift >= goal.height:
             return True, None
         return False, f"task goal: object lifted {lift * 100:.1f} cm, needs {goal.height * 100:.0f} cm"
-    X = backend.object_pose()
     if isinstance(goal, RegionGoal):
         c = X.act(np.asarray(scene.object.center_O, dtype=float))
         if np.all(c >= goal.min) and np.all(c <= goal.max):
@@ -211,9 +226,9 @@ def _task_success(backend, scene: Scene, plan) -> tuple[bool, str | None]:
         if pos <= goal.pos_tol and rot <= goal.rot_tol_deg:
             return True, None
         return False, f"task goal: {pos * 100:.1f} cm, {rot:.0f} deg from the goal pose"
-    if last.goal.contains(X):
+    if goal.contains(X):
         return True, None
     return False, "task goal: final pose outside the last goal"
 
 
-__all__ = ["run_trial"]
+__all__ = ["run_trial", "task_goal", "judge_goal"]

@@ -45,6 +45,15 @@ def rest_height(R_WO: np.ndarray, corners_O: np.ndarray) -> float:
     return float(np.max(-(corners_O @ R_WO.T)[:, 2]))
 
 
+def perturb(X: pin.SE3, rng: np.random.Generator, sigma_p: float, sigma_r: float) -> pin.SE3:
+    """X with a pose estimator's Gaussian error: sigma_p m per axis, sigma_r rad per axis of a
+    rotation vector applied in W (the perception model of both simulated trackers)."""
+    if sigma_p <= 0 and sigma_r <= 0:
+        return X
+    return pin.SE3(Rotation.from_rotvec(rng.normal(0.0, sigma_r, 3)).as_matrix() @ X.rotation,
+                   X.translation + rng.normal(0.0, sigma_p, 3))
+
+
 def rotation_angle(R_a: np.ndarray, R_b: np.ndarray) -> float:
     """Angle (rad) of the rotation between two orientations."""
     return float(np.linalg.norm(pin.log3(R_a.T @ R_b)))

@@ -87,6 +87,13 @@ class PosePublisher:
         self._sock.setsockopt(zmq.LINGER, 0)
         self._sock.bind(address)
 
+    @property
+    def endpoint(self) -> str:
+        """The address bound (a port given as * resolved), for subscribers to connect to."""
+        import zmq
+
+        return self._sock.getsockopt(zmq.LAST_ENDPOINT).decode()
+
     def publish(self, sample: PoseSample) -> None:
         self._sock.send(encode(sample))
 

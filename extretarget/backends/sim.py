@@ -35,8 +35,8 @@ from time import process_time as perf_counter  # CPU time: robust to a shared ma
 import numpy as np
 import pinocchio as pin
 import pybullet as pb
-from scipy.spatial.transform import Rotation
 
+from .. import geometry
 from ..formats import Scene
 from .base import RobotState
 from .world import build_world
@@ -198,11 +198,7 @@ class SimBackend:
         t = self.time()
         if self._last_obs is not None and t - self._last_obs[0] < self.perception_dt - 1e-9:
             return self._last_obs[1]
-        X = self._tracks[0][1]
-        sp, sr = self.pose_noise
-        if sp > 0 or sr > 0:
-            X = pin.SE3(Rotation.from_rotvec(self.rng.normal(0.0, sr, 3)).as_matrix() @ X.rotation,
-                        X.translation + self.rng.normal(0.0, sp, 3))
+        X = geometry.perturb(self._tracks[0][1], self.rng, *self.pose_noise)
         self._last_obs = (t, X)
         return X
 

@@ -1,0 +1,5 @@
+"""`python -m extretarget`: the command line (as the `extretarget` script)."""
+
+from .cli import main
+
+main()

@@ -1,0 +1,372 @@
+"""The stand-in robot cell: `extretarget robot-sim SCENE`.
+
+franky-sim's MuJoCo server (libfranka's network protocol, an FR3 at the world origin = base frame W)
+with the scene's ground, wall, obstacles and object in its world, an object pose stream on the
+FORMATS.md ZeroMQ protocol (the "camera"), and on stop the true outcome in TRUTH.json. The robot
+backend connects to it as to a real Franka: through the robot.yaml the cell writes once its server
+accepts connections.
+
+Physics (MuJoCo, an engine independent of the PyBullet one the primitives were tuned in):
+- friction: MuJoCo combines two geoms' coefficients by element-wise MAX, PyBullet MULTIPLIES them.
+  The object is the one body every pair of interest involves, so it carries a negligible 0.01 and
+  each partner carries the PyBullet product: ground / wall / obstacle = its friction x the object's,
+  hand and fingers = 1.0 (the Panda URDF's finger friction) x the object's. Pairs without the object
+  (a finger on the wall) then get the larger of the two products, not PyBullet's product: they only
+  matter when the hand slides on a fixture.
+- MuJoCo's default soft contacts (solref 0.02 1, pyramidal cone, condim 3) and franky-sim's 1 ms
+  step; the two fingers do not collide with each other (a closed gripper otherwise makes 16 contacts
+  a step). Boxes only (every catalogue object is one).
+- external wrench: franky-sim reports O_F_ext_hat_K as zero; here it is the sum of MuJoCo's contact
+  forces on the hand and fingers from anything not the robot (the environment's wrench on the robot,
+  force and torque about the stiffness frame K, in W; K_F_ext_hat_K the same in K). Hardware reports
+  an estimate from joint torques; its sign convention is to be checked on the robot.
+
+Pose stream: the true pose X_WO (from the post-step qpos) captured at `perception_hz` on the wall
+clock, with Gaussian noise (`geometry.perturb`, seeded) and published `latency` s of wall time
+later, stamped with its capture time. Wall time, because that is what the subscriber's age check
+measures; franky-sim runs below real time here, so a frame is older in sim time than on hardware.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from . import geometry
+from .formats import Scene, dump_yaml, to_yaml_dict
+
+OBJECT_FRICTION = 0.01           # the object's own MuJoCo coefficient (MAX rule: the partner decides)
+FINGER_FRICTION = 1.0            # PyBullet's finger coefficient (backends.sim.Physics.finger_friction)
+HAND_BODIES = ("hand", "left_finger", "right_finger")
+PREFIX = "robot0_"
+
+
+@dataclass(frozen=True)
+class CellOptions:
+    pose_noise: tuple[float, float] = (0.0, 0.0)   # m, deg (std per axis)
+    latency: float = 0.0                           # s of wall time from capture to publication
+    perception_hz: float = 30.0                    # as the sim backend's tracker
+    seed: int = 0
+    pose_address: str = "tcp://127.0.0.1:*"        # * = a free port (written into robot.yaml)
+    hostname: str | None = None                    # default: the first free 127.x.y.z
+
+
+def _friction(mu: float) -> str:
+    return f"{mu:g} 0.005 0.0001"                  # sliding, torsional and rolling (MuJoCo defaults)
+
+
+def _quat_wxyz(R: np.ndarray) -> str:
+    x, y, z, w = pin.Quaternion(R).coeffs()
+    return f"{w:.9g} {x:.9g} {y:.9g} {z:.9g}"
+
+
+def _box(parent: ET.Element, name: str, size, X: pin.SE3, mu: float, rgba: str) -> ET.Element:
+    half = 0.5 * np.asarray(size, dtype=float)
+    p = X.translation
+    return ET.SubElement(parent, "geom", name=name, type="box", size=" ".join(f"{h:.9g}" for h in half),
+                         pos=f"{p[0]:.9g} {p[1]:.9g} {p[2]:.9g}", quat=_quat_wxyz(X.rotation),
+                         friction=_friction(mu), rgba=rgba)
+
+
+def add_scene(sim, scene: Scene) -> None:
+    """Put `scene` into the MJCF world of a franky-sim MujocoSimulator (before it starts). The object
+    is body `object` with free joint `object_joint`, its body frame the object frame O."""
+    obj = scene.object
+    if obj.box is None:
+        raise ValueError(f"robot-sim models box objects only; {obj.name!r} is a mesh")
+    mu_o = obj.friction
+    ground = sim.worldbody.find("geom[@name='ground']")
+    ground.set("friction", _friction(scene.ground.friction * mu_o))
+    if scene.wall is not None:
+        _box(sim.worldbody, "wall", scene.wall.size, scene.wall.X_WB, scene.wall.friction * mu_o,
+             "0.75 0.75 0.8 1")
+    for i, ob in enumerate(scene.obstacles):
+        _box(sim.worldbody, f"obstacle{i}", ob.size, ob.X_WB, ob.friction * mu_o, "0.6 0.5 0.4 1")
+    X = scene.initial_pose.X
+    p = X.translation
+    body = ET.SubElement(sim.worldbody, "body", name="object", pos=f"{p[0]:.9g} {p[1]:.9g} {p[2]:.9g}",
+                         quat=_quat_wxyz(X.rotation))
+    ET.SubElement(body, "freejoint", name="object_joint")
+    geom = _box(body, "object", obj.box, pin.SE3(np.eye(3), np.asarray(obj.center_O)), OBJECT_FRICTION,
+                "0.85 0.3 0.2 1")
+    geom.set("mass", f"{obj.mass:.9g}")
+    contact = sim.scene.find("contact")
+    ET.SubElement(contact, "exclude", body1=PREFIX + "left_finger", body2=PREFIX + "right_finger")
+
+
+class HandWrench:
+    """The environment's contact wrench on the hand and fingers, from MuJoCo's contact forces."""
+
+    def __init__(self, model, data):
+        import mujoco
+
+        self._mj, self.m, self.d = mujoco, model, data
+        hand = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, PREFIX + b) for b in HAND_BODIES]
+        root = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, PREFIX + "base")
+        self.is_hand = np.isin(model.geom_bodyid, hand)
+        self.is_robot = model.body_rootid[model.geom_bodyid] == model.body_rootid[root]
+        self._f = np.zeros(6)
+
+    def __call__(self, p_WK: np.ndarray) -> np.ndarray:
+        """(6,) force then torque about p_WK, in W, that the world applies to the hand."""
+        d = self.d
+        if d.ncon == 0:
+            return np.zeros(6)
+        g = d.contact.geom[: d.ncon]
+        h1, h2 = self.is_hand[g[:, 0]], self.is_hand[g[:, 1]]
+        r1, r2 = self.is_robot[g[:, 0]], self.is_robot[g[:, 1]]
+        idx = np.flatnonzero((h1 & ~r2) | (h2 & ~r1))
+        if idx.size == 0:
+            return np.zeros(6)
+        f_C = np.empty((idx.size, 3))
+        for k, i in enumerate(idx):               # the few hand contacts of this step
+            self._mj.mj_contactForce(self.m, d, int(i), self._f)
+            f_C[k] = self._f[:3]
+        # contact frame rows: normal (geom1 -> geom2), tangents; the force acts on geom2.
+        frames = d.contact.frame[idx].reshape(-1, 3, 3)
+        f_W = np.einsum("kji,kj->ki", frames, f_C) * np.where(h1[idx], -1.0, 1.0)[:, None]
+        r = d.contact.pos[idx] - p_WK
+        return np.concatenate([f_W.sum(0), np.cross(r, f_W).sum(0)])
+
+
+def _simulator_classes():
+    """franky-sim classes with the wrench filled in (franky_sim is imported only here)."""
+    from franky_sim.mujoco_simulator import FrankaMujocoRobot, MujocoSimulator
+
+    class WrenchRobot(FrankaMujocoRobot):
+        wrench: HandWrench | None = None
+
+        @property
+        def state(self):
+            s = super().state
+            if self.wrench is None:
+                return s
+            X_WK = (np.asarray(s.O_T_EE).reshape(4, 4, order="F")
+                    @ np.asarray(s.EE_T_K).reshape(4, 4, order="F"))
+            F_W = self.wrench(X_WK[:3, 3])
+            R = X_WK[:3, :3].T
+            F_K = np.concatenate([R @ F_W[:3], R @ F_W[3:]])
+            return s.replace(O_F_ext_hat_K=tuple(F_W.tolist()), K_F_ext_hat_K=tuple(F_K.tolist()))
+
+    class CellSimulator(MujocoSimulator):
+        def add_robot(self, **kw):
+            super().add_robot(**kw)                # the robot's MJCF
+            kw.pop("position", None)
+            self._robots[-1] = WrenchRobot(**kw)   # the same robot, reporting the wrench
+            return self._robots[-1]
+
+    return CellSimulator
+
+
+class PoseFeed:
+    """Tracker frames of the true pose: captured at `hz` of wall time, noisy, published late."""
+
+    def __init__(self, publisher, object_name: str, options: CellOptions):
+        self.pub, self.object = publisher, object_name
+        self.dt, self.latency = 1.0 / options.perception_hz, options.latency
+        self.noise = (options.pose_noise[0], math.radians(options.pose_noise[1]))
+        self.rng = np.random.default_rng(options.seed)
+        self._next = 0.0
+        self._queue: deque = deque()
+        self.published = 0
+
+    def __call__(self, now: float, X_WO: pin.SE3) -> None:
+        from .backends.pose_stream import PoseSample
+
+        if now >= self._next:
+            self._next = max(self._next + self.dt, now)
+            self._queue.append(PoseSample(now, self.object, geometry.perturb(X_WO, self.rng, *self.noise)))
+        while self._queue and self._queue[0].t + self.latency <= now:
+            self.pub.publish(self._queue.popleft())
+            self.published += 1
+
+
+class RobotCell:
+    """The cell in this process: `with RobotCell(scene) as cell: cell.tick()` (1 ms of sim time each).
+
+    `cell.config` is the robot.yaml model that reaches it, `cell.object_pose()` the true X_WO."""
+
+    def __init__(self, scene: Scene, options: CellOptions = CellOptions()):
+        self.scene, self.options = scene, options
+        self._stack: list = []
+
+    def __enter__(self) -> "RobotCell":
+        import mujoco
+        from franky_sim import SimulationServer
+
+        from .backends.pose_stream import PosePublisher
+
+        try:
+            sim = _simulator_classes()()
+            self._stack.append(sim)
+            sim.__enter__()
+            robot = sim.add_robot(initial_q=tuple(self.scene.robot.home_q))
+            add_scene(sim, self.scene)
+            kw = {} if self.options.hostname is None else {"hostname_candidates": [self.options.hostname]}
+            self.server = SimulationServer(sim, **kw)
+            self._stack.append(self.server)
+            self.server.init()                         # binds the FCI socket, builds and starts MuJoCo
+            self.sim, self.robot = sim, robot
+            m, d = sim.model, sim.data
+            robot.wrench = HandWrench(m, d)
+            hand = np.flatnonzero(robot.wrench.is_hand & (m.geom_contype > 0))
+            m.geom_friction[hand, 0] = FINGER_FRICTION * self.scene.object.friction
+            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "object_joint")
+            self._qadr = int(m.jnt_qposadr[jid])
+            self.publisher = PosePublisher(self.options.pose_address)
+            self._stack.append(self.publisher)
+            self.feed = PoseFeed(self.publisher, self.scene.object.name, self.options)
+            sim.register_post_step_callback(lambda _sim: self.feed(time.time(), self.object_pose()))
+        except BaseException:
+            self.__exit__(None, None, None)
+            raise
+        self.ticks = 0
+        self.t_start = time.time()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        while self._stack:
+            item = self._stack.pop()
+            if hasattr(item, "cleanup"):
+                item.cleanup()
+            elif hasattr(item, "close"):
+                item.close()
+            else:
+                item.__exit__(None, None, None)
+
+    @property
+    def hostname(self) -> str:
+        return self.server.robot_servers[0].hostname
+
+    def tick(self) -> None:
+        """One 1 ms step: the robot's commands, physics, its state out (paced to real time at best)."""
+        self.server.run_once(realtime=True)
+        self.ticks += 1
+
+    def sim_time(self) -> float:
+        return self.ticks * 0.001
+
+    def object_pose(self) -> pin.SE3:
+        """The true X_WO after the last step (qpos: x y z, then qw qx qy qz)."""
+        q = self.sim.data.qpos[self._qadr:self._qadr + 7]
+        return pin.XYZQUATToSE3(np.r_[q[:3], q[4:7], q[3]])
+
+    @property
+    def config(self):
+        """The robot.yaml that reaches this cell (a simulator: no real-time kernel, an FR3)."""
+        from .formats.robot_config import PoseSourceConfig, RobotConfig
+
+        # A frame is up to one period plus the latency old when the next one arrives (wall time).
+        max_age = self.options.latency + 2.0 / self.options.perception_hz + 0.05
+        return RobotConfig(model="fr3", fci_host=self.hostname, realtime="ignore",
+                           pose_source=PoseSourceConfig(address=self.publisher.endpoint,
+                                                        object=self.scene.object.name, max_age=max_age))
+
+    def truth(self, goal) -> dict:
+        """TRUTH.json: `goal` (from `execute.task_goal`) judged on the true pose now."""
+        from .execute import judge_goal
+
+        X = self.object_pose()
+        ok, reason = judge_goal(goal, self.scene, X)
+        xyz, quat = geometry.xyz_quat(X)
+        wall = time.time() - self.t_start
+        return {"success": bool(ok), "final_pose": {"xyz": xyz.tolist(), "quat_xyzw": quat.tolist()},
+                "reason": reason, "sim_time": self.sim_time(), "wall_time": wall,
+                "real_time_factor": self.sim_time() / max(wall, 1e-9), "poses_published": self.feed.published}
+
+
+def write_json(data: dict, path: Path) -> None:
+    """Atomically: a reader never sees half a file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=1))
+    tmp.replace(path)
+
+
+def serve(scene: Scene, robot_config: Path, truth: Path, options: CellOptions = CellOptions(),
+          plan=None, on_ready=None) -> dict:
+    """Run the cell until SIGINT / SIGTERM: robot.yaml once the server accepts connections (its
+    socket listens and the loop has ticked), TRUTH.json on the way out. Returns the truth."""
+    from .execute import task_goal
+
+    goal = task_goal(scene, plan)                     # fails before anything starts
+    stop = []
+    handlers = {s: signal.signal(s, lambda *_: stop.append(True)) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        with RobotCell(scene, options) as cell:
+            cell.tick()
+            dump_yaml(to_yaml_dict(cell.config), robot_config)
+            if on_ready is not None:
+                on_ready(cell)
+            while not stop:
+                cell.tick()
+            result = cell.truth(goal)
+        write_json(result, truth)
+    finally:
+        for s, h in handlers.items():
+            signal.signal(s, h)
+    return result
+
+
+class RobotSimProcess:
+    """`extretarget robot-sim` as a subprocess (the robot backend must not share a process with
+    franky-sim). `with RobotSimProcess(scene, workdir) as cell:` returns once robot.yaml is written;
+    `cell.config_path` reaches it; leaving the block (or `stop()`) sends SIGINT and reads TRUTH.json."""
+
+    def __init__(self, scene: Path, workdir: Path, *, pose_noise=(0.0, 0.0), latency: float = 0.0,
+                 seed: int = 0, plan: Path | None = None, startup_timeout: float = 120.0):
+        self.workdir = Path(workdir)
+        self.config_path = self.workdir / "robot.yaml"
+        self.truth_path = self.workdir / "truth.json"
+        self.log_path = self.workdir / "robot-sim.log"
+        self.args = [sys.executable, "-m", "extretarget", "robot-sim", str(scene),
+                     "--pose-noise", f"{pose_noise[0]},{pose_noise[1]}", "--latency", str(latency),
+                     "--seed", str(seed), "--robot-config", str(self.config_path),
+                     "--truth", str(self.truth_path)] + (["--plan", str(plan)] if plan is not None else [])
+        self.startup_timeout = startup_timeout
+        self.truth: dict | None = None
+
+    def __enter__(self) -> "RobotSimProcess":
+        self.workdir.mkdir(parents=True, exist_ok=True)
+        for p in (self.config_path, self.truth_path):
+            p.unlink(missing_ok=True)
+        self._log = open(self.log_path, "w")
+        self.proc = subprocess.Popen(self.args, stdout=self._log, stderr=subprocess.STDOUT)
+        t_end = time.monotonic() + self.startup_timeout
+        while not self.config_path.exists():
+            if self.proc.poll() is not None or time.monotonic() > t_end:
+                self.stop()
+                raise RuntimeError(f"robot-sim did not start ({self.log_path}):\n{self.log_path.read_text()}")
+            time.sleep(0.05)
+        return self
+
+    def stop(self, timeout: float = 60.0) -> dict | None:
+        """SIGINT, wait, and TRUTH.json (None if the cell wrote none)."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self._log.close()
+        if self.truth is None and self.truth_path.exists():
+            self.truth = json.loads(self.truth_path.read_text())
+        return self.truth
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+
+__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "serve", "add_scene", "HandWrench"]
