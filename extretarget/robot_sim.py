@@ -44,6 +44,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import geometry
+from .backends.pose_stream import PoseSample
 from .formats import Scene, dump_yaml, to_yaml_dict
 
 OBJECT_FRICTION = 0.01           # the object's own MuJoCo coefficient (MAX rule: the partner decides)
@@ -179,14 +180,14 @@ class PoseFeed:
         self.rng = np.random.default_rng(options.seed)
         self._next = 0.0
         self._queue: deque = deque()
+        self.last: PoseSample | None = None        # the newest frame captured
         self.published = 0
 
     def __call__(self, now: float, X_WO: pin.SE3) -> None:
-        from .backends.pose_stream import PoseSample
-
         if now >= self._next:
             self._next = max(self._next + self.dt, now)
-            self._queue.append(PoseSample(now, self.object, geometry.perturb(X_WO, self.rng, *self.noise)))
+            self.last = PoseSample(now, self.object, geometry.perturb(X_WO, self.rng, *self.noise))
+            self._queue.append(self.last)
         while self._queue and self._queue[0].t + self.latency <= now:
             self.pub.publish(self._queue.popleft())
             self.published += 1
@@ -222,8 +223,8 @@ class RobotCell:
             robot.wrench = HandWrench(m, d)
             hand = np.flatnonzero(robot.wrench.is_hand & (m.geom_contype > 0))
             m.geom_friction[hand, 0] = FINGER_FRICTION * self.scene.object.friction
-            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "object_joint")
-            self._qadr = int(m.jnt_qposadr[jid])
+            self.object_joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "object_joint")
+            self._qadr = int(m.jnt_qposadr[self.object_joint])
             self.publisher = PosePublisher(self.options.pose_address)
             self._stack.append(self.publisher)
             self.feed = PoseFeed(self.publisher, self.scene.object.name, self.options)

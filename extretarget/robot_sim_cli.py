@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .console import console, fail, parse_pair
+from .console import EXIT_FAILED, console, fail, parse_pair
 from .formats import FormatError
 
 
@@ -48,10 +48,12 @@ def robot_sim(
         console.print(f"robot-sim: FR3 at {cell.hostname}, poses on {cell.publisher.endpoint}; "
                       f"wrote {robot_config}; Ctrl-C to stop", highlight=False)
 
+    import zmq
+
     try:
         result = serve(scene_m, robot_config, truth, options, plan=plan_m, on_ready=ready)
-    except ValueError as e:
-        fail(f"{scene}: {e}")
+    except (OSError, zmq.ZMQError) as e:       # the robot's hostname or the pose port is taken
+        fail(f"robot-sim could not start: {e}", EXIT_FAILED)
     verdict = "[green]success[/]" if result["success"] else f"[red]failure[/]: {result['reason']}"
     console.print(f"robot-sim: {verdict}; sim {result['sim_time']:.1f} s at {result['real_time_factor']:.2f}x "
                   f"real time, {result['poses_published']} poses; wrote {truth}", highlight=False)

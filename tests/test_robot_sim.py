@@ -1,0 +1,135 @@
+"""The stand-in robot cell (`extretarget robot-sim`): franky-sim's MuJoCo server holding the scene.
+
+Needs the [franka] extra (franky-sim, franky, pyzmq); skipped without it. About 40 s on 2 loaded cores."""
+
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+pytest.importorskip("franky_sim")
+pytest.importorskip("franky")
+pytest.importorskip("zmq")
+
+from extretarget.backends.pose_stream import ZmqPoseSource  # noqa: E402
+from extretarget.formats import load_scene  # noqa: E402
+from extretarget.formats.robot_config import load_robot_config  # noqa: E402
+from extretarget.robot_sim import CellOptions, RobotCell, RobotSimProcess  # noqa: E402
+
+PIVOT_SCENE = "grasping_pivot_test.yaml"
+
+
+def _receive(src, cell, ticks):
+    """Tick the in-process cell; the new samples the subscriber got, each with the true pose at
+    its capture and the wall time it arrived."""
+    got, truth = [], {}
+    for _ in range(ticks):
+        cell.tick()
+        if cell.feed.last is not None:
+            truth.setdefault(cell.feed.last.t, cell.object_pose())
+        s = src.latest()
+        if s is not None and (not got or s.t != got[-1][0].t):
+            got.append((s, truth[s.t], time.time()))
+    return got
+
+
+def test_scene_frictions_follow_pybullets_products(root):
+    """MuJoCo takes the MAX of two geoms' frictions: each partner of the object carries PyBullet's product."""
+    scene = load_scene(root / "scenes" / "storage_test.yaml")
+    with RobotCell(scene) as cell:
+        m = cell.sim.model
+        import mujoco
+        mu = {n: m.geom_friction[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n), 0]
+              for n in ("ground", "wall", "obstacle0", "object")}
+        pad = m.geom_friction[cell.robot.wrench.is_hand & (m.geom_contype > 0), 0]
+    o = scene.object.friction
+    assert mu["object"] == pytest.approx(0.01)
+    assert mu["ground"] == pytest.approx(scene.ground.friction * o)
+    assert mu["wall"] == pytest.approx(scene.wall.friction * o)
+    assert mu["obstacle0"] == pytest.approx(scene.obstacles[0].friction * o)
+    assert pad.size > 0 and np.allclose(pad, 1.0 * o)
+
+
+def test_pose_stream_is_mujocos_state_with_the_noise_and_latency_asked(root):
+    scene = load_scene(root / "scenes" / PIVOT_SCENE)
+    with RobotCell(scene, CellOptions(latency=0.0)) as cell:
+        with ZmqPoseSource(cell.publisher.endpoint, scene.object.name) as src:
+            _receive(src, cell, 150)                        # the subscriber joins
+            dof = cell.sim.model.jnt_dofadr[cell.object_joint]
+            cell.sim.data.qvel[dof: dof + 6] = [-0.4, 0.0, 0.0, 0.0, 0.0, 0.0]   # slide it
+            got = _receive(src, cell, 300)
+    assert len(got) >= 5
+    assert got[-1][1].translation[0] - got[0][1].translation[0] < -0.01   # poses of a moving state
+    for s, X, _ in got:
+        assert np.allclose(s.X.translation, X.translation, atol=1e-9)
+        assert np.allclose(s.X.rotation, X.rotation, atol=1e-9)
+
+    opts = CellOptions(pose_noise=(0.005, 2.0), latency=0.05, seed=3)
+    with RobotCell(scene, opts) as cell:
+        with ZmqPoseSource(cell.publisher.endpoint, scene.object.name) as src:
+            got = _receive(src, cell, 2500)[3:]
+    err = np.array([s.X.translation - X.translation for s, X, _ in got])
+    age = np.array([t_rx - s.t for s, _, t_rx in got])
+    assert len(got) > 30
+    assert 0.003 < err.std() < 0.008                       # 5 mm per axis
+    assert age.min() >= 0.05                               # published no earlier than the latency
+
+
+def test_robot_sim_connectable_wrench_on_wall_and_truth_on_sigint(root, tmp_path):
+    """One cell as a subprocess: franky connects as soon as robot.yaml exists; the hand pressed on
+    the wall reads the wall's push back in O_F_ext_hat_K; SIGINT writes TRUTH.json."""
+    import franky
+
+    with RobotSimProcess(root / "scenes" / PIVOT_SCENE, tmp_path / "cell") as cell:
+        cfg = load_robot_config(cell.config_path)
+        assert cfg.model == "fr3" and cfg.realtime == "ignore"
+        robot = franky.Robot(cfg.fci_host, realtime_config=franky.RealtimeConfig.Ignore)
+        # A second cell cannot take the same robot address: it fails and writes no robot.yaml.
+        clash = tmp_path / "clash"
+        r = subprocess.run([sys.executable, "-m", "extretarget", "robot-sim", str(root / "scenes" / PIVOT_SCENE),
+                            "--hostname", cfg.fci_host, "--robot-config", str(clash / "robot.yaml"),
+                            "--truth", str(clash / "truth.json")], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 1 and "could not start" in r.stderr and not (clash / "robot.yaml").exists()
+
+        T = np.asarray(robot.state.O_T_EE.matrix)
+        quat = franky.Affine(T).quaternion
+        free = np.asarray(robot.state.O_F_ext_hat_K)
+        path = [T[:3, 3], np.array([0.68, -0.25, 0.2]), np.array([0.68, -0.25, 0.05]), np.array([0.79, -0.25, 0.05])]
+        F = []
+        with franky.CartesianImpedanceTracker(robot, translational_stiffness=800.0, rotational_stiffness=60.0,
+                                              period=1 / 60) as tracker:
+            for a, b in zip(path[:-1], path[1:]):
+                n = int(np.linalg.norm(b - a) / 0.15 * 60) + 1
+                for k in range(1, n + 1):
+                    tracker.tick()
+                    tracker.set_target(franky.Affine(a + (b - a) * k / n, quat))
+            for _ in range(60):
+                tracker.tick()
+                F.append(np.asarray(robot.state.O_F_ext_hat_K))
+        with ZmqPoseSource(cfg.pose_source.address, cfg.pose_source.object) as src:
+            t_end = time.time() + 5
+            while src.latest() is None and time.time() < t_end:
+                time.sleep(0.02)
+            last = src.latest()
+        truth = cell.stop()
+    assert np.allclose(free, 0.0, atol=0.5)                # nothing touches the hand at home
+    F = np.array(F[30:])                                   # pressed, settled
+    assert F[:, 0].mean() < -5.0                           # the wall (normal -x) pushes the hand back
+    assert np.abs(F[:, 0]).mean() > 2 * np.abs(F[:, 1]).mean()
+    # TRUTH.json: the untouched object judged on its true pose, the stream saw the same pose.
+    assert truth is not None and set(truth) >= {"success", "final_pose", "reason"}
+    assert truth["success"] is False and "lifted" in truth["reason"]
+    scene = load_scene(root / "scenes" / PIVOT_SCENE)
+    assert np.allclose(truth["final_pose"]["xyz"], scene.initial_pose.X.translation, atol=2e-3)
+    assert np.allclose(truth["final_pose"]["xyz"], last.X.translation, atol=1e-4)
+
+
+def test_robot_sim_scene_without_goal_needs_the_plan(root, tmp_path):
+    r = subprocess.run([sys.executable, "-m", "extretarget", "robot-sim", str(root / "scenes" / "avoidance_test.yaml"),
+                        "--robot-config", str(tmp_path / "r.yaml"), "--truth", str(tmp_path / "t.json")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "--plan" in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "r.yaml").exists()
