@@ -326,7 +326,8 @@ class RobotSimProcess:
     `cell.config_path` reaches it; leaving the block (or `stop()`) sends SIGINT and reads TRUTH.json."""
 
     def __init__(self, scene: Path, workdir: Path, *, pose_noise=(0.0, 0.0), latency: float = 0.0,
-                 seed: int = 0, plan: Path | None = None, startup_timeout: float = 120.0):
+                 seed: int = 0, object: str | None = None, plan: Path | None = None,
+                 startup_timeout: float = 120.0):
         self.workdir = Path(workdir)
         self.config_path = self.workdir / "robot.yaml"
         self.truth_path = self.workdir / "truth.json"
@@ -334,7 +335,9 @@ class RobotSimProcess:
         self.args = [sys.executable, "-m", "extretarget", "robot-sim", str(scene),
                      "--pose-noise", f"{pose_noise[0]},{pose_noise[1]}", "--latency", str(latency),
                      "--seed", str(seed), "--robot-config", str(self.config_path),
-                     "--truth", str(self.truth_path)] + (["--plan", str(plan)] if plan is not None else [])
+                     "--truth", str(self.truth_path)]
+        self.args += ["--plan", str(plan)] if plan is not None else []
+        self.args += ["--object", object] if object is not None else []
         self.startup_timeout = startup_timeout
         self.truth: dict | None = None
 

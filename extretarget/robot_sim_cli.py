@@ -18,6 +18,7 @@ def robot_sim(
     pose_noise: str = typer.Option("0,0", "--pose-noise", metavar="POS_M,ROT_DEG",
                                    help="Gaussian pose-stream noise, e.g. 0.005,2."),
     latency: float = typer.Option(0.0, "--latency", min=0.0, help="Pose-stream latency, s."),
+    object_name: Optional[str] = typer.Option(None, "--object", help="Catalogue object replacing the scene's."),
     seed: int = typer.Option(0, "--seed", help="Seed of the pose-stream noise."),
     plan: Optional[Path] = typer.Option(None, "--plan", help="The trial's plan: the task goal of a scene without one."),
     hostname: Optional[str] = typer.Option(None, "--hostname", help="Bind the robot here (default: the first free 127.x.y.z)."),
@@ -30,6 +31,8 @@ def robot_sim(
     noise = parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
     try:
         scene_m = load_scene(scene)
+        if object_name is not None:
+            scene_m = scene_m.with_object(object_name)
         plan_m = load_plan(plan) if plan is not None else None
         from .execute import task_goal
         task_goal(scene_m, plan_m)
