@@ -185,7 +185,8 @@ class PoseFeed:
 
     def __call__(self, now: float, X_WO: pin.SE3) -> None:
         if now >= self._next:
-            self._next = max(self._next + self.dt, now)
+            # on schedule: the next period (no drift); after a stall: a period from now
+            self._next = self._next + self.dt if now - self._next < self.dt else now + self.dt
             self.last = PoseSample(now, self.object, geometry.perturb(X_WO, self.rng, *self.noise))
             self._queue.append(self.last)
         while self._queue and self._queue[0].t + self.latency <= now:
