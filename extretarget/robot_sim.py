@@ -51,6 +51,7 @@ OBJECT_FRICTION = 0.01           # the object's own MuJoCo coefficient (MAX rule
 FINGER_FRICTION = 1.0            # PyBullet's finger coefficient (backends.sim.Physics.finger_friction)
 HAND_BODIES = ("hand", "left_finger", "right_finger")
 PREFIX = "robot0_"
+STALL_MARGIN = 0.25               # s added to robot.yaml's pose max_age (see RobotCell.config)
 
 
 @dataclass(frozen=True)
@@ -269,8 +270,10 @@ class RobotCell:
         """The robot.yaml that reaches this cell (a simulator: no real-time kernel, an FR3)."""
         from .formats.robot_config import PoseSourceConfig, RobotConfig
 
-        # A frame is up to one period plus the latency old when the next one arrives (wall time).
-        max_age = self.options.latency + 2.0 / self.options.perception_hz + 0.05
+        # A frame is a period plus the latency old when the next one arrives; on top, the cell's
+        # process stalls (robot and stream together) up to ~0.1 s on a loaded 2-core machine
+        # (measured: frame gaps median 33 ms, max 89 ms, load 9.6), which is not a tracker fault.
+        max_age = self.options.latency + 1.0 / self.options.perception_hz + STALL_MARGIN
         return RobotConfig(model="fr3", fci_host=self.hostname, realtime="ignore",
                            pose_source=PoseSourceConfig(address=self.publisher.endpoint,
                                                         object=self.scene.object.name, max_age=max_age))
@@ -374,4 +377,41 @@ class RobotSimProcess:
         self.stop()
 
 
-__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "serve", "add_scene", "HandWrench"]
+def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = None, seed: int = 0,
+               pose_noise=(0.0, 0.0), latency: float = 0.0):
+    """One trial of Algorithm 1 on the FrankaBackend against a fresh cell (a subprocess), judged by
+    the cell on MuJoCo's true pose. Returns (TrialResult, TRUTH dict). The plan is built once and
+    given to both (the cell needs it for a scene without a task goal)."""
+    from .backends.franka import FrankaBackend
+    from .backends.safety import SafetyStop
+    from .execute import run_plan
+    from .formats import TrialResult, load_demo, load_scene
+    from .formats.robot_config import load_robot_config
+    from .retarget.plan import build_plan
+
+    scene_m = load_scene(scene)
+    if object is not None:
+        scene_m = scene_m.with_object(object)
+    demo_m = load_demo(demo)
+    plan = build_plan(demo_m, scene_m, seed=seed)
+    plan_path = Path(workdir) / "plan.yaml"
+    dump_yaml(to_yaml_dict(plan), plan_path)
+    result = TrialResult(scene=str(scene), demo=str(demo), object=scene_m.object.name, task=demo_m.name,
+                         backend="franka", judged_on="observed", retarget_x=True, seed=seed, pose_noise=list(map(float, pose_noise)),
+                         push="designed", start_jitter=[0.0, 0.0], success=False)
+    t0 = time.time()
+    with RobotSimProcess(scene, workdir, pose_noise=pose_noise, latency=latency, seed=seed,
+                         object=object, plan=plan_path) as cell:
+        with FrankaBackend(load_robot_config(cell.config_path), scene_m) as backend:
+            try:
+                run_plan(backend, scene_m, plan, seed, result)
+            except SafetyStop as e:                    # the backend stopped the robot: a failed trial
+                current = plan.steps[min(len(result.steps), len(plan.steps) - 1)].primitive   # the one running
+                result.aborted, result.safety_stop = True, backend.stop_record
+                result.failure_reason, result.failed_primitive = f"safety stop: {e.reason}", current
+            result.sim_time = backend.time()
+    result.wall_time = time.time() - t0
+    return result, cell.truth
+
+
+__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench"]

@@ -133,3 +133,16 @@ def test_robot_sim_scene_without_goal_needs_the_plan(root, tmp_path):
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "--plan" in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "r.yaml").exists()
+
+
+def test_pivot_grasp_by_the_wall_on_robot_sim_through_the_franka_backend(root, tmp_path):
+    """A whole trial (paper Table I, pivot-grasp): the PyBullet-tuned pivot and grasp on franky ->
+    franky-sim's MuJoCo, judged by the cell on the true pose."""
+    from extretarget.robot_sim import cell_trial
+
+    result, truth = cell_trial(root / "demos" / "grasping_pivot.yaml", root / "scenes" / PIVOT_SCENE,
+                               tmp_path / "trial")
+    assert [s.primitive for s in result.steps] == ["pivot", "grasp"]
+    assert result.success, result.failure_reason
+    assert truth["success"], truth["reason"]                 # lifted >= 5 cm on MuJoCo's true pose
+    assert truth["final_pose"]["xyz"][2] > 0.1
