@@ -22,8 +22,6 @@ import dataclasses
 import json
 import math
 import os
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -36,45 +34,25 @@ TABLE1 = [("avoidance", "avoidance_test"), ("storage", "storage_test"),
           ("grasping_pivot", "grasping_pivot_test"), ("grasping", "grasping_test"),
           ("retrieval", "retrieval_test")]
 OBJECTS = ["cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer"]
-TRIAL_TIMEOUT = 1200.0           # s of wall time per robot-sim trial
 
 
 def _paths(task: str, scene: str) -> tuple[Path, Path]:
     return ROOT / "demos" / f"{task}.yaml", ROOT / "scenes" / f"{scene}.yaml"
 
 
-def _goal_plan(demo: Path, scene: Path, obj: str, seed: int, workdir: Path) -> Path | None:
-    """The plan robot-sim judges a goal-less scene by (the plan execute builds: same inputs, seed)."""
-    from extretarget.formats import dump_yaml, load_demo, load_scene, to_yaml_dict
-    from extretarget.retarget.plan import build_plan
-
-    scene_m = load_scene(scene).with_object(obj)
-    if scene_m.goal is not None:
-        return None
-    path = workdir / "plan.yaml"
-    dump_yaml(to_yaml_dict(build_plan(load_demo(demo), scene_m, seed=seed)), path)
-    return path
-
-
 def robot_sim_trial(task: str, scene: str, obj: str, workdir: Path, seed: int = 0) -> dict:
-    """One trial as a user runs it: robot-sim in one process, `execute --backend franka` in another."""
-    from extretarget.robot_sim import RobotSimProcess
+    """One trial on FrankaBackend (the code behind `execute --backend franka`) against a fresh cell."""
+    from extretarget.robot_sim import cell_trial
 
     demo, scene_path = _paths(task, scene)
-    workdir.mkdir(parents=True, exist_ok=True)
-    plan = _goal_plan(demo, scene_path, obj, seed, workdir)
     t0 = time.time()
-    with RobotSimProcess(scene_path, workdir, object=obj, plan=plan, seed=seed) as cell:
-        r = subprocess.run([sys.executable, "-m", "extretarget", "execute", str(demo), str(scene_path),
-                            "--backend", "franka", "--robot", str(cell.config_path), "--object", obj,
-                            "--seed", str(seed), "-o", str(workdir / "trial.json")],
-                           capture_output=True, text=True, timeout=TRIAL_TIMEOUT)
-        (workdir / "execute.log").write_text(r.stdout + r.stderr)
-    truth = cell.truth
-    trial = json.loads((workdir / "trial.json").read_text()) if (workdir / "trial.json").exists() else None
-    return {"task": task, "object": obj, "seed": seed, "exit": r.returncode, "truth": truth,
-            "trial": trial, "wall_time": time.time() - t0,
-            "stderr_tail": None if trial is not None else (r.stdout + r.stderr)[-2000:]}
+    try:
+        result, truth = cell_trial(demo, scene_path, workdir, object=obj, seed=seed)
+        trial, error = json.loads(result.model_dump_json()), None
+    except Exception as e:           # a crash is data too: recorded, the run goes on
+        trial, truth, error = None, None, f"{type(e).__name__}: {e}"
+    return {"task": task, "object": obj, "seed": seed, "truth": truth, "trial": trial, "error": error,
+            "wall_time": time.time() - t0}
 
 
 def pybullet_trial(task: str, scene: str, obj: str, seed: int = 0) -> dict:
@@ -86,7 +64,7 @@ def pybullet_trial(task: str, scene: str, obj: str, seed: int = 0) -> dict:
 
 def _summary(trial: dict | None) -> str:
     if trial is None:
-        return "no trial JSON"
+        return "no trial (crashed)"
     if trial["success"]:
         return "success"
     return f"{trial.get('failed_primitive')}: {trial.get('failure_reason')}"
@@ -112,7 +90,8 @@ def test_table1_on_robot_sim():
                 f.write(json.dumps(row) + "\n")
             ok = row["truth"] is not None and row["truth"]["success"]
             console.print(f"{task:15s} {obj:10s} robot-sim {'ok' if ok else 'FAIL'} "
-                          f"({_summary(row['trial'])}; truth: {row['truth'] and row['truth']['reason']}) "
+                          f"({_summary(row['trial']) if row['trial'] else row['error']}; "
+                          f"truth: {row['truth'] and row['truth']['reason']}) "
                           f"pybullet {_summary(row['pybullet'])}  [{time.time() - t:.0f} s wall]", highlight=False)
     rows = [json.loads(line) for line in log.read_text().splitlines()]
     table = Table(title="Table I on robot-sim (MuJoCo) vs PyBullet, 1 trial per object, seed 0 "
@@ -135,11 +114,15 @@ def test_table1_on_robot_sim():
 
 
 # ------------------------------------------------------------------------------------ the pivot
-def _record_pivot(monkeypatch, backend_cls, log: list):
-    """Log (setpoint, TCP one period later) at every control step of the pivot primitive."""
-    from extretarget import primitives
+def _record_pivot(monkeypatch, backend_cls, rec: dict):
+    """rec["track"]: (position mm, rotation deg) of setpoint minus the TCP one control period later,
+    at every step of the pivot primitive; rec["X_end"]: the object pose judged at its end."""
+    import pinocchio as pin
+
+    from extretarget import execute, primitives
 
     pivot = primitives.REGISTRY["pivot"]
+    rec.update(track=[], X_end=None)
     active = []
 
     def factory(*a, **kw):
@@ -151,6 +134,7 @@ def _record_pivot(monkeypatch, backend_cls, log: list):
                 return inner(backend, task)
             finally:
                 active.clear()
+                rec["X_end"] = execute.judged_pose(backend)
         return controller
 
     monkeypatch.setitem(primitives.REGISTRY, "pivot", dataclasses.replace(pivot, controller=factory))
@@ -165,13 +149,60 @@ def _record_pivot(monkeypatch, backend_cls, log: list):
         step(self)
         if target is not None:
             X = self.robot_state().X_WE
-            log.append((np.linalg.norm(X.translation - target.translation),
-                        math.degrees(np.linalg.norm(pin_log3(X.rotation.T @ target.rotation)))))
+            rec["track"].append((1e3 * np.linalg.norm(X.translation - target.translation),
+                                 math.degrees(np.linalg.norm(pin.log3(X.rotation.T @ target.rotation)))))
 
     monkeypatch.setattr(backend_cls, "command_cartesian", command_cartesian)
     monkeypatch.setattr(backend_cls, "step", stepped)
 
 
-def pin_log3(R):
-    import pinocchio as pin
-    return pin.log3(R)
+@pytest.mark.benchmark
+@pytest.mark.parametrize("obj", ["cracker"])
+def test_pivot_on_both_engines(monkeypatch, obj, tmp_path):
+    from rich.console import Console
+    from rich.table import Table
+
+    from extretarget import geometry
+    from extretarget.backends.franka import FrankaBackend
+    from extretarget.backends.sim import SimBackend
+    from extretarget.execute import run_trial
+    from extretarget.robot_sim import cell_trial
+
+    demo, scene = _paths("grasping_pivot", "grasping_pivot_test")
+    runs = {}
+    for engine in ("PyBullet", "robot-sim (MuJoCo)"):
+        rec: dict = {}
+        with monkeypatch.context() as m:
+            _record_pivot(m, SimBackend if engine == "PyBullet" else FrankaBackend, rec)
+            if engine == "PyBullet":
+                result = run_trial(demo, scene, object=obj, seed=0)
+            else:
+                result, truth = cell_trial(demo, scene, tmp_path / "cell", object=obj, seed=0)
+                rec["truth"] = truth
+        rec["result"] = result
+        runs[engine] = rec
+    table = Table(title=f"the pivot of pivot-grasp by the wall ({obj}, seed 0) on both engines "
+                        "(loaded 2-core machine)")
+    for col in ("engine", "ticks", "TCP tracking mm mean / p95 / max", "deg mean / max",
+                "object vs G_i cm / deg", "pivot", "trial"):
+        table.add_column(col)
+    for engine, rec in runs.items():
+        e = np.array(rec["track"])
+        st = rec["result"].steps[0]
+        table.add_row(engine, str(len(e)), f"{e[:, 0].mean():.1f} / {np.percentile(e[:, 0], 95):.1f} / {e[:, 0].max():.1f}",
+                      f"{e[:, 1].mean():.2f} / {e[:, 1].max():.2f}",
+                      f"{st.final_pos_err * 100:.2f} / {st.final_rot_err_deg:.1f}",
+                      "ok" if st.success else st.failure_reason, "success" if rec["result"].success else
+                      f"{rec['result'].failed_primitive}: {rec['result'].failure_reason}")
+    console = Console()
+    console.print(table)
+    Xa, Xb = (runs[k]["X_end"] for k in runs)
+    console.print(f"object after the pivot, MuJoCo (observed, noise-free stream) vs PyBullet (true): "
+                  f"{np.linalg.norm(Xa.translation - Xb.translation) * 100:.2f} cm, "
+                  f"{math.degrees(geometry.rotation_angle(Xa.rotation, Xb.rotation)):.1f} deg; "
+                  f"robot-sim truth at the end: {runs['robot-sim (MuJoCo)']['truth']}", highlight=False)
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / f"pivot_{obj}.json").write_text(json.dumps({k: {
+        "track_mm_deg": v["track"], "X_end": geometry.xyz_quat(v["X_end"])[0].tolist()
+        + geometry.xyz_quat(v["X_end"])[1].tolist(), "result": json.loads(v["result"].model_dump_json())}
+        for k, v in runs.items()}))
