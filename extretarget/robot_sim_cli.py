@@ -25,6 +25,7 @@ def robot_sim(
     pose_address: str = typer.Option("tcp://127.0.0.1:*", "--pose-address", help="ZeroMQ endpoint of the pose stream."),
 ):
     """Serve a simulated FR3 (franky-sim, MuJoCo) in the scene, with an object pose stream, until Ctrl-C."""
+    from .execute import task_goal
     from .formats import load_plan, load_scene
     from .robot_sim import CellOptions, serve
 
@@ -34,10 +35,10 @@ def robot_sim(
         if object_name is not None:
             scene_m = scene_m.with_object(object_name)
         plan_m = load_plan(plan) if plan is not None else None
-        from .execute import task_goal
-        task_goal(scene_m, plan_m)
-    except FormatError as e:
+    except (FormatError, ValueError) as e:
         fail(str(e))
+    try:
+        task_goal(scene_m, plan_m)
     except ValueError as e:
         fail(f"{scene}: {e}; pass --plan")
     try:
@@ -57,6 +58,8 @@ def robot_sim(
         result = serve(scene_m, robot_config, truth, options, plan=plan_m, on_ready=ready)
     except (OSError, zmq.ZMQError) as e:       # the robot's hostname or the pose port is taken
         fail(f"robot-sim could not start: {e}", EXIT_FAILED)
+    except ValueError as e:                     # a scene the cell cannot model (a mesh object)
+        fail(f"{scene}: {e}")
     verdict = "[green]success[/]" if result["success"] else f"[red]failure[/]: {result['reason']}"
     console.print(f"robot-sim: {verdict}; sim {result['sim_time']:.1f} s at {result['real_time_factor']:.2f}x "
                   f"real time, {result['poses_published']} poses; wrote {truth}", highlight=False)
