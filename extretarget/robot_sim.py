@@ -51,7 +51,7 @@ OBJECT_FRICTION = 0.01           # the object's own MuJoCo coefficient (MAX rule
 FINGER_FRICTION = 1.0            # PyBullet's finger coefficient (backends.sim.Physics.finger_friction)
 HAND_BODIES = ("hand", "left_finger", "right_finger")
 PREFIX = "robot0_"
-STALL_MARGIN = 0.25               # s added to robot.yaml's pose max_age (see RobotCell.config)
+STALL_MARGIN = 0.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
 
 
 @dataclass(frozen=True)
@@ -271,8 +271,9 @@ class RobotCell:
         from .formats.robot_config import PoseSourceConfig, RobotConfig
 
         # A frame is a period plus the latency old when the next one arrives; on top, the cell's
-        # process stalls (robot and stream together) up to ~0.1 s on a loaded 2-core machine
-        # (measured: frame gaps median 33 ms, max 89 ms, load 9.6), which is not a tracker fault.
+        # process stalls (robot and stream together) on a loaded 2-core machine (measured: frame
+        # gaps median 33 ms, max 89 ms idle at load 9.6; 285 ms during a trial at load 12), which is
+        # not a tracker fault.
         max_age = self.options.latency + 1.0 / self.options.perception_hz + STALL_MARGIN
         return RobotConfig(model="fr3", fci_host=self.hostname, realtime="ignore",
                            pose_source=PoseSourceConfig(address=self.publisher.endpoint,
