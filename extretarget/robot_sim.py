@@ -13,8 +13,9 @@ Physics (MuJoCo, an engine independent of the PyBullet one the primitives were t
   hand and fingers = 1.0 (the Panda URDF's finger friction) x the object's. Pairs without the object
   (a finger on the wall) then get the larger of the two products, not PyBullet's product: they only
   matter when the hand slides on a fixture.
-- MuJoCo's default soft contacts (solref 0.02 1, pyramidal cone, condim 3) and franky-sim's 1 ms
-  step; the two fingers do not collide with each other (a closed gripper otherwise makes 16 contacts
+- MuJoCo's soft contacts (default solref 0.02 1, condim 3) with elliptic friction cones and
+  impratio 10 (`IMPRATIO`: the default pyramidal cone lets a pressed contact creep, PyBullet's
+  friction does not), franky-sim's 1 ms step; the two fingers do not collide with each other (a closed gripper otherwise makes 16 contacts
   a step). Boxes only (every catalogue object is one).
 - external wrench: franky-sim reports O_F_ext_hat_K as zero; here it is the sum of MuJoCo's contact
   forces on the hand and fingers from anything not the robot (the environment's wrench on the robot,
@@ -51,6 +52,12 @@ OBJECT_FRICTION = 0.01           # the object's own MuJoCo coefficient (MAX rule
 FINGER_FRICTION = 1.0            # PyBullet's finger coefficient (backends.sim.Physics.finger_friction)
 HAND_BODIES = ("hand", "left_finger", "right_finger")
 PREFIX = "robot0_"
+#: MuJoCo's friction is soft: a contact inside its friction cone still creeps. With the default
+#: pyramidal cone a pressed finger (28 N normal, 8 N tangential, mu 0.5) slid 2 cm/s over the box
+#: it dragged, where PyBullet's hard Coulomb friction sticks (every pull of Table I lost the top
+#: face); the noslip post-solver (10 iterations) did not stop it. Elliptic cones with a frictional
+#: impedance 10x the normal one (MuJoCo's documented remedy against slip) do: the box follows.
+IMPRATIO = 10.0
 STALL_MARGIN = 0.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
 
 
@@ -222,6 +229,7 @@ class RobotCell:
             self.server.init()                         # binds the FCI socket, builds and starts MuJoCo
             self.sim, self.robot = sim, robot
             m, d = sim.model, sim.data
+            m.opt.cone, m.opt.impratio = mujoco.mjtCone.mjCONE_ELLIPTIC, IMPRATIO
             robot.wrench = HandWrench(m, d)
             hand = np.flatnonzero(robot.wrench.is_hand & (m.geom_contype > 0))
             m.geom_friction[hand, 0] = FINGER_FRICTION * self.scene.object.friction

@@ -12,7 +12,8 @@ the pivot presses 1 cm into the face by design, so this is not zero on either en
 final pose error against the pivot's goal G_i, and the two engines' final poses against each other.
 
 Table I: 7 standard objects x 1 trial x the five Table I tasks, each on a fresh robot-sim and
-judged on MuJoCo's true pose (TRUTH.json), beside the same trial on PyBullet. robot-sim runs at the
+judged on MuJoCo's true pose (TRUTH.json), beside the same trial on PyBullet (seed 0, the
+scene's own start, no noise). robot-sim runs at the
 robot's own clock, below real time (about 0.6-0.8x here); one trial takes minutes. Results are
 appended to $ROBOT_SIM_BENCH_OUT/table1.jsonl (default bench_out/robot_sim/) as they finish, so a
 partial run still counts; trials already there are not rerun.
@@ -79,13 +80,22 @@ def test_table1_on_robot_sim():
     log = OUT / "table1.jsonl"
     done = {(r["task"], r["object"]) for r in map(json.loads, log.read_text().splitlines())} if log.exists() else set()
     console = Console()
-    for task, scene in TABLE1:
-        for obj in OBJECTS:
+    # Object-major, so a partial run has every task on the same objects. PyBullet's trial is
+    # deterministic: computed once per (task, object), kept in pybullet.jsonl.
+    pb_log = OUT / "pybullet.jsonl"
+    pb = {(r["task"], r["object"]): r for r in map(json.loads, pb_log.read_text().splitlines())} \
+        if pb_log.exists() else {}
+    for obj in OBJECTS:
+        for task, scene in TABLE1:
             if (task, obj) in done:
                 continue
             t = time.time()
             row = robot_sim_trial(task, scene, obj, OUT / f"{task}-{obj}")
-            row["pybullet"] = pybullet_trial(task, scene, obj)
+            if (task, obj) not in pb:
+                pb[task, obj] = {"task": task, "object": obj, "result": pybullet_trial(task, scene, obj)}
+                with pb_log.open("a") as f:
+                    f.write(json.dumps(pb[task, obj]) + "\n")
+            row["pybullet"] = pb[task, obj]["result"]
             with log.open("a") as f:
                 f.write(json.dumps(row) + "\n")
             ok = row["truth"] is not None and row["truth"]["success"]

@@ -23,15 +23,16 @@ PIVOT_SCENE = "grasping_pivot_test.yaml"
 
 
 def _receive(src, cell, ticks):
-    """Tick the in-process cell; the new samples the subscriber got, each with the true pose at
-    its capture and the wall time it arrived."""
+    """Tick the in-process cell; the samples captured in these ticks that the subscriber got, each
+    with the true pose at its capture and the wall time it arrived."""
     got, truth = [], {}
     for _ in range(ticks):
+        before = cell.feed.last
         cell.tick()
-        if cell.feed.last is not None:
-            truth.setdefault(cell.feed.last.t, cell.object_pose())
+        if cell.feed.last is not before:                  # a frame was captured in this tick
+            truth[cell.feed.last.t] = cell.object_pose()
         s = src.latest()
-        if s is not None and (not got or s.t != got[-1][0].t):
+        if s is not None and s.t in truth and (not got or s.t != got[-1][0].t):
             got.append((s, truth[s.t], time.time()))
     return got
 
