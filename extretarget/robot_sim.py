@@ -58,7 +58,7 @@ PREFIX = "robot0_"
 #: face); the noslip post-solver (10 iterations) did not stop it. Elliptic cones with a frictional
 #: impedance 10x the normal one (MuJoCo's documented remedy against slip) do: the box follows.
 IMPRATIO = 10.0
-STALL_MARGIN = 0.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
+STALL_MARGIN = 1.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
 
 
 @dataclass(frozen=True)
@@ -280,8 +280,8 @@ class RobotCell:
 
         # A frame is a period plus the latency old when the next one arrives; on top, the cell's
         # process stalls (robot and stream together) on a loaded 2-core machine (measured: frame
-        # gaps median 33 ms, max 89 ms idle at load 9.6; 285 ms during a trial at load 12), which is
-        # not a tracker fault.
+        # gaps median 33 ms, max 89 ms idle at load 9.6; 0.3-0.9 s during Table I trials at load
+        # 13, robot and stream frozen together), which is not a tracker fault.
         max_age = self.options.latency + 1.0 / self.options.perception_hz + STALL_MARGIN
         return RobotConfig(model="fr3", fci_host=self.hostname, realtime="ignore",
                            pose_source=PoseSourceConfig(address=self.publisher.endpoint,
