@@ -388,38 +388,22 @@ class RobotSimProcess:
 
 def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = None, seed: int = 0,
                pose_noise=(0.0, 0.0), latency: float = 0.0):
-    """One trial of Algorithm 1 on the FrankaBackend against a fresh cell (a subprocess), judged by
-    the cell on MuJoCo's true pose. Returns (TrialResult, TRUTH dict). The plan is built once and
-    given to both (the cell needs it for a scene without a task goal)."""
-    from .backends.franka import FrankaBackend
-    from .backends.safety import SafetyStop
-    from .execute import run_plan
-    from .formats import TrialResult, load_demo, load_scene
-    from .formats.robot_config import load_robot_config
+    """One trial of `execute --backend franka` (robot_trial.run_robot_trial) against a fresh cell (a
+    subprocess), judged by the cell on MuJoCo's true pose. Returns (TrialResult, TRUTH dict). The
+    plan is built once and given to both (the cell needs it for a scene without a task goal)."""
+    from .formats import load_demo, load_scene
     from .retarget.plan import build_plan
+    from .robot_trial import run_robot_trial
 
     scene_m = load_scene(scene)
     if object is not None:
         scene_m = scene_m.with_object(object)
-    demo_m = load_demo(demo)
-    plan = build_plan(demo_m, scene_m, seed=seed)
     plan_path = Path(workdir) / "plan.yaml"
-    dump_yaml(to_yaml_dict(plan), plan_path)
-    result = TrialResult(scene=str(scene), demo=str(demo), object=scene_m.object.name, task=demo_m.name,
-                         backend="franka", judged_on="observed", retarget_x=True, seed=seed, pose_noise=list(map(float, pose_noise)),
-                         push="designed", start_jitter=[0.0, 0.0], success=False)
-    t0 = time.time()
+    dump_yaml(to_yaml_dict(build_plan(load_demo(demo), scene_m, seed=seed)), plan_path)
     with RobotSimProcess(scene, workdir, pose_noise=pose_noise, latency=latency, seed=seed,
                          object=object, plan=plan_path) as cell:
-        with FrankaBackend(load_robot_config(cell.config_path), scene_m) as backend:
-            try:
-                run_plan(backend, scene_m, plan, seed, result)
-            except SafetyStop as e:                    # the backend stopped the robot: a failed trial
-                current = plan.steps[min(len(result.steps), len(plan.steps) - 1)].primitive   # the one running
-                result.aborted, result.safety_stop = True, backend.stop_record
-                result.failure_reason, result.failed_primitive = f"safety stop: {e.reason}", current
-            result.sim_time = backend.time()
-    result.wall_time = time.time() - t0
+        result = run_robot_trial(demo, scene, cell.config_path, object=object, seed=seed, plan=plan_path,
+                                 say=lambda _: None)
     return result, cell.truth
 
 

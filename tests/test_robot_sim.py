@@ -136,14 +136,19 @@ def test_robot_sim_scene_without_goal_needs_the_plan(root, tmp_path):
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "r.yaml").exists()
 
 
-def test_pivot_grasp_by_the_wall_on_robot_sim_through_the_franka_backend(root, tmp_path):
-    """A whole trial (paper Table I, pivot-grasp): the PyBullet-tuned pivot and grasp on franky ->
-    franky-sim's MuJoCo, judged by the cell on the true pose."""
-    from extretarget.robot_sim import cell_trial
+def test_pivot_grasp_by_the_wall_through_execute_backend_franka_against_robot_sim(root, tmp_path):
+    """A whole trial (paper Table I, pivot-grasp) as a user runs it: robot-sim in one process,
+    `extretarget execute --backend franka --robot robot.yaml` in another; the PyBullet-tuned pivot
+    and grasp on franky -> franky-sim's MuJoCo, judged by the cell on the true pose."""
+    import json
 
-    result, truth = cell_trial(root / "demos" / "grasping_pivot.yaml", root / "scenes" / PIVOT_SCENE,
-                               tmp_path / "trial")
-    assert [s.primitive for s in result.steps] == ["pivot", "grasp"]
-    assert result.success, result.failure_reason
+    demo, scene = root / "demos" / "grasping_pivot.yaml", root / "scenes" / PIVOT_SCENE
+    with RobotSimProcess(scene, tmp_path / "cell") as cell:
+        r = subprocess.run([sys.executable, "-m", "extretarget", "execute", str(demo), str(scene),
+                            "--backend", "franka", "--robot", str(cell.config_path),
+                            "-o", str(tmp_path / "trial.json")], capture_output=True, text=True, timeout=900)
+    trial, truth = json.loads((tmp_path / "trial.json").read_text()), cell.truth
+    assert [s["primitive"] for s in trial["steps"]] == ["pivot", "grasp"]
+    assert r.returncode == 0 and trial["success"], trial["failure_reason"]
     assert truth["success"], truth["reason"]                 # lifted >= 5 cm on MuJoCo's true pose
     assert truth["final_pose"]["xyz"][2] > 0.1

@@ -12,8 +12,10 @@ robot that is real time; a libfranka simulator such as franky-sim runs below rea
 a loaded machine), and pacing by the wall clock would run the primitives fast in the robot's time.
 
 Safety (robot.yaml `safety`, `collision`, `relative_dynamics_factor`; see `backends.safety`):
-collision thresholds and the dynamics factor are set on connect; every target passes the fence, the
-joint-limit margins and the TCP speed limit before it reaches franky; refused targets stop the robot.
+collision thresholds and the dynamics factor are set on connect (franky applies the factor to its
+motion generators, not to the impedance trackers this backend streams to: here the TCP setpoint
+speed limit is what caps the speed); every target passes the fence, the joint-limit margins and the
+TCP speed limit before it reaches franky; refused targets stop the robot.
 The pose stream is watched every tick, and between ticks while `step()` waits (every ~1 ms): a
 pose older than `pose_source.max_age` (or an object not seen for longer) stops the robot. A robot
 error (a libfranka reflex, a lost connection) stops the trial with libfranka's reason. Stopping =
@@ -115,7 +117,6 @@ class FrankaBackend:
         self._grip_pending_load = False
         self._load = 0.0
         self._last_seen: PoseSample | None = None
-        self._last_seen_wall = 0.0                      # when it arrived, wall clock
         self._stopped = False
         self.steps = 0
 
@@ -137,9 +138,13 @@ class FrankaBackend:
         self._t0 = self._robot_time()
         self._t_tick = 0.0
         self._read_state()
-        self.wrench_bias = self._wrench()
+        self.wrench_bias = self._F_ext.copy()           # at rest, in free space
         self.q_connect = self._state.q.copy()
-        self._wait_first_pose(first_pose_timeout)
+        try:
+            self._wait_first_pose(first_pose_timeout)
+        except SafetyStop:
+            self.poses.close()
+            raise
 
     # ------------------------------------------------------------------------------ connection
     def _joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
@@ -162,9 +167,12 @@ class FrankaBackend:
         return bool(self.robot.recover_from_errors())
 
     def close(self) -> None:
-        """Stop the robot (graceful torque stop) and let go of the sockets; the gripper keeps its grip."""
+        """Stop the robot (graceful torque stop) and let go of the sockets; the gripper keeps its grip
+        (the robot connection stays readable: `robot.state`)."""
         try:
             self._end_tracker()
+        except Exception as e:      # a lost link: the robot itself stops a motion it no longer hears
+            log.warning("stopping the robot: %s: %s", type(e).__name__, e)
         finally:
             self.poses.close()
 
@@ -176,14 +184,20 @@ class FrankaBackend:
 
     # ------------------------------------------------------------------------------ observation
     def _robot_time(self) -> float:
-        return self.robot.state.time.to_sec()
+        try:
+            return self.robot.state.time.to_sec()
+        except Exception as e:          # franky raises RuntimeError("Net Exception") once the link is gone
+            self._robot_fault(f"{type(e).__name__}: {e}")
 
     def time(self) -> float:
         return self._robot_time() - self._t0
 
     def _read_state(self) -> None:
-        s = self.robot.state
-        cart = self.robot.current_cartesian_state
+        try:
+            s = self.robot.state
+            cart = self.robot.current_cartesian_state
+        except Exception as e:
+            self._robot_fault(f"{type(e).__name__}: {e}")
         tw = cart.velocity.end_effector_twist
         self._state = RobotState(q=np.asarray(s.q, dtype=float), dq=np.asarray(s.dq, dtype=float),
                                  width=float(self.gripper.width),
@@ -193,9 +207,6 @@ class FrankaBackend:
     def robot_state(self) -> RobotState:
         return self._state
 
-    def _wrench(self) -> np.ndarray:
-        return self._F_ext.copy()
-
     def contact_force(self, what: str) -> float:
         """|f| of the one wrench estimate, for "object" and "env" alike (module docstring)."""
         return float(np.linalg.norm(self._F_ext[:3] - self.wrench_bias[:3]))
@@ -203,7 +214,7 @@ class FrankaBackend:
     def _poll_poses(self) -> None:
         s = self.poses.latest()
         if s is not None and s.seen and (self._last_seen is None or s.t > self._last_seen.t):
-            self._last_seen, self._last_seen_wall = s, _time.time()
+            self._last_seen = s
 
     def _pose_age(self) -> float:
         """Age of the newest pose in which the object was seen (capture time, publisher's clock:
@@ -363,6 +374,18 @@ class FrankaBackend:
             return
         tracker, self._tracker, self._kind = self._tracker, None, None
         tracker.stop(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP))
+        self._wait_rest()
+
+    def _wait_rest(self, timeout: float = 1.0) -> float | None:
+        """Wait until the TCP moves slower than REST_SPEED; the wall time it was reached (None: not
+        within `timeout`)."""
+        deadline = _time.time() + timeout
+        while _time.time() < deadline:
+            v = np.asarray(self.robot.current_cartesian_state.velocity.end_effector_twist.linear)
+            if np.linalg.norm(v) < REST_SPEED:
+                return _time.time()
+            _time.sleep(0.001)
+        return None
 
     # ------------------------------------------------------------------------------ watchdog
     def _watch(self) -> None:
@@ -373,22 +396,28 @@ class FrankaBackend:
         self._poll_poses()
         age = self._pose_age()
         if age > self.max_age:
-            what = "not seen" if self.poses.latest() is not None and not self.poses.latest().seen else "no new pose"
+            newest = self.poses.latest()
+            what = "not seen" if newest is not None and not newest.seen else "no new pose"
             self.halt(f"pose stream: {what} of '{self.poses.object}' for {age * 1000:.0f} ms "
                       f"(limit pose_source.max_age = {self.max_age * 1000:.0f} ms)")
             raise SafetyStop(self.stop_record["reason"])
 
-    def _robot_fault(self) -> None:
-        """The tracker lost control: libfranka's exception (a reflex, a network loss) says why."""
+    def _robot_fault(self, reason: str | None = None) -> None:
+        """The robot stopped us: the tracker lost control (a reflex: libfranka's exception says why)
+        or the link to the robot is gone (`reason`). Recorded, raised, never recovered here."""
         self._tracker, self._kind = None, None
-        try:
-            self.robot.join_motion()
-            reason = "the robot left control without an error"
-        except Exception as e:         # franky.ControlException and kin: the libfranka reason
-            reason = f"{type(e).__name__}: {e}"
-        errors = self.robot.state.last_motion_errors
+        if reason is None:
+            try:
+                self.robot.join_motion()
+                reason = "the robot left control without an error"
+            except Exception as e:     # franky.ControlException and kin: the libfranka reason
+                reason = f"{type(e).__name__}: {e}"
+            try:
+                reason += f"; errors: {self.robot.state.last_motion_errors}"
+            except Exception:          # the link may be gone too
+                pass
         self._stopped = True
-        self.stop_record = {"reason": f"robot error (libfranka): {reason}; errors: {errors}; "
+        self.stop_record = {"reason": f"robot error (libfranka): {reason}; "
                                       "not recovered (recover_from_errors only when asked)"}
         raise SafetyStop(self.stop_record["reason"])
 
@@ -401,14 +430,8 @@ class FrankaBackend:
         if self._tracker is not None and self.robot.is_in_control:
             self.robot.move(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP),
                             asynchronous=True)
-        t_rest = None
-        deadline = t_halt + 1.0
-        while _time.time() < deadline:
-            v = np.asarray(self.robot.current_cartesian_state.velocity.end_effector_twist.linear)
-            if np.linalg.norm(v) < REST_SPEED:
-                t_rest, r_rest = _time.time(), self.time()
-                break
-            _time.sleep(0.001)
+        t_rest = self._wait_rest()
+        r_rest = self.time()
         if self._tracker is not None:
             self._tracker, self._kind = None, None
             try:

@@ -15,7 +15,7 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.527
+  solve_ms: 0.56
 - primitive: push
   start:
     xyz: [0.6400127500075001, 0.239999, 0.03500000000000002]
@@ -29,5 +29,5 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.361
-diagnostics: {total_solve_ms: 0.888, restarts: 0}
+  solve_ms: 0.45
+diagnostics: {total_solve_ms: 1.01, restarts: 0}

@@ -15,7 +15,7 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.523
+  solve_ms: 0.615
 - primitive: push
   start:
     xyz: [0.6400127500075001, 0.239999, 0.032500000000000015]
@@ -29,5 +29,5 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.364
-diagnostics: {total_solve_ms: 0.887, restarts: 0}
+  solve_ms: 0.46
+diagnostics: {total_solve_ms: 1.075, restarts: 0}

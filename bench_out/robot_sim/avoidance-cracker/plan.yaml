@@ -15,7 +15,7 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 5.142
+  solve_ms: 1.104
 - primitive: push
   start:
     xyz: [0.6400127500075001, 0.239999, 0.030000000000000013]
@@ -29,5 +29,5 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.466
-diagnostics: {total_solve_ms: 5.608, restarts: 0}
+  solve_ms: 0.403
+diagnostics: {total_solve_ms: 1.507, restarts: 0}

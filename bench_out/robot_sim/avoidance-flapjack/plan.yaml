@@ -15,7 +15,7 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.541
+  solve_ms: 0.832
 - primitive: push
   start:
     xyz: [0.6400127500075001, 0.239999, 0.02250000000000001]
@@ -29,5 +29,5 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.367
-diagnostics: {total_solve_ms: 0.908, restarts: 0}
+  solve_ms: 0.546
+diagnostics: {total_solve_ms: 1.378, restarts: 0}

@@ -15,7 +15,7 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.572
+  solve_ms: 0.551
 - primitive: push
   start:
     xyz: [0.6400127500075001, 0.239999, 0.027500000000000014]
@@ -29,5 +29,5 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.457
-diagnostics: {total_solve_ms: 1.029, restarts: 0}
+  solve_ms: 0.397
+diagnostics: {total_solve_ms: 0.948, restarts: 0}

@@ -15,7 +15,7 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.612
+  solve_ms: 0.621
 - primitive: push
   start:
     xyz: [0.6400127500075001, 0.239999, 0.025000000000000012]
@@ -29,5 +29,5 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.476
-diagnostics: {total_solve_ms: 1.088, restarts: 0}
+  solve_ms: 0.428
+diagnostics: {total_solve_ms: 1.049, restarts: 0}

@@ -15,7 +15,7 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.547
+  solve_ms: 0.753
 - primitive: push
   start:
     xyz: [0.6400127500075001, 0.239999, 0.025000000000000012]
@@ -29,5 +29,5 @@ steps:
     object_env: [ground]
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.68
-diagnostics: {total_solve_ms: 1.227, restarts: 0}
+  solve_ms: 0.574
+diagnostics: {total_solve_ms: 1.327, restarts: 0}

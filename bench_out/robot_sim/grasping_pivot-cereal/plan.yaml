@@ -19,7 +19,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0073, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.646
+  solve_ms: 4.131
 - primitive: grasp
   start:
     xyz: [0.715, 0.059963999999999996, 0.13500000000000004]
@@ -35,5 +35,5 @@ steps:
   robot_q: [-0.1627178848317174, 0.6241863809023127, 0.32862288286321484, -1.4019692460642867, -0.20819667113284945,
     1.9921050743457114, 2.549594355770588, 0.08]
   residuals: {grasp_mm: 0.0001, grasp_deg: 0.0, collision_free_mm: 0.0, joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.549
-diagnostics: {total_solve_ms: 4.195, restarts: 0}
+  solve_ms: 2.593
+diagnostics: {total_solve_ms: 6.724, restarts: 0}

@@ -19,7 +19,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0088, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.74
+  solve_ms: 2.973
 - primitive: grasp
   start:
     xyz: [0.7175, 0.059963999999999996, 0.09000000000000002]
@@ -35,5 +35,5 @@ steps:
   robot_q: [0.20902167947846836, 0.7164062240608776, -0.16165203212594448, -1.4596351672215708, 0.1279674905180409,
     2.165731635786747, -0.770737801398567, 0.075]
   residuals: {grasp_mm: 0.0, grasp_deg: 0.0, collision_free_mm: 0.0, joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.489
-diagnostics: {total_solve_ms: 4.229, restarts: 0}
+  solve_ms: 1.674
+diagnostics: {total_solve_ms: 4.647, restarts: 0}

@@ -19,7 +19,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0082, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.516
+  solve_ms: 3.078
 - primitive: grasp
   start:
     xyz: [0.72, 0.059963999999999996, 0.10500000000000002]
@@ -35,5 +35,5 @@ steps:
   robot_q: [0.21370554707621378, 0.6866278205831338, -0.1711710875051959, -1.4301012667461004, 0.12587064140886514,
     2.1060307883982707, -0.7690457235194678, 0.06999999999999999]
   residuals: {grasp_mm: 0.0, grasp_deg: 0.0, collision_free_mm: 0.0, joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.411
-diagnostics: {total_solve_ms: 3.927, restarts: 0}
+  solve_ms: 1.468
+diagnostics: {total_solve_ms: 4.546, restarts: 0}

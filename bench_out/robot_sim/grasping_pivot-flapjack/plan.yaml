@@ -19,7 +19,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0084, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 38.817
+  solve_ms: 2.812
 - primitive: grasp
   start:
     xyz: [0.7274999999999999, 0.059963999999999996, 0.09500000000000003]
@@ -35,5 +35,5 @@ steps:
   robot_q: [-0.12754864787858905, 0.7518493667700175, 0.2816744730395186, -1.392496925855156, -0.22350800041761534,
     2.113120796533563, 2.553727526157323, 0.055]
   residuals: {grasp_mm: 0.0, grasp_deg: 0.0, collision_free_mm: 0.0, joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.687
-diagnostics: {total_solve_ms: 40.504, restarts: 0}
+  solve_ms: 1.581
+diagnostics: {total_solve_ms: 4.393, restarts: 0}

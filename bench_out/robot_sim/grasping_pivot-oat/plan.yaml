@@ -19,7 +19,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0083, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 3.183
+  solve_ms: 2.797
 - primitive: grasp
   start:
     xyz: [0.7225, 0.059963999999999996, 0.10000000000000003]
@@ -35,5 +35,5 @@ steps:
   robot_q: [0.20919243601384394, 0.7074385919349062, -0.16638724538510188, -1.4209592446727164, 0.1263728513549299,
     2.1179725937442644, -0.7691636938425117, 0.065]
   residuals: {grasp_mm: 0.0, grasp_deg: 0.0, collision_free_mm: 0.0, joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.699
-diagnostics: {total_solve_ms: 4.882, restarts: 0}
+  solve_ms: 1.523
+diagnostics: {total_solve_ms: 4.32, restarts: 0}

@@ -16,7 +16,7 @@ steps:
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.711
+  solve_ms: 0.793
 - primitive: pivot
   start:
     xyz: [0.615, -0.039973, 0.034999999999999996]
@@ -34,7 +34,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0062, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.469
+  solve_ms: 2.803
 - primitive: pull
   start:
     xyz: [0.7150000000000001, -0.03996743899438994, 0.13500000000000004]
@@ -51,5 +51,5 @@ steps:
     1.936358112129423, 0.7170424201288457, 0.0]
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0, top_mm: 0.0, top_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.634
-diagnostics: {total_solve_ms: 4.814, restarts: 0}
+  solve_ms: 1.833
+diagnostics: {total_solve_ms: 5.429, restarts: 0}

@@ -2,7 +2,7 @@ model: fr3
 fci_host: 127.0.0.1
 realtime: ignore
 relative_dynamics_factor: 0.15
-pose_source: {kind: zmq, address: 'tcp://127.0.0.1:37035', object: cereal, max_age: 0.2833333333333333}
+pose_source: {kind: zmq, address: 'tcp://127.0.0.1:41215', object: cereal, max_age: 0.5333333333333333}
 safety:
   workspace:
     min: [0.15, -0.6, 0.0]

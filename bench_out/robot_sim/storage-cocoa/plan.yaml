@@ -16,7 +16,7 @@ steps:
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.703
+  solve_ms: 0.73
 - primitive: pivot
   start:
     xyz: [0.66, -0.039973, 0.032499999999999994]
@@ -34,7 +34,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0079, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.476
+  solve_ms: 2.648
 - primitive: pull
   start:
     xyz: [0.7175, -0.03996743899438994, 0.09000000000000002]
@@ -51,5 +51,5 @@ steps:
     2.112984818239579, 0.7149499611647745, 0.0]
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0, top_mm: 0.0, top_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.668
-diagnostics: {total_solve_ms: 4.847, restarts: 0}
+  solve_ms: 1.711
+diagnostics: {total_solve_ms: 5.089, restarts: 0}

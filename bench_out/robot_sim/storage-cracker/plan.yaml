@@ -16,7 +16,7 @@ steps:
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.78
+  solve_ms: 0.773
 - primitive: pivot
   start:
     xyz: [0.645, -0.039973, 0.029999999999999992]
@@ -34,7 +34,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0072, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.73
+  solve_ms: 2.549
 - primitive: pull
   start:
     xyz: [0.72, -0.03996743899438994, 0.10500000000000002]
@@ -51,5 +51,5 @@ steps:
     2.0494983682271877, 0.7160511965878019, 0.0]
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0, top_mm: 0.0, top_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.76
-diagnostics: {total_solve_ms: 5.27, restarts: 0}
+  solve_ms: 1.736
+diagnostics: {total_solve_ms: 5.058, restarts: 0}

@@ -16,7 +16,7 @@ steps:
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.721
+  solve_ms: 0.85
 - primitive: pivot
   start:
     xyz: [0.6549999999999999, -0.039973, 0.022499999999999996]
@@ -34,7 +34,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0075, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.517
+  solve_ms: 3.217
 - primitive: pull
   start:
     xyz: [0.7275, -0.03996743899438994, 0.09500000000000003]
@@ -51,5 +51,5 @@ steps:
     2.0692486356389583, 0.7164511064928677, 0.0]
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0, top_mm: 0.0, top_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.673
-diagnostics: {total_solve_ms: 4.911, restarts: 0}
+  solve_ms: 2.006
+diagnostics: {total_solve_ms: 6.073, restarts: 0}

@@ -2,7 +2,7 @@ model: fr3
 fci_host: 127.0.0.1
 realtime: ignore
 relative_dynamics_factor: 0.15
-pose_source: {kind: zmq, address: 'tcp://127.0.0.1:42299', object: flapjack, max_age: 0.2833333333333333}
+pose_source: {kind: zmq, address: 'tcp://127.0.0.1:32993', object: flapjack, max_age: 1.5333333333333334}
 safety:
   workspace:
     min: [0.15, -0.6, 0.0]

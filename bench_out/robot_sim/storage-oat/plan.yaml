@@ -16,7 +16,7 @@ steps:
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.759
+  solve_ms: 0.753
 - primitive: pivot
   start:
     xyz: [0.6499999999999999, -0.039973, 0.027499999999999993]
@@ -34,7 +34,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0073, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.807
+  solve_ms: 2.711
 - primitive: pull
   start:
     xyz: [0.7225, -0.03996743899438994, 0.10000000000000003]
@@ -51,5 +51,5 @@ steps:
     2.062837306720119, 0.7160513448085599, 0.0]
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0, top_mm: 0.0, top_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.841
-diagnostics: {total_solve_ms: 5.407, restarts: 0}
+  solve_ms: 1.803
+diagnostics: {total_solve_ms: 5.267, restarts: 0}

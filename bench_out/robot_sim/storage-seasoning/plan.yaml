@@ -16,7 +16,7 @@ steps:
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.804
+  solve_ms: 0.815
 - primitive: pivot
   start:
     xyz: [0.6625000000000001, -0.039973, 0.024999999999999994]
@@ -34,7 +34,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0078, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.687
+  solve_ms: 3.02
 - primitive: pull
   start:
     xyz: [0.725, -0.03996743899438994, 0.08750000000000002]
@@ -51,5 +51,5 @@ steps:
     2.103576256720445, 0.71582189000075, 0.0]
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0, top_mm: 0.0, top_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.709
-diagnostics: {total_solve_ms: 5.2, restarts: 0}
+  solve_ms: 2.051
+diagnostics: {total_solve_ms: 5.886, restarts: 0}

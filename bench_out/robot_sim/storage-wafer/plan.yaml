@@ -16,7 +16,7 @@ steps:
     robot_object: none
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0}
-  solve_ms: 0.701
+  solve_ms: 0.924
 - primitive: pivot
   start:
     xyz: [0.635, -0.039973, 0.024999999999999994]
@@ -34,7 +34,7 @@ steps:
   residuals: {ground_mm: 0.0, ground_deg: 0.0, wall_mm: 0.0, wall_deg: 0.0, wall_penetration_mm: 0.0,
     wall_overhang_mm: 0.0, penetration_mm: 0.0, antipodal_mm: 0.0067, antipodal_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 2.564
+  solve_ms: 3.331
 - primitive: pull
   start:
     xyz: [0.7250000000000001, -0.03996743899438994, 0.11500000000000003]
@@ -51,5 +51,5 @@ steps:
     1.9968720144542687, 0.7170865371927314, 0.0]
   residuals: {ground_mm: 0.0, ground_deg: 0.0, penetration_mm: 0.0, top_mm: 0.0, top_deg: 0.0, collision_free_mm: 0.0,
     joint_limits_deg: 0.0, joint_limits_mm: 0.0}
-  solve_ms: 1.756
-diagnostics: {total_solve_ms: 5.021, restarts: 0}
+  solve_ms: 2.25
+diagnostics: {total_solve_ms: 6.505, restarts: 0}
