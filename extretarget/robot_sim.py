@@ -15,8 +15,8 @@ Physics (MuJoCo, an engine independent of the PyBullet one the primitives were t
   matter when the hand slides on a fixture.
 - MuJoCo's soft contacts (default solref 0.02 1, condim 3) with elliptic friction cones and
   impratio 10 (`IMPRATIO`: the default pyramidal cone lets a pressed contact creep, PyBullet's
-  friction does not), franky-sim's 1 ms step; the two fingers do not collide with each other (a closed gripper otherwise makes 16 contacts
-  a step). Boxes only (every catalogue object is one).
+  friction does not), franky-sim's 1 ms step; the two fingers do not collide with each other (a
+  closed gripper otherwise makes 16 contacts a step). Boxes only (every catalogue object is one).
 - external wrench: franky-sim reports O_F_ext_hat_K as zero; here it is the sum of MuJoCo's contact
   forces on the hand and fingers from anything not the robot (the environment's wrench on the robot,
   force and torque about the stiffness frame K, in W; K_F_ext_hat_K the same in K). Hardware reports
@@ -248,13 +248,8 @@ class RobotCell:
 
     def __exit__(self, *exc) -> None:
         while self._stack:
-            item = self._stack.pop()
-            if hasattr(item, "cleanup"):
-                item.cleanup()
-            elif hasattr(item, "close"):
-                item.close()
-            else:
-                item.__exit__(None, None, None)
+            item = self._stack.pop()              # the publisher, the server, the simulator
+            item.close() if hasattr(item, "close") else item.cleanup()
 
     @property
     def hostname(self) -> str:
