@@ -56,21 +56,28 @@ def record_demo(
     from_log: Optional[Path] = typer.Option(None, "--from-log", metavar="LOG",
                                             help="Import a tracker log (CSV or JSON lines; see "
                                             "extretarget.demos.tracker_log for the columns)."),
-    scene: Optional[Path] = typer.Option(None, "--scene", help="Demo scene of the log (with --from-log)."),
+    from_video: Optional[Path] = typer.Option(None, "--from-video", metavar="VIDEO",
+                                              help="Track the scene object's tags through a video (needs "
+                                              "--camera, --tags, --scene; the perception extra)."),
+    camera: Optional[Path] = typer.Option(None, "--camera", help="camera.yaml (with --from-video)."),
+    tags: Optional[Path] = typer.Option(None, "--tags", help="tags.yaml (with --from-video)."),
+    scene: Optional[Path] = typer.Option(None, "--scene", help="Demo scene of the log or video "
+                                         "(with --from-log / --from-video)."),
     primitives: Optional[str] = typer.Option(None, "--primitives", metavar="P1,P2,..",
                                              help="The demonstrator's labels, e.g. push,pivot,grasp "
-                                             "(with --from-log; proposed by segmentation if omitted)."),
+                                             "(with --from-log / --from-video; proposed by segmentation if omitted)."),
     extrinsic: Optional[Path] = typer.Option(None, "--extrinsic", metavar="X_WC.yaml",
                                              help="Camera pose in the world if the log is in the camera frame: "
                                              "{xyz, quat_xyzw}, {matrix: 4x4} or a 4x4 list."),
     name: Optional[str] = typer.Option(None, "--name", help="Demo name (default: the output file stem)."),
 ):
-    """Record a demonstration: scripted in simulation, or imported from a pose-tracker log."""
+    """Record a demonstration: scripted in simulation, imported from a pose-tracker log, or tracked
+    from a video of tagged objects."""
     from ..formats import FormatError, dump_yaml, load_scene, to_yaml_dict
     from . import record, segment, tracker_log
 
-    if (from_sim is None) == (from_log is None):
-        _fail("give exactly one of --from-sim SCENE or --from-log LOG")
+    if sum(x is not None for x in (from_sim, from_log, from_video)) != 1:
+        _fail("give exactly one of --from-sim SCENE, --from-log LOG or --from-video VIDEO")
     name = name or output.stem
     try:
         if from_sim is not None:
@@ -96,23 +103,53 @@ def record_demo(
                           f"{rec.max_track_err * 1e3:.1f} mm, max drift at rest "
                           f"{max(rec.rest_drift, default=0) * 1e3:.2f} mm", highlight=False)
             return
+        source = from_log or from_video
         if scene is None:
-            _fail("--from-log needs --scene SCENE (the demo scene)")
+            _fail(f"--from-{'log' if from_log else 'video'} needs --scene SCENE (the demo scene)")
         scene_model = load_scene(scene)
         labels = [p.strip() for p in primitives.split(",")] if primitives else None
-        track = tracker_log.read_log(from_log)
-        if extrinsic is not None:
-            track = track.transformed(tracker_log.load_extrinsic(extrinsic))
+        if from_log is not None:
+            track = tracker_log.read_log(from_log)
+            if extrinsic is not None:
+                track = track.transformed(tracker_log.load_extrinsic(extrinsic))
+            notes = f"imported from {from_log}" + (f" with extrinsic {extrinsic}" if extrinsic else "")
+        else:
+            if camera is None or tags is None:
+                _fail("--from-video needs --camera camera.yaml and --tags tags.yaml")
+            track, notes = _track_video(from_video, camera, tags, scene_model.object.name)
         _warn(track.warnings)
-        raw = tracker_log.demo_from_track(track, scene, output, name=name, primitives=labels,
-                                          notes=f"imported from {from_log}"
-                                          + (f" with extrinsic {extrinsic}" if extrinsic else ""))
+        raw = tracker_log.demo_from_track(track, scene, output, name=name, primitives=labels, notes=notes)
         result = segment.segment_demo(raw, scene_model)
         demo = segment.apply(raw, result)
     except (FormatError, ValueError) as e:  # FormatError, SegmentationError, DemonstratorError
         _fail(str(e))
     dump_yaml(to_yaml_dict(demo), output)
-    _print_segments(result, f"{from_log} -> {output}")
+    _print_segments(result, f"{source} -> {output}")
+
+
+def _track_video(video: Path, camera: Path, tags: Path, obj: str):
+    """The world-frame track of `obj` in a video (frames where it was not seen are gaps), and notes."""
+    from rich.progress import Progress
+
+    from ..formats import FormatError
+    from ..perception import require_opencv
+    from ..perception.config import load_camera, load_tags
+    from ..perception.video import track_video
+
+    require_opencv()
+    cam, tag_set = load_camera(camera), load_tags(tags)
+    if obj not in tag_set.objects:
+        raise FormatError(tags, "tags", None, f"no tag is on the scene's object {obj!r} (tags.yaml has "
+                          + ", ".join(repr(o) for o in tag_set.objects) + ")")
+    with Progress(console=err_console, transient=True) as bar:
+        job = bar.add_task(f"tracking {video.name}", total=None)
+        tv = track_video(video, cam, tag_set, [obj], camera_path=camera,
+                         progress=lambda k, n: bar.update(job, completed=k, total=n or None))[obj]
+    gaps = tv.gaps()
+    console.print(f"tracked {obj} in {int(tv.seen.sum())} of {len(tv.t)} frames ({len(tv.t) / tv.seconds:.0f} "
+                  f"frames/s); not seen in {len(gaps)} stretch(es)"
+                  + (": " + ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in gaps[:10]) if gaps else ""), highlight=False)
+    return tv.track(str(video)), f"tracked from {video} (camera {camera}, tags {tags})"
 
 
 def segment(

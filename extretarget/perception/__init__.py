@@ -10,3 +10,12 @@
 
 OpenCV (`pip install extretarget[perception]`) is imported only inside these modules' functions.
 """
+
+
+def require_opencv():
+    """cv2, or a one-line error saying how to get it (the CLI prints it, exit 2)."""
+    try:
+        import cv2
+    except ImportError:
+        raise ValueError("the tag tracker needs OpenCV (the perception extra): pip install opencv-python-headless") from None
+    return cv2

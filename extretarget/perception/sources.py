@@ -86,7 +86,7 @@ class RealSense:
             import pyrealsense2 as rs
         except ImportError as e:
             raise FormatError("realsense", "", None, f"pyrealsense2 is not usable ({e}); "
-                              "pip install extretarget[realsense]") from None
+                              "pip install pyrealsense2 (the realsense extra)") from None
         self.rs, self.size = rs, size
         cfg = rs.config()
         if serial:

@@ -1,0 +1,44 @@
+"""Render the tag-tracker test videos: the scripted demonstrator of every Table I demo (as
+`record-demo --from-sim`) filmed at 640x480 with tagged boxes, a hand hiding the object for 0.6 s,
+and the ground truth. One directory per task: VIDEO, camera.yaml, tags.yaml, truth.csv, meta.yaml,
+the tagged box (OBJ + texture atlas).
+
+    python scripts/render_tag_videos.py [-o out/videos] [--tasks avoidance,storage,...] [--fourcc FFV1]
+
+Then `python -m extretarget.perception.evaluate out/videos/*` compares the tracker with the truth.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.progress import Progress
+
+from extretarget.perception.synth import VideoSpec, render_demo
+
+ROOT = Path(__file__).resolve().parent.parent
+TABLE_I = {"avoidance": "avoidance_demo", "storage": "storage_demo", "grasping_pivot": "grasping_pivot_demo",
+           "grasping": "grasping_demo", "retrieval": "retrieval_demo"}
+SCENES = {**TABLE_I, "grasping_short": "grasping_short_demo"}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-o", "--out", type=Path, default=ROOT / "out" / "videos")
+    ap.add_argument("--tasks", default=",".join(TABLE_I), help="comma-separated, of: " + ", ".join(SCENES))
+    ap.add_argument("--fourcc", default="mp4v", help="mp4v (lossy .mp4, default) or FFV1 (lossless .avi)")
+    args = ap.parse_args()
+    spec = VideoSpec(fourcc=args.fourcc)
+    with Progress() as bar:
+        for task in args.tasks.split(","):
+            job = bar.add_task(task, total=None)
+            r = render_demo(ROOT / "scenes" / f"{SCENES[task]}.yaml", task, args.out / task, spec,
+                            progress=lambda i, n: bar.update(job, completed=i, total=n))
+            bar.console.print(f"{task}: {r.video} ({'-'.join(r.primitives)}, switches "
+                              + ", ".join(f"{x:.2f}" for x in r.switch_times)
+                              + f" s, hidden {r.hidden[0]:.2f}-{r.hidden[1]:.2f} s)")
+
+
+if __name__ == "__main__":
+    main()
