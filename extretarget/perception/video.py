@@ -26,7 +26,8 @@ class TrackedVideo:
     quat: np.ndarray         # (n, 4) xyzw, NaN where not seen
     n_tags: np.ndarray       # (n,) tags fused
     rejected: np.ndarray     # (n,) visible tags rejected as outliers
-    seconds: float           # wall time spent tracking
+    seconds: float           # wall time spent tracking (decoding included)
+    cpu_seconds: float       # process CPU time of the same
 
     def track(self, source: str = "") -> tracker_log.Track:
         """The seen frames as a Track (times from 0 = the first frame of the video, gaps kept);
@@ -64,7 +65,7 @@ def track_video(video: str | Path, camera: Camera, tags: TagSet, objects: list[s
     tracker = TagTracker(camera, tags, objects, params)
     rows: dict[str, list] = {o: [] for o in objects}
     ts = []
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     for k, t, img in src:
         ts.append(t)
         for est in tracker.update(img, t):
@@ -75,11 +76,11 @@ def track_video(video: str | Path, camera: Camera, tags: TagSet, objects: list[s
             rows[est.object].append((*p, *q, len(est.tags), len(est.rejected)))
         if progress is not None:
             progress(k + 1, src.frames)
-    seconds = time.perf_counter() - start
+    seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
     t = np.asarray(ts)
     out = {}
     for o in objects:
         a = np.asarray(rows[o], float).reshape(-1, 9)
         out[o] = TrackedVideo(o, t, np.isfinite(a[:, 0]), a[:, :3], a[:, 3:7], a[:, 7].astype(int),
-                              a[:, 8].astype(int), seconds)
+                              a[:, 8].astype(int), seconds, cpu)
     return out
