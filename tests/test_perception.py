@@ -245,3 +245,15 @@ def test_tags_of_another_object_exit_2(rendered, tmp_path):
     assert res.exit_code == 2 and "no tag is on the scene's object 'cracker'" in " ".join(res.output.split())
     with pytest.raises(FormatError):
         load_tags(tmp_path / "missing.yaml")
+
+
+def test_a_device_source_stamps_frames_with_the_wall_clock(rendered):
+    from extretarget.perception.sources import Device, open_source
+    # OpenCV's VideoCapture opens a file name like a device URL: a stand-in camera.
+    src = open_source(device=str(rendered.video))
+    assert isinstance(src, Device) and src.size == (640, 480)
+    frames = [(k, t) for k, t, _ in src]
+    t = np.array([t for _, t in frames])
+    assert len(frames) >= 100 and np.all(np.diff(t) >= 0) and abs(t[-1] - time.time()) < 60
+    with pytest.raises(FormatError, match="cannot open the camera device"):
+        open_source(device="/dev/no-such-camera")
