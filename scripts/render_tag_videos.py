@@ -21,6 +21,10 @@ ROOT = Path(__file__).resolve().parent.parent
 TABLE_I = {"avoidance": "avoidance_demo", "storage": "storage_demo", "grasping_pivot": "grasping_pivot_demo",
            "grasping": "grasping_demo", "retrieval": "retrieval_demo"}
 SCENES = {**TABLE_I, "grasping_short": "grasping_short_demo"}
+# Where a camera must stand higher: in retrieval the obstacles that box the object in hide its top tag
+# from the default viewpoint, leaving one 22-pixel side tag (12 mm depth error, p95 12.3 mm); from
+# here the top tag shows over them (p95 1.9 mm on every 12th frame).
+EYE_OFFSET = {"retrieval": (-0.35, -0.30, 0.60)}
 
 
 def main() -> None:
@@ -29,9 +33,11 @@ def main() -> None:
     ap.add_argument("--tasks", default=",".join(TABLE_I), help="comma-separated, of: " + ", ".join(SCENES))
     ap.add_argument("--fourcc", default="mp4v", help="mp4v (lossy .mp4, default) or FFV1 (lossless .avi)")
     args = ap.parse_args()
-    spec = VideoSpec(fourcc=args.fourcc)
     with Progress() as bar:
         for task in args.tasks.split(","):
+            spec = VideoSpec(fourcc=args.fourcc)
+            if task in EYE_OFFSET:
+                spec = VideoSpec(fourcc=args.fourcc, eye_offset=EYE_OFFSET[task])
             job = bar.add_task(task, total=None)
             r = render_demo(ROOT / "scenes" / f"{SCENES[task]}.yaml", task, args.out / task, spec,
                             progress=lambda i, n: bar.update(job, completed=i, total=n))
