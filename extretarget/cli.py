@@ -107,9 +107,10 @@ from .demos.cli import record_demo as _record_demo, segment as _segment  # noqa:
 app.command("record-demo")(_record_demo)
 app.command("segment")(_segment)
 
-from .perception.cli import track as _track  # noqa: E402
+from .perception.cli import calibrate_camera as _calibrate_camera, track as _track  # noqa: E402
 
 app.command("track")(_track)
+app.command("calibrate-camera")(_calibrate_camera)
 
 # ----------------------------------------------------------------------------- report (issue 5)
 from .report.cli import app as _report_app  # noqa: E402

@@ -20,7 +20,7 @@ from conftest import ROOT, SCENES
 cv2 = pytest.importorskip("cv2")
 
 from extretarget.cli import app  # noqa: E402
-from extretarget.formats import FormatError, load_demo  # noqa: E402
+from extretarget.formats import FormatError, load_demo, load_scene  # noqa: E402
 from extretarget.perception import evaluate, synth  # noqa: E402
 from extretarget.perception.config import load_camera, load_tags  # noqa: E402
 from extretarget.perception.tracker import (Detection, ObjectEstimator, PoseFilter, TagTracker,  # noqa: E402
@@ -257,3 +257,42 @@ def test_a_device_source_stamps_frames_with_the_wall_clock(rendered):
     assert len(frames) >= 100 and np.all(np.diff(t) >= 0) and abs(t[-1] - time.time()) < 60
     with pytest.raises(FormatError, match="cannot open the camera device"):
         open_source(device="/dev/no-such-camera")
+
+
+def test_calibrate_camera_from_rendered_charuco_views(tmp_path):
+    from extretarget.perception.calibrate import Board
+    board = Board()
+    obj, png = synth.write_board(board, tmp_path)
+    K = synth.pinhole(640, 480, 600.0)
+    X_WC = synth.look_at([0.0, 0.0, 0.5], [0.5, 0.0, 0.2])
+    r = synth.TagRenderer(load_scene(SCENE), K, (640, 480), X_WC, obj, png)
+    rng = np.random.default_rng(0)
+    paths = []
+    try:
+        for k in range(14):     # the card 0.45-0.6 m away, across the view, tilted up to 45 deg
+            uvz = np.array([rng.uniform(-0.25, 0.25), rng.uniform(-0.15, 0.15), rng.uniform(0.45, 0.6)])
+            R_C = pin.exp3(np.array([np.pi, 0, 0])) @ pin.exp3(np.radians(rng.uniform(-45, 45, 3)) * [1, 1, 0.3])
+            img = r.render(X_WC * pin.SE3(R_C, uvz * [uvz[2], uvz[2], 1]))
+            paths.append(tmp_path / f"view{k}.png")
+            cv2.imwrite(str(paths[-1]), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+    finally:
+        r.close()
+    pose = tmp_path / "X_WC.yaml"
+    pose.write_text(yaml.safe_dump({"xyz": X_WC.translation.tolist(),
+                                    "quat_xyzw": pin.Quaternion(X_WC.rotation).coeffs().tolist()}))
+    out = tmp_path / "camera.yaml"
+    res = CliRunner().invoke(app, ["calibrate-camera", *map(str, paths), "--extrinsic", str(pose), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    cam = load_camera(out)
+    assert abs(cam.K[0, 0] / 600.0 - 1) < 0.01 and abs(cam.K[1, 1] / 600.0 - 1) < 0.01, cam.K
+    assert np.abs(cam.K[:2, 2] - K[:2, 2]).max() < 8.0, cam.K          # the principal point is the loosest
+    assert np.allclose(cam.X_WC.X.homogeneous, X_WC.homogeneous, atol=1e-6)
+    # Bad input: one line, exit 2, nothing written.
+    junk = tmp_path / "junk.png"
+    junk.write_text("no image")
+    for args, msg in ((["--squares", "7by5"], "--squares must be NXxNY"), ([], f"{junk}: not a readable image"),
+                      (["--marker", "0.05"], "must be smaller than the square")):
+        bad = tmp_path / "bad.yaml"
+        res = CliRunner().invoke(app, ["calibrate-camera", *(map(str, paths[:5]) if args else [str(junk)]), *args,
+                                       "-o", str(bad)])
+        assert res.exit_code == 2 and msg in " ".join(res.output.split()) and not bad.exists(), res.output

@@ -115,3 +115,61 @@ def _write_log(path: Path, rows) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     np.savetxt(tmp, body, delimiter=",", fmt="%.9g", header="t,x,y,z,qx,qy,qz,qw", comments="")
     tmp.replace(path)
+
+
+def calibrate_camera(
+    images: list[Path] = typer.Argument(..., help="Images of a ChArUco board, or one video (every "
+                                        "--every-th frame is used)."),
+    output: Path = typer.Option(..., "-o", "--output", help="camera.yaml to write."),
+    squares: str = typer.Option("7x5", "--squares", metavar="NXxNY", help="Chessboard squares along x and y."),
+    square: float = typer.Option(0.04, "--square", help="Edge of a chessboard square, m."),
+    marker: float = typer.Option(0.03, "--marker", help="Edge of a marker, m."),
+    dictionary: str = typer.Option("DICT_4X4_50", "--dictionary", help="The board's ArUco dictionary."),
+    extrinsic: Optional[Path] = typer.Option(None, "--extrinsic", metavar="X_WC.yaml",
+                                             help="The camera pose in W: {xyz, quat_xyzw | rpy_deg}, "
+                                             "{matrix: 4x4} or a 4x4 list (default: identity, to edit)."),
+    every: int = typer.Option(10, "--every", min=1, help="With a video: use every N-th frame."),
+    name: Optional[str] = typer.Option(None, "--name", help="camera_name to write."),
+):
+    """Fit a camera's intrinsics (K, plumb_bob distortion) to views of a ChArUco board and write camera.yaml."""
+    import pinocchio as pin
+
+    from ..demos.tracker_log import load_extrinsic
+    from ..formats import FormatError, dump_yaml
+    from . import require_opencv
+
+    try:
+        cv2 = require_opencv()
+        from .calibrate import Board, calibrate
+        from .config import Camera, camera_yaml
+        try:
+            nx, ny = (int(v) for v in squares.lower().split("x"))
+        except ValueError:
+            raise ValueError(f"--squares must be NXxNY, e.g. 7x5, got {squares!r}") from None
+        X_WC = load_extrinsic(extrinsic) if extrinsic is not None else pin.SE3.Identity()
+        frames = list(_calibration_images(cv2, images, every))
+        cal = calibrate(frames, Board((nx, ny), square, marker, dictionary))
+    except (FormatError, ValueError) as e:
+        _fail(str(e))
+    data = camera_yaml(cal.K, cal.size, X_WC, name)
+    data["distortion_coefficients"]["data"] = cal.dist.tolist()
+    Camera.model_validate(data)
+    dump_yaml(data, output)
+    console.print(f"wrote {output}: {cal.views} views, reprojection rms {cal.rms_px:.3f} px, fx {cal.K[0, 0]:.1f} "
+                  f"fy {cal.K[1, 1]:.1f} cx {cal.K[0, 2]:.1f} cy {cal.K[1, 2]:.1f}", highlight=False)
+    if extrinsic is None:
+        err_console.print(f"[yellow]warning:[/] X_WC in {output} is the identity: set the camera's pose in W",
+                          highlight=False)
+
+
+def _calibration_images(cv2, paths: list[Path], every: int):
+    from ..formats import FormatError
+    from .sources import VideoFile
+    if len(paths) == 1 and paths[0].suffix.lower() not in (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff"):
+        yield from (img for k, _, img in VideoFile(paths[0]) if k % every == 0)
+        return
+    for p in paths:
+        img = cv2.imread(str(p)) if p.is_file() else None
+        if img is None:
+            raise FormatError(p, "", None, "no such file" if not p.is_file() else "not a readable image")
+        yield img

@@ -105,6 +105,25 @@ def write_tagged_box(extents, tags: list[dict], out_dir: Path, stem: str, px_per
     return obj, png
 
 
+def write_board(board, out_dir: Path, px_per_m: float = 2500.0, margin: float = 0.02) -> tuple[Path, Path]:
+    """A ChArUco board (`calibrate.Board`) as a flat card: an OBJ quad in its xy plane (facing +z,
+    centred on its frame) with a white margin, and its texture."""
+    import cv2
+    w, h = board.squares[0] * board.square, board.squares[1] * board.square
+    px = (round((w + 2 * margin) * px_per_m), round((h + 2 * margin) * px_per_m))
+    img = board.opencv().generateImage(px, marginSize=round(margin * px_per_m))
+    a, b = 0.5 * (w + 2 * margin), 0.5 * (h + 2 * margin)
+    lines = ["# ChArUco card"]
+    for x, y, u, v in ((-a, -b, 0, 0), (a, -b, 1, 0), (a, b, 1, 1), (-a, b, 0, 1)):
+        lines += [f"v {x:.6f} {y:.6f} 0", f"vt {u} {v}", "vn 0 0 1"]
+    lines += ["f 1/1/1 2/2/2 3/3/3", "f 1/1/1 3/3/3 4/4/4"]
+    out_dir.mkdir(parents=True, exist_ok=True)
+    obj, png = out_dir / "board.obj", out_dir / "board.png"
+    obj.write_text("\n".join(lines) + "\n")
+    cv2.imwrite(str(png), img)
+    return obj, png
+
+
 def look_at(eye, target, up=(0.0, 0.0, 1.0)) -> pin.SE3:
     """X_WC of an OpenCV camera at `eye` looking at `target` (image up toward `up`)."""
     eye, target = np.asarray(eye, float), np.asarray(target, float)
