@@ -76,7 +76,22 @@ def decode(data: bytes) -> PoseSample:
     return PoseSample(float(t), name, pin.SE3(R, xyz))
 
 
-class PosePublisher:
+class _Socket:
+    """A ZeroMQ socket owner usable as a context manager (closed on exit)."""
+
+    _sock = None
+
+    def close(self) -> None:
+        self._sock.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class PosePublisher(_Socket):
     """PUB socket bound to `address` (e.g. "tcp://127.0.0.1:5557")."""
 
     def __init__(self, address: str):
@@ -97,17 +112,9 @@ class PosePublisher:
     def publish(self, sample: PoseSample) -> None:
         self._sock.send(encode(sample))
 
-    def close(self) -> None:
-        self._sock.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
-class ZmqPoseSource:
+class ZmqPoseSource(_Socket):
     """Subscribes to a pose stream and keeps the newest sample of one object, mapped into W.
 
     `latest()` drains what has arrived (non-blocking, so it is cheap at the control rate) and returns
@@ -146,14 +153,6 @@ class ZmqPoseSource:
             self._latest = PoseSample(s.t, s.object, X)
         return self._latest
 
-    def close(self) -> None:
-        self._sock.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 __all__ = ["PoseSample", "PosePublisher", "ZmqPoseSource", "encode", "decode"]
