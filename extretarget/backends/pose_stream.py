@@ -113,7 +113,6 @@ class PosePublisher(_Socket):
         self._sock.send(encode(sample))
 
 
-
 class ZmqPoseSource(_Socket):
     """Subscribes to a pose stream and keeps the newest sample of one object, mapped into W.
 
@@ -152,7 +151,6 @@ class ZmqPoseSource(_Socket):
             X = s.X if (s.X is None or self.X_WC is None) else self.X_WC * s.X
             self._latest = PoseSample(s.t, s.object, X)
         return self._latest
-
 
 
 __all__ = ["PoseSample", "PosePublisher", "ZmqPoseSource", "encode", "decode"]
