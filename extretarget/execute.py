@@ -11,7 +11,11 @@
 
 Every outcome is a `formats.TrialResult`: infeasible plans, unreachable goals, an object knocked off
 the table or a primitive that times out give `success: false` with the reason and the failing
-primitive, never an exception. Bad input (unreadable files, unknown options) raises FormatError /
+primitive, never an exception. Also failures (the paper's assumptions, Sec. III): move_robot_to not
+reaching its waypoints (reason "move_robot_to: ..."), and any robot link pressing on the ground, wall
+or an obstacle above 20 N (a collision, naming link and body: a real Franka's reflex stops there);
+below that the contacts' peak force and time are recorded, as is the object striking an obstacle.
+A task goal that fails after every step succeeded is attributed to "task_goal". Bad input (unreadable files, unknown options) raises FormatError /
 ValueError as everywhere else.
 """
 
@@ -26,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import geometry
-from .formats import (LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
+from .formats import (ContactStat, LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
                       load_plan, load_scene)
 from .primitives import REGISTRY
 from .primitives.push import PUSH_KINDS, push_controller
@@ -50,15 +54,27 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
               retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
               gui: bool = False, start_jitter: tuple[float, float] = (0.0, 0.0),
-              push_policy: Path | None = None) -> TrialResult:
+              push_policy: Path | None = None, perturb=None, variant: dict | None = None) -> TrialResult:
     """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring).
 
     start_jitter (m, deg): the object is placed up to this far (uniformly, in x and y) and turned up
     to this much from the scene's initial pose, drawn from `seed` (like a person putting the object
     down for each hardware trial); 0 keeps the scene's pose exactly. push_policy: the learned push's
-    policy file (default: the shipped one)."""
+    policy file (default: the shipped one). perturb: model error of the simulated world
+    (`backends.perturb.Perturbation`, its dict, or `--perturb` text); its tracker noise, if set,
+    replaces pose_noise. variant: a drawn scene-family member (`families.apply_variant`)."""
+    from .backends.contact_monitor import COLLISION_FORCE, RobotCollision
+    from .backends.perturb import Perturbation
     from .backends.sim import ObjectKnockedOff, SimBackend
     from .retarget.plan import Infeasible, build_plan
+
+    if isinstance(perturb, str):
+        perturb = Perturbation.parse(perturb)
+    elif isinstance(perturb, dict):
+        perturb = Perturbation.from_dict(perturb)
+    perturb = perturb or Perturbation()
+    if perturb.noise is not None:
+        pose_noise = perturb.noise
 
     if push not in PUSH_KINDS:
         raise ValueError(f"push controller {push!r} is not available (available: {', '.join(PUSH_KINDS)})")
@@ -67,6 +83,9 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     scene_m = load_scene(scene)
     if object is not None:
         scene_m = scene_m.with_object(object)
+    if variant:
+        from .families import apply_variant
+        scene_m = apply_variant(scene_m, variant)
     if any(start_jitter):
         rng = np.random.default_rng([seed, 1])       # a stream apart from the perception noise's
         scene_m = scene_m.with_moved_start(rng.uniform(-start_jitter[0], start_jitter[0], 2),
@@ -75,7 +94,9 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
                          task=demo_m.name, retarget_x=retarget_x, seed=seed,
                          pose_noise=[float(pose_noise[0]), float(pose_noise[1])], push=push,
                          start_jitter=[float(start_jitter[0]), float(start_jitter[1])],
-                         success=False)
+                         success=False, perturb=None if perturb.nominal else perturb.as_dict(),
+                         variant=variant or None,
+                         scene_drawn=scene_m.model_dump(mode="json", by_alias=True) if variant else None)
     try:
         plan_m = load_plan(plan) if plan is not None else build_plan(
             demo_m, scene_m, retarget_x=retarget_x, seed=seed)
@@ -84,22 +105,28 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         result.wall_time = time.perf_counter() - t_wall
         return result
 
-    with SimBackend(scene_m, seed=seed, pose_noise=pose_noise, gui=gui) as backend:
+    with SimBackend(scene_m, seed=seed, pose_noise=pose_noise, gui=gui, perturb=perturb,
+                    collision_force=COLLISION_FORCE) as backend:
         recorder = None
         if video is not None:
             from .render import Recorder
             recorder = Recorder(backend)
+        current = ["task_goal"]          # what runs: a step's primitive, or the task goal's check
         try:
-            _execute(backend, scene_m, plan_m, seed, result, push, push_policy)
+            _execute(backend, scene_m, plan_m, seed, result, push, push_policy, current)
+            current[0] = "task_goal"
             result.success, reason = _task_success(backend, scene_m, plan_m)
             if not result.success:
-                result.failure_reason = reason
-                result.failed_primitive = plan_m.steps[-1].primitive
+                result.failure_reason, result.failed_primitive = reason, "task_goal"
         except _Failed as e:
             result.failure_reason, result.failed_primitive = e.reason, e.primitive
         except ObjectKnockedOff as e:
-            current = result.steps[-1].primitive if result.steps else plan_m.steps[0].primitive
-            result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current
+            result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current[0]
+        except RobotCollision as e:
+            result.success = False
+            result.failure_reason, result.failed_primitive = f"collision: {e}", current[0]
+            result.collision = ContactStat(a=e.link, b=e.body, peak_force=e.force, time=e.t)
+        _record_contacts(result, backend.contacts.summary())
         result.sim_time = backend.time()
         if recorder is not None and recorder.frames:
             recorder.save(video)
@@ -109,14 +136,23 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     return result
 
 
+def _record_contacts(result: TrialResult, summary: dict) -> None:
+    result.robot_env_contacts = [ContactStat(**c) for c in summary["robot_env"]]
+    result.object_obstacle_contacts = [ContactStat(**c) for c in summary["object_obstacle"]]
+
+
 def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
-             push_policy: Path | None = None) -> None:
+             push_policy: Path | None = None, current: list | None = None) -> None:
+    """The plan's steps; `current[0]` names the running step's primitive (for failures raised
+    from inside the backend: a collision, the object knocked off)."""
     from .retarget.robot_ik import RobotIK
 
     ik = RobotIK(scene)
     home = scene.robot.home_q
     for i, step in enumerate(plan.steps):
         prim = REGISTRY[step.primitive]
+        if current is not None:
+            current[0] = step.primitive
         log.info("step %d/%d: %s", i + 1, len(plan.steps), step.primitive)
         t0, n0 = backend.time(), backend.steps
         X_obs = _on_ground(observe_mean(backend), scene)   # robot still: averaged tracker frames
@@ -133,7 +169,9 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
             if not r.success:
                 raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
                                               f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-            move_robot_to(backend, r.q, q_pre=q_pre, home_q=home)
+            missed = move_robot_to(backend, r.q, q_pre=q_pre, home_q=home)
+            if missed is not None:
+                raise _Failed(step.primitive, f"move_robot_to: {missed}")
             q = r.q
         else:
             move_joints(backend, home)

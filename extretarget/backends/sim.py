@@ -22,7 +22,13 @@ obstacles and 0.5 between the fingers and the object.
 
 Perception model: `observe_object()` returns the true pose as a tracker would report it: sampled
 at `perception_hz`, `latency` s old, with Gaussian noise (position std `pose_noise[0]` m per axis,
-rotation std `pose_noise[1]` deg per axis as a rotation vector), all from a seeded generator.
+rotation std `pose_noise[1]` deg per axis as a rotation vector), a frame dropped (the last one kept)
+with probability `drop`, all from a seeded generator.
+
+Model error (`backends.perturb.Perturbation`): the world is built from the perturbed true scene
+(object box, wall pose) with scaled frictions and mass, while `scene` stays what the robot believes.
+Robot-environment contact is measured once per control tick (`backends.contact_monitor`): a link
+pressing on the ground, wall or an obstacle above 20 N raises `RobotCollision`.
 """
 
 from __future__ import annotations
@@ -39,6 +45,8 @@ from scipy.spatial.transform import Rotation
 
 from ..formats import Scene
 from .base import RobotState
+from .contact_monitor import ContactMonitor, RobotCollision  # noqa: F401  (raised from step())
+from .perturb import Perturbation, scale_world
 from .world import build_world
 from .control import ARM_DOF, TORQUE_LIMIT, ArmDynamics, CartesianImpedance, JointImpedance, panda_urdf
 
@@ -82,15 +90,25 @@ class SimBackend:
     """A `Backend` on PyBullet. One instance owns one physics client (DIRECT unless `gui`)."""
 
     def __init__(self, scene: Scene, *, gui: bool = False, seed: int = 0,
-                 pose_noise: tuple[float, float] = (0.0, 0.0), latency: float = 0.0,
-                 perception_hz: float = 30.0, physics: Physics = Physics()) -> None:
-        self.scene = scene
+                 pose_noise: tuple[float, float] = (0.0, 0.0), latency: float | None = None,
+                 perception_hz: float = 30.0, physics: Physics = Physics(),
+                 perturb: Perturbation | None = None, collision_force: float | None = None) -> None:
+        """pose_noise, latency: the tracker's (default: the perturbation's, else none).
+        collision_force: raise `RobotCollision` when a robot link presses on the environment
+        harder than this (N; `execute` uses contact_monitor.COLLISION_FORCE); None only records."""
+        self.collision_force = collision_force
+        self.scene = scene                  # what the robot believes
+        self.perturb = perturb or Perturbation()
+        self.true_scene = self.perturb.true_scene(scene)   # what the world is
         self.physics = physics
         self.control_dt = physics.substeps * physics.dt
         self._hold = physics.torque_hold                  # physics steps per torque update
         self._updates = physics.substeps // self._hold    # torque updates per control tick
+        if self.perturb.noise is not None:
+            pose_noise = self.perturb.noise
         self.pose_noise = (float(pose_noise[0]), math.radians(float(pose_noise[1])))
-        self.latency = float(latency)
+        self.latency = float(self.perturb.latency if latency is None else latency)
+        self.drop = self.perturb.drop
         self.perception_dt = 1.0 / perception_hz
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
         self.observers: list = []           # called after every control step (video recording)
@@ -106,7 +124,7 @@ class SimBackend:
         c = self.client
         # One stepSimulation call per torque update, split internally into `torque_hold` physics
         # steps of dt that all apply the same torques (a held digital command, no Python per step).
-        self.world = build_world(c, self.scene, dt=self.physics.dt, substeps=self.physics.torque_hold,
+        self.world = build_world(c, self.true_scene, dt=self.physics.dt, substeps=self.physics.torque_hold,
                                  solver_iterations=self.physics.solver_iterations)
         # Inertias from the file, so the simulated arm is the Pinocchio model the laws compensate
         # (PyBullet otherwise recomputes them from the collision meshes).
@@ -123,6 +141,15 @@ class SimBackend:
             pb.changeDynamics(self.robot, link, lateralFriction=self.physics.finger_friction,
                               contactStiffness=self.physics.finger_stiffness,
                               contactDamping=self.physics.finger_damping, physicsClientId=c)
+        scale_world(c, self.world, self.robot, FINGER_LINKS, self.perturb, self.true_scene,
+                    self.physics.finger_friction)
+        env = {self.ground: "ground"}
+        fixtures = list(self.fixtures)
+        if self.true_scene.wall is not None:
+            env[fixtures.pop(0)] = "wall"
+        env.update({b: ob.name for b, ob in zip(fixtures, self.true_scene.obstacles)})
+        self.contacts = ContactMonitor(c, self.robot, self.object, env, set(fixtures), self.control_dt,
+                                       limit=self.collision_force)
 
     # Body ids, as the world holds them (the object's changes when the world replaces it).
     @property
@@ -144,7 +171,7 @@ class SimBackend:
         c = self.client
         if seed is not None:
             self.rng = np.random.default_rng(seed)
-        X_WO = self.scene.initial_pose.X if X_WO is None else X_WO
+        X_WO = self.true_scene.initial_pose.X if X_WO is None else X_WO
         self.set_object_pose(X_WO)
         q = np.asarray(self.scene.robot.home_q if q is None else q, dtype=float)
         for j, qj in zip(ARM_JOINTS, q):
@@ -161,6 +188,8 @@ class SimBackend:
         self._read_state()
         self._tracks: deque = deque()
         self._last_obs: tuple[float, pin.SE3] | None = None
+        self.contacts.object = self.object       # the world may have replaced the object body
+        self.contacts.reset()
         self._record_object()
 
     def set_object_pose(self, X_WO: pin.SE3) -> None:
@@ -197,6 +226,9 @@ class SimBackend:
     def observe_object(self) -> pin.SE3:
         t = self.time()
         if self._last_obs is not None and t - self._last_obs[0] < self.perception_dt - 1e-9:
+            return self._last_obs[1]
+        if self.drop and self._last_obs is not None and self.rng.random() < self.drop:
+            self._last_obs = (t, self._last_obs[1])    # a dropped frame: the tracker repeats its last
             return self._last_obs[1]
         X = self._tracks[0][1]
         sp, sr = self.pose_noise
@@ -296,6 +328,7 @@ class SimBackend:
         self.physics_seconds += physics
         self.control_seconds += perf_counter() - t0 - physics
         self._record_object()
+        self.contacts.tick(self.time())
         for observer in self.observers:
             observer(self)
         p = self._tracks[-1][1].translation

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from .catalogue import catalogue, catalogue_entry, objects_of_class
 from .loader import FormatError, dump_yaml, load, read_yaml
-from .models import (Contacts, Demo, Diagnostics, GoalBall, LiftedGoal, ObjectSpec, Plan, PlanStep,
+from .models import (ContactStat, Contacts, Demo, Diagnostics, GoalBall, LiftedGoal, ObjectSpec, Plan, PlanStep,
                      Pose, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, Wall)
 
 
@@ -57,7 +57,7 @@ def to_yaml_dict(model) -> dict:
 
 __all__ = [
     "Contacts", "Demo", "Diagnostics", "FormatError", "GoalBall", "LiftedGoal", "ObjectSpec", "Plan",
-    "PlanStep", "Pose", "PoseGoal", "RegionGoal", "Scene", "StepResult", "TrialResult", "Wall",
+    "ContactStat", "PlanStep", "Pose", "PoseGoal", "RegionGoal", "Scene", "StepResult", "TrialResult", "Wall",
     "catalogue", "catalogue_entry", "detect_kind", "dump_yaml", "load_any", "load_demo", "load_plan",
     "load_scene", "objects_of_class", "to_yaml_dict",
 ]

@@ -287,6 +287,16 @@ class Scene(Strict):
                         X.translation + np.array([dxy[0], dxy[1], 0.0]))
         return self._placed(X_new, self.object)
 
+    def with_wall(self, wall: Wall) -> "Scene":
+        """The same scene with the wall at another pose; a start against the wall (within 1 cm)
+        stays against it, at the same clearance (moved along the new wall's normal)."""
+        X = self.initial_pose.X.copy()
+        before = self.wall_clearance(X)
+        moved = self.model_copy(update={"wall": wall})
+        if before is not None and before < 0.01:
+            X.translation -= (moved.wall_clearance(X) - before) * wall.normal_W
+        return moved.model_copy(update={"initial_pose": Pose.from_se3(X)})
+
     def with_object(self, obj: ObjectSpec | str) -> "Scene":
         """The same scene with another object at the same place: resting on the ground, and flush
         against the wall if the scene's object was (within 1 cm), so a task starting at the wall
@@ -458,6 +468,14 @@ class StepResult(Strict):
     final_rot_err_deg: float | None = None
 
 
+class ContactStat(Strict):
+    """Contact of `a` (a robot link, or the object) with environment body `b` during a trial."""
+    a: str
+    b: str
+    peak_force: float = 0.0              # N, largest summed normal force in one control tick
+    time: float = 0.0                    # s in contact
+
+
 class TrialResult(Strict):
     scene: str
     demo: str
@@ -476,3 +494,14 @@ class TrialResult(Strict):
     wall_time: float = 0.0
     sim_time: float = 0.0
     key: str | None = None               # hash of the full trial configuration (report runner)
+    # Model error of the simulated world (backends.perturb.Perturbation.as_dict); None: none.
+    perturb: dict | None = None
+    # A drawn scene-family member: the offsets drawn (families.SceneFamily) and the scene run.
+    variant: dict | None = None
+    scene_drawn: dict | None = None
+    split: str | None = None             # the suite's seed range of the trial: tuning | held_out
+    # Robot links touching ground, wall or obstacles (peak force, time), the one over the
+    # collision force that ended the trial, and the object striking obstacles.
+    robot_env_contacts: list[ContactStat] = Field(default_factory=list)
+    collision: ContactStat | None = None
+    object_obstacle_contacts: list[ContactStat] = Field(default_factory=list)

@@ -185,7 +185,7 @@ def pre_contact(ik, q, X_WO: pin.SE3, seed: int = 0):
     return None
 
 
-def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> bool:
+def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> str | None:
     """Collision-free relocation to a contact configuration (the paper's move_robot_to).
 
     Joint impedance along joint-space lines, as the authors do, to the home configuration and to
@@ -196,21 +196,34 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> bool
     Without a pre-contact waypoint (none collision-free along the approach normal, e.g. an
     obstacle right behind the contact) the hand comes down vertically instead: Cartesian moves
     from home to `drop` m above the contact and straight down to it, posture held at q_goal.
-    Returns whether every waypoint was reached.
+    Returns None if every waypoint was reached, else which one was missed and by how much (it
+    goes on to the next waypoint either way, as before, so the caller decides).
     """
     from ..backends.control import tcp_pose
 
     q_goal = np.asarray(q_goal, dtype=float)
     backend.command_gripper(float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH)
-    ok = move_joints(backend, home_q)
+    missed = []
+
+    def joints(name, q):
+        if not move_joints(backend, q):
+            err = float(np.max(np.abs(backend.robot_state().q - np.asarray(q)[:7])))
+            missed.append(f"{name} not reached ({np.degrees(err):.1f} deg off)")
+
+    def cartesian(name, X, **kw):
+        if not servo(backend, X, q_null=q_goal[:7], **kw):
+            err = float(np.linalg.norm(backend.robot_state().X_WE.translation - X.translation))
+            missed.append(f"{name} not reached ({err * 1e3:.1f} mm off)")
+
+    joints("home", home_q)
     X_goal = tcp_pose(q_goal[:7])
     if q_pre is not None:
-        ok &= move_joints(backend, q_pre)
+        joints("pre-contact waypoint", q_pre)
     else:
         above = pin.SE3(X_goal.rotation, X_goal.translation + np.array([0.0, 0.0, drop]))
-        ok &= servo(backend, above, tol=0.01, speed=0.3, q_null=q_goal[:7])
-    ok &= servo(backend, X_goal, tol=0.004, speed=0.08, max_time=1.0, q_null=q_goal[:7])
-    return ok
+        cartesian("point above the contact", above, tol=0.01, speed=0.3)
+    cartesian("contact", X_goal, tol=0.004, speed=0.08, max_time=1.0)
+    return "; ".join(missed) or None
 
 
 @dataclass

@@ -1,0 +1,87 @@
+"""Robot-environment and object-obstacle contact, measured once per control tick.
+
+The paper's primitives assume no robot-environment contact (Sec. III). A real Franka's collision
+reflex stops the arm when a link presses on something hard, so any robot link pushing on the ground,
+the wall or an obstacle above `limit` N (20 N) ends the trial as a collision (`RobotCollision`);
+below that, the peak force and the time in contact are recorded per (link, body) pair. The object
+striking an obstacle is recorded the same way (not a failure: the task goal judges its result).
+
+One `getContactPoints()` call per control tick returns every contact of the last physics step; its
+few points are summed per pair in Python (no Python per physics step).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pybullet as pb
+
+#: N: a robot link pressing on the environment harder than this is a collision (Franka's reflex).
+COLLISION_FORCE = 20.0
+
+
+class RobotCollision(RuntimeError):
+    """A robot link pressed on the environment above the collision force."""
+
+    def __init__(self, link: str, body: str, force: float, t: float):
+        super().__init__(f"{link} pressed on {body} at {force:.1f} N (> {COLLISION_FORCE:g} N) at t = {t:.2f} s")
+        self.link, self.body, self.force, self.t = link, body, force, t
+
+
+@dataclass
+class PairStat:
+    a: str               # robot link, or the object
+    b: str               # environment body
+    peak_force: float = 0.0   # N, the largest summed normal force of one tick
+    time: float = 0.0         # s in contact (ticks with a positive force x control period)
+
+    def as_dict(self) -> dict:
+        return {"a": self.a, "b": self.b, "peak_force": round(self.peak_force, 3), "time": round(self.time, 4)}
+
+
+class ContactMonitor:
+    def __init__(self, client: int, robot: int, obj: int, env: dict[int, str], obstacles: set[int],
+                 dt: float, limit: float | None = COLLISION_FORCE):
+        """env: environment body id -> name (ground, wall, obstacles); obstacles: the ids of the
+        obstacles among them (object contacts with these are recorded); limit None: record only."""
+        self.client, self.robot, self.object = client, robot, obj
+        self.env, self.obstacles, self.dt, self.limit = env, obstacles, dt, limit
+        self.links = {-1: pb.getBodyInfo(robot, physicsClientId=client)[0].decode()}
+        for j in range(pb.getNumJoints(robot, physicsClientId=client)):
+            self.links[j] = pb.getJointInfo(robot, j, physicsClientId=client)[12].decode()
+        self.reset()
+
+    def reset(self) -> None:
+        self.robot_env: dict[tuple[int, int], PairStat] = {}
+        self.object_obstacle: dict[int, PairStat] = {}
+
+    def tick(self, t: float) -> None:
+        forces: dict[tuple[str, int, int], float] = {}
+        for cp in pb.getContactPoints(physicsClientId=self.client):
+            a, b, f = cp[1], cp[2], cp[9]
+            if f <= 0.0:
+                continue
+            if b == self.robot or b == self.object:      # order the pair (robot/object, other)
+                a, b, la = b, a, cp[4]
+            else:
+                la = cp[3]
+            if a == self.robot and b in self.env:
+                k = ("r", la, b)
+            elif a == self.object and b in self.obstacles:
+                k = ("o", -1, b)
+            else:
+                continue
+            forces[k] = forces.get(k, 0.0) + f
+        for (kind, link, body), f in forces.items():
+            if kind == "r":
+                s = self.robot_env.setdefault((link, body), PairStat(self.links[link], self.env[body]))
+            else:
+                s = self.object_obstacle.setdefault(body, PairStat("object", self.env[body]))
+            s.peak_force = max(s.peak_force, f)
+            s.time += self.dt
+            if kind == "r" and self.limit is not None and f > self.limit:
+                raise RobotCollision(s.a, s.b, f, t)
+
+    def summary(self) -> dict:
+        return {"robot_env": [s.as_dict() for s in self.robot_env.values()],
+                "object_obstacle": [s.as_dict() for s in self.object_obstacle.values()]}
