@@ -116,6 +116,10 @@ def execute(
     push: str = typer.Option("designed", "--push", help="Push controller."),
     push_policy: Optional[Path] = typer.Option(None, "--push-policy", help="The learned push's policy .npz "
                                                "(default: policies/push.npz); needs --push learned."),
+    perturb: Optional[str] = typer.Option(None, "--perturb", metavar="KEY=VALUE,...",
+                                          help="Model error of the simulated world, e.g. friction=0.7,mass=1.3,"
+                                               "size=0.005,latency=0.05,wall=0.01:2 (also friction_ground|wall|"
+                                               "obstacles|fingers, noise=POS_M:ROT_DEG, drop=P)."),
     video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
     gui: bool = typer.Option(False, "--gui", help="Show the PyBullet GUI."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
@@ -133,6 +137,12 @@ def execute(
     jitter = parse_pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
     if push_policy is not None and push != "learned":
         fail("--push-policy needs --push learned")
+    if perturb is not None:
+        from .backends.perturb import Perturbation
+        try:
+            perturb = Perturbation.parse(perturb)
+        except ValueError as e:
+            fail(str(e))
     if push_policy is not None and not push_policy.is_file():
         fail(f"--push-policy: policy not found: {push_policy}")
     for path in (output, video):
@@ -144,7 +154,7 @@ def execute(
         with err_console.status("executing..."):
             result = run_trial(demo, scene, object=object_name, seed=seed, retarget_x=not no_retarget_x,
                                pose_noise=noise, push=push, plan=plan, video=video, gui=gui,
-                               start_jitter=jitter, push_policy=push_policy)
+                               start_jitter=jitter, push_policy=push_policy, perturb=perturb)
     except (FormatError, ValueError) as e:
         fail(str(e))
     if output is not None:

@@ -17,6 +17,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from . import geometry
 from .formats import PoseGoal, RegionGoal, Scene
 from .formats.models import Strict
 
@@ -88,9 +89,7 @@ def start_clear(scene: Scene) -> bool:
         if scene.wall_clearance(X) < -1e-4:
             return False
         for ob in scene.obstacles:
-            half = 0.5 * np.asarray(ob.size)
-            corners = ob.X_WB.act(np.array([[sx * half[0], sy * half[1], 0.0] for sx in (-1, 1)
-                                            for sy in (-1, 1)]).T).T
+            corners = geometry.transform_points(ob.X_WB, geometry.box_corners(ob.size))
             if np.min((corners - scene.wall.p_WF) @ scene.wall.normal_W) < 0:
                 return False
     d = Clearance(scene, scene.object, include_wall=False).distances(X)[0]

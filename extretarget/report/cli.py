@@ -51,6 +51,9 @@ def run(
     push: Optional[str] = typer.Option(None, "--push", metavar="designed|learned",
                                        help="Push controller of every cell, overriding the suite "
                                             "(the same trial seeds: a paired comparison)."),
+    split: Optional[str] = typer.Option(None, "--split", metavar="tuning|held_out",
+                                        help="With the suite's `splits`: which trial seeds to run "
+                                             "(default held_out; tune on tuning)."),
     trial_fn: str = typer.Option("extretarget.execute:run_trial", "--trial-fn", metavar="MODULE:FUNC",
                                  help="The function that runs one trial."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Show the progress bar."),
@@ -66,7 +69,7 @@ def run(
             suite_model = suite_model.with_pose_noise(parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG"))
         if push is not None:
             suite_model = suite_model.with_push(push)
-        plan = plan_trials(suite_model)
+        plan = plan_trials(suite_model, split)
         resolve_trial_fn(trial_fn)  # fail here, once, rather than in every worker
     except (FormatError, ValueError) as e:
         _fail(str(e))

@@ -125,12 +125,14 @@ def execute_trial(fn: TrialFn, spec: TrialSpec | dict) -> dict:
         result = fn(Path(spec.demo), Path(spec.scene), object=spec.object, seed=spec.seed,
                     retarget_x=spec.retarget_x, pose_noise=tuple(spec.pose_noise), push=spec.push,
                     **({"start_jitter": tuple(spec.start_jitter)} if any(spec.start_jitter) else {}),
-                    **({"push_policy": Path(spec.push_policy)} if spec.push_policy else {}))
+                    **({"push_policy": Path(spec.push_policy)} if spec.push_policy else {}),
+                    **({"variant": spec.variant} if spec.variant else {}),
+                    **({"perturb": spec.perturb} if spec.perturb else {}))
         result = result if isinstance(result, TrialResult) else TrialResult.model_validate(result)
     except Exception as e:  # any bug in a trial must not take the other trials down
         return {"key": spec.key, "error": f"{type(e).__name__}: {e}".splitlines()[0],
                 "traceback": traceback.format_exc()}
-    update = {"key": spec.key, "task": spec.cell}
+    update = {"key": spec.key, "task": spec.cell, "split": spec.split}
     if not result.wall_time:
         update["wall_time"] = time.perf_counter() - t0
     return result.model_copy(update=update).model_dump(mode="json")
@@ -293,8 +295,9 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
     workers: parallel processes (1 = in this process). use_ray: run as Ray tasks, on a new local
     instance with `workers` CPUs (ray_address None or "local") or on the cluster at ray_address.
     only: restrict to these cells. The trial function is called as
-    fn(demo, scene, object=, seed=, retarget_x=, pose_noise=, push=[, start_jitter=][, push_policy=]) -> TrialResult
-    (start_jitter only when the cell sets one); when given as a
+    fn(demo, scene, object=, seed=, retarget_x=, pose_noise=, push=[, start_jitter=][, push_policy=]
+       [, variant=][, perturb=]) -> TrialResult
+    (start_jitter, variant, perturb only when the cell sets them); when given as a
     callable (not "module:function") it must be picklable for workers > 1.
     """
     if workers < 1:
