@@ -164,6 +164,10 @@ def execute(
         console.print(f"  {st.primitive:6s} {mark}  ({st.sim_time:.1f} s, goal error "
                       f"{(st.final_pos_err or 0) * 100:.1f} cm / {st.final_rot_err_deg or 0:.0f} deg)",
                       highlight=False)
+    for c in result.robot_env_contacts:
+        console.print(f"  contact: {c.a} on {c.b}, peak {c.peak_force:.1f} N for {c.time:.2f} s", highlight=False)
+    for c in result.object_obstacle_contacts:
+        console.print(f"  object struck {c.b}: peak {c.peak_force:.1f} N for {c.time:.2f} s", highlight=False)
     verdict = "[bold green]success[/]" if result.success else (
         f"[bold red]failure[/] in {result.failed_primitive}: {result.failure_reason}")
     console.print(f"{verdict}  (sim {result.sim_time:.1f} s, wall {result.wall_time:.1f} s, "

@@ -54,7 +54,13 @@ def test_object_knocked_off_is_a_failed_trial(monkeypatch):
 
 
 def test_unreachable_goal_fails_the_primitive(tmp_path, monkeypatch):
-    demo, scene = ROOT / "demos" / "avoidance.yaml", ROOT / "scenes" / "avoidance_test.yaml"
+    demo = ROOT / "demos" / "avoidance.yaml"
+    # Without the obstacle: pushing toward the goal out of reach, the hand would press on it (a
+    # collision, which ends the trial before the push's time limit).
+    data = yaml.safe_load((ROOT / "scenes" / "avoidance_test.yaml").read_text())
+    data.pop("obstacles")
+    scene = tmp_path / "open.yaml"
+    scene.write_text(yaml.safe_dump(data))
     plan = build_plan(load_demo(demo), load_scene(scene))
     plan.steps[0].goal.xyz = [0.3, 1.6, 0.03]          # 1.6 m to the side: out of reach
     path = tmp_path / "plan.yaml"

@@ -452,10 +452,13 @@ def test_failure_counts_attribute_primitive():
                              failed_primitive="pivot", steps=[])
     planning = TrialResult(scene="s", demo="d", object="cracker", success=False,
                            failure_reason="retarget_x infeasible")
-    c = failure_counts([ok, failed, unrecorded, planning])
-    assert c["attempts"] == {"push": 2, "grasp": 1, "pivot": 1}
-    assert c["failures"] == {"push": 0, "grasp": 1, "pivot": 1}
-    assert c["ended"] == {"grasp": 1, "pivot": 1}
+    goal = TrialResult(scene="s", demo="d", object="cracker", success=False, failed_primitive="task_goal",
+                       steps=[StepResult(primitive="push", success=True)])
+    c = failure_counts([ok, failed, unrecorded, planning, goal])
+    # the task goal is judged in the trials whose every step succeeded (ok, goal)
+    assert c["attempts"] == {"push": 3, "grasp": 1, "pivot": 1, "task_goal": 2}
+    assert c["failures"] == {"push": 0, "grasp": 1, "pivot": 1, "task_goal": 1}
+    assert c["ended"] == {"grasp": 1, "pivot": 1, "task_goal": 1}
     assert c["unattributed"] == {"retarget_x infeasible": 1}
 
 

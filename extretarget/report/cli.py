@@ -101,12 +101,15 @@ def show(
     results: Path = typer.Argument(..., help="Results directory of `report run` (holds trials.jsonl)."),
     write: bool = typer.Option(True, "--write/--no-write",
                                help="Write results.md, results.csv, eval_info.json, results.png."),
+    beside: Optional[Path] = typer.Option(None, "--beside", metavar="DIR",
+                                          help="Results of the same suite with the other push "
+                                               "(`report run ... --push learned`), side by side."),
 ):
     """Tables, statistics and a plot from trial records (never runs physics)."""
     from .tables import show as show_tables
 
     try:
-        show_tables(results, console, write=write)
+        show_tables(results, console, write=write, beside=beside)
     except FileNotFoundError as e:
         _fail(str(e))
     if write:

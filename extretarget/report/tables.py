@@ -54,6 +54,7 @@ class Results:
     failure_cells: list[str]
     issues: dict[str, int] = field(default_factory=dict)   # stale, unreadable, invalid, duplicate
     runs: list[dict] = field(default_factory=list)
+    sweeps: dict = field(default_factory=dict)      # sweep -> base cell -> generated cells
 
     def rate(self, cell: str, obj: str | None = None) -> Rate:
         objs = [obj] if obj else self.cells[cell].objects
@@ -132,7 +133,8 @@ def _from_layout(layout: dict, records: list[TrialResult], issues: Counter) -> R
                                   "rows": "objects"}]
     return Results(suite=suite["name"], cells=cells, by=dict(by), tables=tables,
                    comparisons=suite["comparisons"],
-                   failure_cells=suite["failure_analysis"] or list(cells))
+                   failure_cells=suite["failure_analysis"] or list(cells),
+                   sweeps=layout.get("sweeps") or {})
 
 
 def _from_records(records: list[TrialResult], issues: Counter) -> Results:
@@ -275,7 +277,10 @@ def _summary(res: Results, csv_rows: list[dict]) -> tuple[Table, dict]:
     columns = ["cell", "primitives", "sim", "sim rate [95% CI]", HARDWARE, "hardware rate",
                "Fisher p (sim vs hardware)"]
     rows, info = [], {}
+    swept = {c for per in res.sweeps.values() for cells in per.values() for c in cells}
     for c in res.cells.values():
+        if c.name in swept:      # in the sweeps table
+            continue
         r, hw = res.rate(c.name), _paper_rate(c.paper, c.objects)
         p = fisher(r.k, r.n, hw.k, hw.n) if hw else math.nan
         rows.append([c.label, c.primitives, r.frac(), r.pct_ci(), hw.frac() if hw else "",
@@ -297,6 +302,9 @@ def failure_counts(trials: list[TrialResult]) -> dict:
         for s in t.steps:
             attempts[s.primitive] += 1
             failures[s.primitive] += not s.success
+        if t.success or t.failed_primitive == "task_goal":   # every step succeeded: the goal judged
+            attempts["task_goal"] += 1
+            failures["task_goal"] += not t.success
         if t.success:
             continue
         p = t.failed_primitive
@@ -304,7 +312,7 @@ def failure_counts(trials: list[TrialResult]) -> dict:
             reasons[t.failure_reason or "unknown"] += 1
             continue
         ended[p] += 1
-        if not any(s.primitive == p and not s.success for s in t.steps):
+        if p != "task_goal" and not any(s.primitive == p and not s.success for s in t.steps):
             attempts[p] += 1  # the failing execution was not among the recorded steps
             failures[p] += 1
     return {"attempts": dict(attempts), "failures": dict(failures), "ended": dict(ended),
@@ -362,7 +370,10 @@ def identical_replicates(res: Results) -> dict:
     return {"groups": len(groups), "identical": len(same), "which": same}
 
 
-def build_report(res: Results) -> Report:
+def build_report(res: Results, beside: Results | None = None) -> Report:
+    """beside: the same suite run with another push controller (a table side by side)."""
+    from . import transfer
+
     csv_rows: list[dict] = []
     tables = [_matrix(res, spec, csv_rows) for spec in res.tables]
     comparisons = []
@@ -373,6 +384,21 @@ def build_report(res: Results) -> Report:
     summary, cells_info = _summary(res, csv_rows)
     failures, failures_info = _failures(res, csv_rows)
     tables += [summary, failures]
+    extra = {}
+    contacts, extra["contacts"] = transfer.contacts_table(res, csv_rows, Table)
+    tables.append(contacts)
+    extra["failures_by_condition"] = {}
+    if res.sweeps or any(t.variant or t.perturb for t in res.records):   # transfer suites
+        for spec in res.tables:
+            table, extra["failures_by_condition"][spec["name"]] = transfer.condition_failures(
+                res, spec, csv_rows, Table)
+            tables.append(table)
+    sweeps, extra["sweeps"] = transfer.sweeps(res, res.sweeps, csv_rows, Table)
+    if sweeps is not None:
+        tables.append(sweeps)
+    if beside is not None:
+        table, extra["beside"] = transfer.beside(res, beside, csv_rows, Table)
+        tables.append(table)
     codes = list(dict.fromkeys(r.get("code") for r in res.runs if r.get("ran")))
     if len(codes) > 1:
         summary.notes.append(f"trials come from runs of {len(codes)} code versions "
@@ -403,6 +429,7 @@ def build_report(res: Results) -> Report:
                    "sim_time_s": round(sum(t.sim_time for t in res.records), 3),
                    "runs": res.runs},
         "paper": paper.CITATION,
+        **extra,
     }
     return Report(tables, csv_rows, info)
 
@@ -432,9 +459,25 @@ def print_report(report: Report, console: Console) -> None:
         console.print(rt)
 
 
+README_SECTION = "readme_section.md"
+#: Tables of a transfer suite that the README shows (generated: `readme_section.md`).
+README_TABLES = ("nominal", "realistic", "contacts", "beside")
+
+
+def readme_section(report: Report) -> str:
+    """The README's generated part: the headline tables, from the same numbers as results.md."""
+    tables = [t for t in report.tables if t.name in README_TABLES]
+    if not tables:
+        return ""
+    body = to_markdown(Report(tables, [], {}), "x").split("\n", 2)[2]   # without the title line
+    return body.replace("\n## ", "\n#### ").replace("## ", "#### ", 1 if body.startswith("## ") else 0)
+
+
 def write_report(report: Report, out: str | Path, title: str) -> list[Path]:
-    """results.md, results.csv, eval_info.json, results.png in `out`; the paths written."""
+    """results.md, results.csv, eval_info.json, results.png in `out` (and sweep curves, the README
+    section for a transfer suite); the paths written."""
     from .plots import success_chart
+    from .transfer import sweep_curves
 
     out = Path(out)
     paths = [out / "results.md", out / "results.csv", out / INFO_FILE, out / "results.png"]
@@ -445,12 +488,19 @@ def write_report(report: Report, out: str | Path, title: str) -> list[Path]:
         writer.writerows(report.csv_rows)
     paths[2].write_text(json.dumps(report.info, indent=1) + "\n")
     success_chart(report.info["cells"], paths[3], title)
+    labels = {c: v["label"] for c, v in report.info["cells"].items()}
+    paths += sweep_curves(report.info.get("sweeps") or {}, labels, out)
+    section = readme_section(report)
+    if section:
+        paths.append(out / README_SECTION)
+        paths[-1].write_text(section)
     return paths
 
 
-def show(out: str | Path, console: Console | None = None, *, write: bool = True) -> Report:
+def show(out: str | Path, console: Console | None = None, *, write: bool = True,
+         beside: str | Path | None = None) -> Report:
     res = collect(out)
-    report = build_report(res)
+    report = build_report(res, collect(beside) if beside is not None else None)
     if console is not None:
         print_report(report, console)
     if write:
