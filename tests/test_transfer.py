@@ -284,3 +284,34 @@ def test_transfer_report_tables_curves_and_readme_section(suite_path, tmp_path):
     section = (out / "readme_section.md").read_text()
     r = info["cells"]["avoid"]["sim"]
     assert f"{r['k']}/{r['n']}" in section and "collisions" in section and "learned push" in section
+
+
+def test_rerun_finds_a_record_and_runs_its_drawn_scene(suite_path, tmp_path, monkeypatch):
+    from extretarget.report import rerun as rr
+    plan = plan_trials(load_suite(suite_path))
+    spec = next(t for t in plan.trials if t.cell == "avoid_real")
+    scene = apply_variant(load_scene(spec.scene).with_object(spec.object), spec.variant)
+    record = fake_trial(spec.demo, spec.scene, object=spec.object, seed=spec.seed,
+                        variant=spec.variant, perturb=spec.perturb).model_copy(
+        update={"key": spec.key, "scene_drawn": scene.model_dump(mode="json", by_alias=True)})
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "trials.jsonl").write_text(record.model_dump_json() + "\n")
+    assert rr.find_record(out, spec.key[:10])["seed"] == spec.seed
+    with pytest.raises(ValueError, match="no trial"):
+        rr.find_record(out, "zzz")
+    calls = []
+    monkeypatch.setattr(execute, "run_trial", lambda *a, **k: calls.append((a, k)) or record)
+    rr.rerun(record.model_dump(mode="json"))
+    (_, scene_path), kw = calls[0]
+    assert kw["variant"] == spec.variant and kw["perturb"] == spec.perturb and kw["seed"] == spec.seed
+    edited = record.model_copy(update={"variant": {**spec.variant, "start": [0.05, 0.0, 0.0]}})
+    with pytest.raises(ValueError, match="changed"):
+        rr.rerun(edited.model_dump(mode="json"))
+
+
+def test_fewer_trials_are_the_first_trials_of_the_suite(suite_path):
+    suite = load_suite(suite_path)
+    full, first = plan_trials(suite), plan_trials(suite.with_trials(1))
+    assert {t.key for t in first.trials} < {t.key for t in full.trials}
+    assert {t.index for t in first.trials} == {50}

@@ -51,6 +51,9 @@ def run(
     push: Optional[str] = typer.Option(None, "--push", metavar="designed|learned",
                                        help="Push controller of every cell, overriding the suite "
                                             "(the same trial seeds: a paired comparison)."),
+    trials: Optional[int] = typer.Option(None, "--trials", min=1,
+                                         help="At most this many trials per object in every cell (the "
+                                              "first ones: the same seeds; a rerun with more resumes)."),
     split: Optional[str] = typer.Option(None, "--split", metavar="tuning|held_out",
                                         help="With the suite's `splits`: which trial seeds to run "
                                              "(default held_out; tune on tuning)."),
@@ -69,6 +72,8 @@ def run(
             suite_model = suite_model.with_pose_noise(parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG"))
         if push is not None:
             suite_model = suite_model.with_push(push)
+        if trials is not None:
+            suite_model = suite_model.with_trials(trials)
         plan = plan_trials(suite_model, split)
         resolve_trial_fn(trial_fn)  # fail here, once, rather than in every worker
     except (FormatError, ValueError) as e:
@@ -115,3 +120,27 @@ def show(
     if write:
         console.print(f"wrote {results}/results.md, results.csv, eval_info.json, results.png",
                       highlight=False)
+
+
+@app.command()
+def rerun(
+    results: Path = typer.Argument(..., help="Results directory of `report run` (holds trials.jsonl)."),
+    key: str = typer.Argument(..., help="The trial's key, or a unique prefix of it."),
+    video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
+):
+    """Run one recorded trial again alone: its drawn scene, model error, seed and options."""
+    from .rerun import find_record, rerun as rerun_record
+
+    try:
+        record = find_record(results, key)
+        result = rerun_record(record, video=video)
+    except (FormatError, ValueError) as e:
+        _fail(str(e))
+    if output is not None:
+        output.write_text(result.model_dump_json(indent=1))
+    same = (result.success, result.failure_reason) == (record["success"], record.get("failure_reason"))
+    verdict = "success" if result.success else f"failure in {result.failed_primitive}: {result.failure_reason}"
+    console.print(f"{verdict} (recorded: {'the same' if same else record.get('failure_reason') or 'success'})",
+                  highlight=False)
+

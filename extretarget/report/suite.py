@@ -244,6 +244,14 @@ class Suite(Strict):
         return {sw.name: {b: [f"{b}.{sw.name}.{k + 1}" for k in range(len(sw.levels))] for b in sw.cells}
                 for sw in self.sweeps}
 
+    def with_trials(self, n: int) -> "Suite":
+        """The suite with at most `n` trials per object in every cell: the first n of each cell's
+        trials (the same seeds and keys), e.g. a subset that fits the time available."""
+        if n < 1:
+            raise ValueError("--trials must be at least 1")
+        cells = [c.model_copy(update={"trials": min(c.trials, n)}) for c in self.cells]
+        return self.model_copy(update={"cells": cells})
+
     def with_pose_noise(self, noise) -> "Suite":
         """The suite with every cell's perception noise set to `noise` [m, deg]."""
         cells = [c.model_copy(update={"pose_noise": list(noise)}) for c in self.cells]

@@ -412,6 +412,10 @@ def build_report(res: Results, beside: Results | None = None) -> Report:
             f"start_jitter in the suite")
     planned = sum(sum(c.planned.values()) for c in res.cells.values())
     finished = len(res.records)
+    splits = Counter(t.split for t in res.records if t.split)
+    if splits:   # which seed range the numbers come from (tune on tuning, report held_out)
+        for t in tables[:len(res.tables)]:
+            t.notes.append("trial seeds: " + ", ".join(f"{k} split ({v} trials)" for k, v in splits.items()))
     if res.issues:
         tables[0].notes.append("ignored records: " + ", ".join(f"{v} {k}" for k, v in res.issues.items()))
     wall = [t.wall_time for t in res.records]

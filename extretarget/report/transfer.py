@@ -113,6 +113,7 @@ def sweeps(res, sweep_cells: dict, csv_rows: list[dict], table_cls):
     n_levels = max(len(v) for per in sweep_cells.values() for v in per.values())
     info: dict = {}
     rows = []
+    missing = 0
     for sw, per in sweep_cells.items():
         for b in bases:
             if b not in per:
@@ -120,6 +121,9 @@ def sweeps(res, sweep_cells: dict, csv_rows: list[dict], table_cls):
             levels = [b, *per[b]]
             rates = [_paired_base(res, b, per[b]), *(res.rate(c) if c in res.cells else Rate(0, 0)
                                                      for c in per[b])]
+            if not any(r.n for r in rates[1:]):     # this sweep did not run here
+                missing += 1
+                continue
             info.setdefault(b, {})[sw] = [{**r.as_dict(), "cell": c} for r, c in zip(rates, levels)]
             rows.append([res.cells[b].label, sw] + [r.frac() + (f" ({100 * r.rate:.0f}%)" if r.n else "")
                                                     for r in rates])
@@ -132,8 +136,11 @@ def sweeps(res, sweep_cells: dict, csv_rows: list[dict], table_cls):
     notes = ["level k: the perturbation's k-th range, drawn per trial; every level on the same drawn "
              "scenes (trial seeds), 'none' the base cell's trials of those seeds; levels: " +
              "; ".join(f"{sw}: {', '.join(v)}" for sw, v in labels.items())]
+    if missing:
+        notes.append(f"{missing} of {sum(len(per) for per in sweep_cells.values())} (task, perturbation) "
+                     f"sweeps have no trials yet (not run: `report run --only CELL.SWEEP.LEVEL`)")
     return table_cls("sweeps", "Success against each single perturbation", columns, rows, notes), \
-        {"by_cell": info, "levels": labels}
+        {"by_cell": info, "levels": labels, "not_run": missing}
 
 
 def _paired_base(res, base: str, levels: list[str]) -> Rate:

@@ -131,10 +131,10 @@ sweeps:
 
 tables:
   - name: nominal
-    title: "Held-out scene families, nominal (the world is the scene file)"
+    title: "Scene families, nominal (the world is the scene file)"
     cells: [avoidance, storage, grasping_pivot, grasping, retrieval, grasping_short]
   - name: realistic
-    title: "Held-out scene families, realistic model error"
+    title: "Scene families, realistic model error (drawn per trial)"
     cells: [avoidance_realistic, storage_realistic, grasping_pivot_realistic, grasping_realistic,
             retrieval_realistic, grasping_short_realistic]
 failure_analysis: [avoidance, storage, grasping_pivot, grasping, retrieval, grasping_short]
