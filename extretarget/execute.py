@@ -15,8 +15,8 @@ primitive, never an exception. Also failures (the paper's assumptions, Sec. III)
 reaching its waypoints (reason "move_robot_to: ..."), and any robot link pressing on the ground, wall
 or an obstacle above 20 N (a collision, naming link and body: a real Franka's reflex stops there);
 below that the contacts' peak force and time are recorded, as is the object striking an obstacle.
-A task goal that fails after every step succeeded is attributed to "task_goal". Bad input (unreadable files, unknown options) raises FormatError /
-ValueError as everywhere else.
+A task goal that fails after every step succeeded is attributed to "task_goal". Bad input
+(unreadable files, unknown options) raises FormatError / ValueError as everywhere else.
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ import numpy as np
 import pinocchio as pin
 
 from . import geometry
-from .formats import (ContactStat, LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, load_demo,
-                      load_plan, load_scene)
+from .formats import (ContactStat, LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult,
+                      load_demo, load_plan, load_scene)
 from .primitives import REGISTRY
 from .primitives.push import PUSH_KINDS, push_controller
 from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
@@ -123,7 +123,6 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         except ObjectKnockedOff as e:
             result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current[0]
         except RobotCollision as e:
-            result.success = False
             result.failure_reason, result.failed_primitive = f"collision: {e}", current[0]
             result.collision = ContactStat(a=e.link, b=e.body, peak_force=e.force, time=e.t)
         _record_contacts(result, backend.contacts.summary())

@@ -15,30 +15,28 @@ def test_readme_section_is_the_committed_results_file():
     readme = (ROOT / "README.md").read_text()
     assert BEGIN in readme and END in readme
     section = readme.split(BEGIN, 1)[1].split(END, 1)[0].strip("\n")
-    assert section == (RESULTS / "readme_section.md").read_text().strip("\n")
+    assert section and section == (RESULTS / "readme_section.md").read_text().strip("\n")
+
+
+def _rows(section: str) -> list[list[str]]:
+    return [[c.strip() for c in line.split("|")[1:-1]] for line in section.splitlines()
+            if line.startswith("| ")]
 
 
 def test_results_file_numbers_are_those_of_eval_info():
     info = json.loads((RESULTS / "eval_info.json").read_text())
+    layout = json.loads((RESULTS / "suite.json").read_text())
     section = (RESULTS / "readme_section.md").read_text()
-    rows = {line.split("|")[1].strip(): line for line in section.splitlines() if line.startswith("| ")}
-    checked = 0
-    for cell in info["cells"].values():
-        r = cell["sim"]
-        label = cell["label"]
-        if label in rows and "overall" not in label:
-            continue
-        for line in section.splitlines():            # the overall row of the cell's table
-            if line.startswith("| overall") and f"{r['k']}/{r['n']}" in line:
-                checked += 1
-                break
-    tables = [t for t in ("nominal", "realistic") if f"#### " in section]
-    assert checked >= 6 * len(tables) > 0
-    for name, c in info["contacts"].items():
-        label = info["cells"][name]["label"] if name in info["cells"] else name
-        line = next((ln for ln in section.splitlines() if ln.startswith(f"| {label} |")), None)
-        if line is not None and "collisions" in section:
-            cols = [x.strip() for x in line.split("|")[1:-1]]
-            if len(cols) == 8:
-                assert cols[1] == str(c["trials"]) and cols[2] == str(c["collisions"])
-    assert re.search(r"\d+/\d+ = \d+\.\d% \[\d+\.\d, \d+\.\d\]", section)   # Wilson intervals
+    rows = _rows(section)
+    overall = [c for r in rows if r[0] == "overall" for c in r[1:]]
+    cells = [c for t in layout["suite"]["tables"] for c in t["cells"]]
+    assert cells
+    for c in cells:   # every table cell's overall k/n and Wilson interval, as eval_info has them
+        r = info["cells"][c]["sim"]
+        lo, hi = r["wilson95"]
+        want = f"{r['k']}/{r['n']}"
+        assert any(o.startswith(want) and f"[{100 * lo:.1f}, {100 * hi:.1f}]" in o for o in overall), (c, want)
+    for name, c in info["contacts"].items():   # the collision counts per cell
+        row = next(r for r in rows if r[0] == info["cells"][name]["label"] and len(r) == 8)
+        assert row[1:3] == [str(c["trials"]), str(c["collisions"])], name
+    assert re.search(r"\d+/\d+\*? = \d+\.\d% \[\d+\.\d, \d+\.\d\]", section)

@@ -28,7 +28,8 @@ with probability `drop`, all from a seeded generator.
 Model error (`backends.perturb.Perturbation`): the world is built from the perturbed true scene
 (object box, wall pose) with scaled frictions and mass, while `scene` stays what the robot believes.
 Robot-environment contact is measured once per control tick (`backends.contact_monitor`): a link
-pressing on the ground, wall or an obstacle above 20 N raises `RobotCollision`.
+pressing on the ground, wall or an obstacle above `collision_force` (execute: 20 N) raises
+`contact_monitor.RobotCollision`.
 """
 
 from __future__ import annotations
@@ -45,7 +46,7 @@ from scipy.spatial.transform import Rotation
 
 from ..formats import Scene
 from .base import RobotState
-from .contact_monitor import ContactMonitor, RobotCollision  # noqa: F401  (raised from step())
+from .contact_monitor import ContactMonitor
 from .perturb import Perturbation, scale_world
 from .world import build_world
 from .control import ARM_DOF, TORQUE_LIMIT, ArmDynamics, CartesianImpedance, JointImpedance, panda_urdf
