@@ -36,7 +36,8 @@ def test_results_file_numbers_are_those_of_eval_info():
         lo, hi = r["wilson95"]
         want = f"{r['k']}/{r['n']}"
         assert any(o.startswith(want) and f"[{100 * lo:.1f}, {100 * hi:.1f}]" in o for o in overall), (c, want)
-    for name, c in info["contacts"].items():   # the collision counts per cell
+    for name in cells:                         # the collision counts per cell
+        c = info["contacts"][name]
         row = next(r for r in rows if r[0] == info["cells"][name]["label"] and len(r) == 8)
         assert row[1:3] == [str(c["trials"]), str(c["collisions"])], name
     assert re.search(r"\d+/\d+\*? = \d+\.\d% \[\d+\.\d, \d+\.\d\]", section)
