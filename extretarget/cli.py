@@ -147,6 +147,10 @@ def execute(
     push: str = typer.Option("designed", "--push", help="Push controller."),
     push_policy: Optional[Path] = typer.Option(None, "--push-policy", help="The learned push's policy .npz "
                                                "(default: policies/push.npz); needs --push learned."),
+    perturb: Optional[str] = typer.Option(None, "--perturb", metavar="KEY=VALUE,...",
+                                          help="Model error of the simulated world, e.g. friction=0.7,mass=1.3,"
+                                               "size=0.005,latency=0.05,wall=0.01:2 (also friction_ground|wall|"
+                                               "obstacles|fingers, noise=POS_M:ROT_DEG, drop=P)."),
     video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
     gui: bool = typer.Option(False, "--gui", help="Show the PyBullet GUI."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
@@ -176,6 +180,12 @@ def execute(
     jitter = parse_pair(start_jitter, "--start-jitter", "POS_M,YAW_DEG")
     if push_policy is not None and push != "learned":
         fail("--push-policy needs --push learned")
+    if perturb is not None:
+        from .backends.perturb import Perturbation
+        try:
+            perturb = Perturbation.parse(perturb)
+        except ValueError as e:
+            fail(str(e))
     if push_policy is not None and not push_policy.is_file():
         fail(f"--push-policy: policy not found: {push_policy}")
     for path in (output, video):
@@ -187,7 +197,7 @@ def execute(
         with err_console.status("executing..."):
             result = run_trial(demo, scene, object=object_name, seed=seed, retarget_x=not no_retarget_x,
                                pose_noise=noise, push=push, plan=plan, video=video, gui=gui,
-                               start_jitter=jitter, push_policy=push_policy)
+                               start_jitter=jitter, push_policy=push_policy, perturb=perturb)
     except (FormatError, ValueError) as e:
         fail(str(e))
     if output is not None:
@@ -197,6 +207,10 @@ def execute(
         console.print(f"  {st.primitive:6s} {mark}  ({st.sim_time:.1f} s, goal error "
                       f"{(st.final_pos_err or 0) * 100:.1f} cm / {st.final_rot_err_deg or 0:.0f} deg)",
                       highlight=False)
+    for c in result.robot_env_contacts:
+        console.print(f"  contact: {c.a} on {c.b}, peak {c.peak_force:.1f} N for {c.time:.2f} s", highlight=False)
+    for c in result.object_obstacle_contacts:
+        console.print(f"  object struck {c.b}: peak {c.peak_force:.1f} N for {c.time:.2f} s", highlight=False)
     verdict = "[bold green]success[/]" if result.success else (
         f"[bold red]failure[/] in {result.failed_primitive}: {result.failure_reason}")
     console.print(f"{verdict}  (sim {result.sim_time:.1f} s, wall {result.wall_time:.1f} s, "

@@ -148,7 +148,7 @@ def test_pivot_grasp_by_the_wall_through_execute_backend_franka_against_robot_si
                             "--backend", "franka", "--robot", str(cell.config_path),
                             "-o", str(tmp_path / "trial.json")], capture_output=True, text=True, timeout=900)
     trial, truth = json.loads((tmp_path / "trial.json").read_text()), cell.truth
-    assert [s["primitive"] for s in trial["steps"]] == ["pivot", "grasp"]
+    assert [s["primitive"] for s in trial["steps"]] == ["pivot", "grasp"], trial["failure_reason"]
     assert r.returncode == 0 and trial["success"], trial["failure_reason"]
     assert truth["success"], truth["reason"]                 # lifted >= 5 cm on MuJoCo's true pose
     assert truth["final_pose"]["xyz"][2] > 0.1
