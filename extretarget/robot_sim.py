@@ -149,6 +149,41 @@ class HandWrench:
         return np.concatenate([f_W.sum(0), np.cross(r, f_W).sum(0)])
 
 
+class LaunchMonitor:
+    """The object's peak speed over the run, and what touched it at that step: a box that MuJoCo
+    flings (a deep interpenetration resolved in one step) shows as a peak far above pushing speed,
+    with the contacts that did it (TRUTH.json `peak_object_speed`)."""
+
+    RECORD_ABOVE = 0.3                            # m/s; pushes run at <= 0.08, a pivot's edge ~0.15
+
+    def __init__(self, model, data, joint: int):
+        import mujoco
+
+        self._mj, self.m, self.d = mujoco, model, data
+        self._v = int(model.jnt_dofadr[joint])
+        self._q = int(model.jnt_qposadr[joint])
+        self._geom = int(np.flatnonzero(model.geom_bodyid == model.jnt_bodyid[joint])[0])
+        self.peak = {"speed": 0.0}
+
+    def __call__(self, sim_time: float) -> None:
+        v = self.d.qvel[self._v:self._v + 3]
+        speed = math.sqrt(float(v @ v))
+        if speed <= max(self.peak["speed"], self.RECORD_ABOVE):
+            if speed > self.peak["speed"]:
+                self.peak["speed"] = speed
+            return
+        d, mj = self.d, self._mj
+        g = d.contact.geom[: d.ncon]
+        touching = []
+        for i in np.flatnonzero((g[:, 0] == self._geom) | (g[:, 1] == self._geom)):
+            other = int(g[i, 1] if g[i, 0] == self._geom else g[i, 0])
+            name = mj.mj_id2name(self.m, mj.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[other]))
+            touching.append({"body": name, "geom": mj.mj_id2name(self.m, mj.mjtObj.mjOBJ_GEOM, other),
+                             "depth": round(-float(d.contact.dist[i]), 5)})
+        self.peak = {"speed": speed, "sim_time": sim_time, "velocity": v.tolist(),
+                     "xyz": d.qpos[self._q:self._q + 3].tolist(), "contacts": touching}
+
+
 def _simulator_classes():
     """franky-sim classes with the wrench filled in (franky_sim is imported only here)."""
     from franky_sim.mujoco_simulator import FrankaMujocoRobot, MujocoSimulator
@@ -239,6 +274,8 @@ class RobotCell:
             self._stack.append(self.publisher)
             self.feed = PoseFeed(self.publisher, self.scene.object.name, self.options)
             sim.register_post_step_callback(lambda _sim: self.feed(time.time(), self.object_pose()))
+            self.launch = LaunchMonitor(m, d, self.object_joint)
+            sim.register_post_step_callback(lambda _sim: self.launch(self.sim_time()))
         except BaseException:
             self.__exit__(None, None, None)
             raise
@@ -292,7 +329,8 @@ class RobotCell:
         wall = time.time() - self.t_start
         return {"success": bool(ok), "final_pose": {"xyz": xyz.tolist(), "quat_xyzw": quat.tolist()},
                 "reason": reason, "sim_time": self.sim_time(), "wall_time": wall,
-                "real_time_factor": self.sim_time() / max(wall, 1e-9), "poses_published": self.feed.published}
+                "real_time_factor": self.sim_time() / max(wall, 1e-9), "poses_published": self.feed.published,
+                "peak_object_speed": self.launch.peak}
 
 
 def write_json(data: dict, path: Path) -> None:
@@ -402,4 +440,4 @@ def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = N
     return result, cell.truth
 
 
-__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench"]
+__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]

@@ -152,3 +152,20 @@ def test_pivot_grasp_by_the_wall_through_execute_backend_franka_against_robot_si
     assert r.returncode == 0 and trial["success"], trial["failure_reason"]
     assert truth["success"], truth["reason"]                 # lifted >= 5 cm on MuJoCo's true pose
     assert truth["final_pose"]["xyz"][2] > 0.1
+
+
+def test_truth_records_the_objects_peak_speed_and_what_touched_it(root):
+    """A flung object shows in TRUTH.json: its peak speed, when and where, and its contacts then."""
+    scene = load_scene(root / "scenes" / PIVOT_SCENE)
+    with RobotCell(scene) as cell:
+        for _ in range(50):
+            cell.tick()
+        assert cell.launch.peak["speed"] < 0.05                # at rest on the ground
+        dof = cell.sim.model.jnt_dofadr[cell.object_joint]
+        cell.sim.data.qvel[dof: dof + 6] = [1.5, 0.0, 0.0, 0.0, 0.0, 0.0]   # thrown at the wall
+        for _ in range(400):
+            cell.tick()
+        peak = cell.launch.peak
+    assert peak["speed"] > 1.0
+    assert 0.05 <= peak["sim_time"] <= 0.06
+    assert any(c["body"] == "world" for c in peak["contacts"])   # on the ground as it was thrown
