@@ -156,9 +156,10 @@ class LaunchMonitor:
 
     RECORD_ABOVE = 0.3                            # m/s; pushes run at <= 0.08, a pivot's edge ~0.15
 
-    def __init__(self, model, data, joint: int):
+    def __init__(self, model, data, joint: int, robot=None):
         import mujoco
 
+        self.robot = robot                        # for its count of stale torque ticks
         self._mj, self.m, self.d = mujoco, model, data
         self._v = int(model.jnt_dofadr[joint])
         self._q = int(model.jnt_qposadr[joint])
@@ -181,7 +182,8 @@ class LaunchMonitor:
             touching.append({"body": name, "geom": mj.mj_id2name(self.m, mj.mjtObj.mjOBJ_GEOM, other),
                              "depth": round(-float(d.contact.dist[i]), 5)})
         self.peak = {"speed": speed, "sim_time": sim_time, "velocity": v.tolist(),
-                     "xyz": d.qpos[self._q:self._q + 3].tolist(), "contacts": touching}
+                     "xyz": d.qpos[self._q:self._q + 3].tolist(), "contacts": touching,
+                     "stale_torque_ticks": getattr(self.robot, "stale", None)}
 
 
 def _simulator_classes():
@@ -190,6 +192,14 @@ def _simulator_classes():
 
     class WrenchRobot(FrankaMujocoRobot):
         wrench: HandWrench | None = None
+        stale = 0          # ticks in a row without a new torque command from the client
+        max_stale = 0
+
+        def torque_control(self, torques, has_new_command: bool = True):
+            # franky-sim reapplies the last torque when the client's 1 kHz loop missed a tick
+            self.stale = 0 if has_new_command else self.stale + 1
+            self.max_stale = max(self.max_stale, self.stale)
+            super().torque_control(torques, has_new_command)
 
         @property
         def state(self):
@@ -274,7 +284,7 @@ class RobotCell:
             self._stack.append(self.publisher)
             self.feed = PoseFeed(self.publisher, self.scene.object.name, self.options)
             sim.register_post_step_callback(lambda _sim: self.feed(time.time(), self.object_pose()))
-            self.launch = LaunchMonitor(m, d, self.object_joint)
+            self.launch = LaunchMonitor(m, d, self.object_joint, robot)
             sim.register_post_step_callback(lambda _sim: self.launch(self.sim_time()))
         except BaseException:
             self.__exit__(None, None, None)
@@ -330,7 +340,7 @@ class RobotCell:
         return {"success": bool(ok), "final_pose": {"xyz": xyz.tolist(), "quat_xyzw": quat.tolist()},
                 "reason": reason, "sim_time": self.sim_time(), "wall_time": wall,
                 "real_time_factor": self.sim_time() / max(wall, 1e-9), "poses_published": self.feed.published,
-                "peak_object_speed": self.launch.peak}
+                "peak_object_speed": self.launch.peak, "max_stale_torque_ticks": self.robot.max_stale}
 
 
 def write_json(data: dict, path: Path) -> None:
