@@ -59,3 +59,20 @@ def test_limits_fence_margins_and_speed():
     assert slowed and np.isclose(X.translation[0], 0.25 / 60)
     X, slowed = lim.limit_pose(X0, pin.SE3(np.eye(3), np.array([0.001, 0.0, 0.0])), 1 / 60)
     assert not slowed and X.translation[0] == 0.001
+
+
+def test_a_robot_that_cannot_be_reached_still_writes_the_trial_json_with_the_reason(tmp_path):
+    """libfranka's NetworkException (nothing listens at fci_host) is an aborted trial, not a crash."""
+    pytest.importorskip("franky")
+    pytest.importorskip("zmq")
+    import json
+
+    robot = tmp_path / "robot.yaml"
+    robot.write_text("fci_host: 127.0.0.77\nrealtime: ignore\n"
+                     "pose_source: {address: 'tcp://127.0.0.1:5999', max_age: 0.5}\n")
+    out = tmp_path / "trial.json"
+    res = CliRunner().invoke(app, ["execute", DEMO, SCENE, "--backend", "franka", "--robot", str(robot), "-o", str(out)])
+    assert res.exit_code == 1, res.output
+    trial = json.loads(out.read_text())
+    assert trial["aborted"] and not trial["success"]
+    assert trial["failure_reason"].startswith("aborted: NetworkException: libfranka: Connection to FCI refused")
