@@ -254,6 +254,10 @@ def test_fence_refuses_a_target_5_cm_outside_before_it_reaches_franky(cell, spy)
         with pytest.raises(SafetyStop):              # stopped: nothing more is taken
             b.step()
         p = np.asarray(b.robot.state.O_T_EE.translation)
+        rec = b.stop_record
+    # the record says where the arm and the object were: a refused target is traceable to either
+    assert np.allclose(rec["tcp_W"], X.translation, atol=0.01) and len(rec["q"]) == 7
+    assert np.allclose(rec["object_W"], scene.initial_pose.X.translation, atol=0.01)
     sent = np.array(spy["cartesian"])
     assert len(sent) == 1 and np.all(sent[:, 0] <= x_max)
     assert p[0] < x_max

@@ -418,6 +418,11 @@ class FrankaBackend:
         if self._stopped:
             return self.stop_record
         t_halt, r_halt = _time.time(), self.time()
+        # Where the arm and the object were when it was stopped (a refused target is then traceable
+        # to the measured TCP or to the observed object it was computed from).
+        at_stop = {"tcp_W": np.round(self._state.X_WE.translation, 4).tolist(),
+                   "q": np.round(self._state.q, 4).tolist(),
+                   "object_W": None if self._last_seen is None else np.round(self._last_seen.X.translation, 4).tolist()}
         if self._tracker is not None and self.robot.is_in_control:
             self.robot.move(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP),
                             asynchronous=True)
@@ -438,6 +443,7 @@ class FrankaBackend:
             "hold_to_rest_s": None if t_rest is None else round(t_rest - t_halt, 4),
             "hold_to_rest_robot_clock_s": None if t_rest is None else round(r_rest - r_halt, 4),
             "clock": "wall (Unix) from the pose's capture time; the robot clock for hold_to_rest_robot_clock_s",
+            **at_stop,
         }
         log.warning("robot stopped: %s", reason)
         return self.stop_record
