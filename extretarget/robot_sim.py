@@ -59,6 +59,18 @@ PREFIX = "robot0_"
 #: impedance 10x the normal one (MuJoCo's documented remedy against slip) do: the box follows.
 IMPRATIO = 10.0
 STALL_MARGIN = 1.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
+#: franky-sim reapplies the last torque command for as long as the client sends none. On a loaded
+#: machine the client (franky's 1 kHz loop in the backend's process) misses 30-170 ms at a time
+#: (measured, max_stale_torque_ticks); the frozen impedance torque then drives the arm open loop,
+#: and the catching-up controller (its torque rate-limited) does not recover it: in a joint move
+#: the FR3 flailed (joint 2 at +1.3 rad for -0.7 commanded, the hand at 0.9 m, z 0.7 m) and the
+#: hand hit the box (Table I's refused targets are such measured TCPs, the flung boxes its hits).
+#: A real robot takes at most 20 missed commands in a row (libfranka's
+#: communication_constraints_violation reflex stops it); here the arm is braked (joint damping,
+#: gravity compensated) after as many until commands come again, and each such gap is counted in
+#: TRUTH.json (`command_gaps`: a reflex on hardware).
+COMMAND_GAP = 20                  # ticks of 1 ms
+GAP_DAMPING = np.array([100.0, 100.0, 100.0, 100.0, 30.0, 30.0, 10.0])   # Nms/rad
 
 
 @dataclass(frozen=True)
@@ -194,11 +206,16 @@ def _simulator_classes():
         wrench: HandWrench | None = None
         stale = 0          # ticks in a row without a new torque command from the client
         max_stale = 0
+        gaps = 0           # command gaps longer than COMMAND_GAP (a reflex on the robot)
 
         def torque_control(self, torques, has_new_command: bool = True):
-            # franky-sim reapplies the last torque when the client's 1 kHz loop missed a tick
+            # franky-sim reapplies the last torque while no new command comes; past COMMAND_GAP
+            # ticks the arm is braked instead (COMMAND_GAP says why).
             self.stale = 0 if has_new_command else self.stale + 1
             self.max_stale = max(self.max_stale, self.stale)
+            if self.stale > COMMAND_GAP:
+                self.gaps += self.stale == COMMAND_GAP + 1
+                torques = -GAP_DAMPING * np.asarray(self._get_state().dq)
             super().torque_control(torques, has_new_command)
 
         @property
@@ -340,7 +357,8 @@ class RobotCell:
         return {"success": bool(ok), "final_pose": {"xyz": xyz.tolist(), "quat_xyzw": quat.tolist()},
                 "reason": reason, "sim_time": self.sim_time(), "wall_time": wall,
                 "real_time_factor": self.sim_time() / max(wall, 1e-9), "poses_published": self.feed.published,
-                "peak_object_speed": self.launch.peak, "max_stale_torque_ticks": self.robot.max_stale}
+                "peak_object_speed": self.launch.peak, "max_stale_torque_ticks": self.robot.max_stale,
+                "command_gaps": self.robot.gaps}
 
 
 def write_json(data: dict, path: Path) -> None:

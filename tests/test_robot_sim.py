@@ -169,3 +169,31 @@ def test_truth_records_the_objects_peak_speed_and_what_touched_it(root):
     assert peak["speed"] > 1.0
     assert 0.05 <= peak["sim_time"] <= 0.06
     assert any(c["body"] == "world" for c in peak["contacts"])   # on the ground as it was thrown
+
+
+def test_a_torque_command_missing_for_longer_than_libfranka_allows_brakes_the_arm(root):
+    """franky-sim reapplies the last torque while the client sends none; past COMMAND_GAP ticks (a
+    reflex on the robot) the cell brakes the arm instead, and counts the gap."""
+    from extretarget.robot_sim import COMMAND_GAP, GAP_DAMPING
+
+    scene = load_scene(root / "scenes" / PIVOT_SCENE)
+    with RobotCell(scene) as cell:
+        cell.tick()
+        robot, d = cell.robot, cell.sim.data
+        arm = robot._dof_addrs
+        stale = np.array([2.0, -1.0, 1.0, 1.5, 0.5, 0.3, 0.2])   # Nm, the last command received
+        robot.torque_control(stale, has_new_command=True)
+        applied = []
+        for _ in range(COMMAND_GAP + 5):
+            robot.torque_control(stale, has_new_command=False)     # nothing new from the client
+            applied.append((d.qfrc_applied[arm].copy(), np.asarray(robot._get_state().dq)))
+        gaps = robot.gaps
+        robot.torque_control(stale, has_new_command=True)          # commands again
+        resumed = d.qfrc_applied[arm].copy()
+    # qfrc_applied = the torque + gravity compensation (the arm does not move between these calls)
+    reapplied = applied[COMMAND_GAP - 1][0]
+    braked, dq = applied[COMMAND_GAP + 1]
+    assert np.allclose(reapplied, applied[0][0])                     # up to the limit: the stale torque
+    assert not np.allclose(braked - reapplied, 0.0)
+    assert np.allclose(braked - (reapplied - stale), -GAP_DAMPING * dq, atol=1e-6)   # then damping only
+    assert gaps == 1 and np.allclose(resumed, applied[0][0], atol=1e-6)
