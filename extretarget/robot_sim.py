@@ -59,6 +59,18 @@ PREFIX = "robot0_"
 #: impedance 10x the normal one (MuJoCo's documented remedy against slip) do: the box follows.
 IMPRATIO = 10.0
 STALL_MARGIN = 1.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
+#: franky-sim reapplies the last torque command for as long as the client sends none. On a loaded
+#: machine the client (franky's 1 kHz loop in the backend's process) misses 30-170 ms at a time
+#: (measured, max_stale_torque_ticks); the frozen impedance torque then drives the arm open loop,
+#: and the catching-up controller (its torque rate-limited) does not recover it: in a joint move
+#: the FR3 flailed (joint 2 at +1.3 rad for -0.7 commanded, the hand at 0.9 m, z 0.7 m) and the
+#: hand hit the box (Table I's refused targets are such measured TCPs, the flung boxes its hits).
+#: A real robot takes at most 20 missed commands in a row (libfranka's
+#: communication_constraints_violation reflex stops it); here the arm is braked (joint damping,
+#: gravity compensated) after as many until commands come again, and each such gap is counted in
+#: TRUTH.json (`command_gaps`: a reflex on hardware).
+COMMAND_GAP = 20                  # ticks of 1 ms
+GAP_DAMPING = np.array([100.0, 100.0, 100.0, 100.0, 30.0, 30.0, 10.0])   # Nms/rad
 
 
 @dataclass(frozen=True)
@@ -149,12 +161,62 @@ class HandWrench:
         return np.concatenate([f_W.sum(0), np.cross(r, f_W).sum(0)])
 
 
+class LaunchMonitor:
+    """The object's peak speed over the run, and what touched it at that step: a box that MuJoCo
+    flings (a deep interpenetration resolved in one step) shows as a peak far above pushing speed,
+    with the contacts that did it (TRUTH.json `peak_object_speed`)."""
+
+    RECORD_ABOVE = 0.3                            # m/s; pushes run at <= 0.08, a pivot's edge ~0.15
+
+    def __init__(self, model, data, joint: int, robot=None):
+        import mujoco
+
+        self.robot = robot                        # for its count of stale torque ticks
+        self._mj, self.m, self.d = mujoco, model, data
+        self._v = int(model.jnt_dofadr[joint])
+        self._q = int(model.jnt_qposadr[joint])
+        self._geom = int(np.flatnonzero(model.geom_bodyid == model.jnt_bodyid[joint])[0])
+        self.peak = {"speed": 0.0}
+
+    def __call__(self, sim_time: float) -> None:
+        v = self.d.qvel[self._v:self._v + 3]
+        speed = math.sqrt(float(v @ v))
+        if speed <= max(self.peak["speed"], self.RECORD_ABOVE):
+            if speed > self.peak["speed"]:
+                self.peak["speed"] = speed
+            return
+        d, mj = self.d, self._mj
+        g = d.contact.geom[: d.ncon]
+        touching = []
+        for i in np.flatnonzero((g[:, 0] == self._geom) | (g[:, 1] == self._geom)):
+            other = int(g[i, 1] if g[i, 0] == self._geom else g[i, 0])
+            name = mj.mj_id2name(self.m, mj.mjtObj.mjOBJ_BODY, int(self.m.geom_bodyid[other]))
+            touching.append({"body": name, "geom": mj.mj_id2name(self.m, mj.mjtObj.mjOBJ_GEOM, other),
+                             "depth": round(-float(d.contact.dist[i]), 5)})
+        self.peak = {"speed": speed, "sim_time": sim_time, "velocity": v.tolist(),
+                     "xyz": d.qpos[self._q:self._q + 3].tolist(), "contacts": touching,
+                     "stale_torque_ticks": getattr(self.robot, "stale", None)}
+
+
 def _simulator_classes():
     """franky-sim classes with the wrench filled in (franky_sim is imported only here)."""
     from franky_sim.mujoco_simulator import FrankaMujocoRobot, MujocoSimulator
 
     class WrenchRobot(FrankaMujocoRobot):
         wrench: HandWrench | None = None
+        stale = 0          # ticks in a row without a new torque command from the client
+        max_stale = 0
+        gaps = 0           # command gaps longer than COMMAND_GAP (a reflex on the robot)
+
+        def torque_control(self, torques, has_new_command: bool = True):
+            # franky-sim reapplies the last torque while no new command comes; past COMMAND_GAP
+            # ticks the arm is braked instead (COMMAND_GAP says why).
+            self.stale = 0 if has_new_command else self.stale + 1
+            self.max_stale = max(self.max_stale, self.stale)
+            if self.stale > COMMAND_GAP:
+                self.gaps += self.stale == COMMAND_GAP + 1
+                torques = -GAP_DAMPING * np.asarray(self._get_state().dq)
+            super().torque_control(torques, has_new_command)
 
         @property
         def state(self):
@@ -239,6 +301,8 @@ class RobotCell:
             self._stack.append(self.publisher)
             self.feed = PoseFeed(self.publisher, self.scene.object.name, self.options)
             sim.register_post_step_callback(lambda _sim: self.feed(time.time(), self.object_pose()))
+            self.launch = LaunchMonitor(m, d, self.object_joint, robot)
+            sim.register_post_step_callback(lambda _sim: self.launch(self.sim_time()))
         except BaseException:
             self.__exit__(None, None, None)
             raise
@@ -292,7 +356,9 @@ class RobotCell:
         wall = time.time() - self.t_start
         return {"success": bool(ok), "final_pose": {"xyz": xyz.tolist(), "quat_xyzw": quat.tolist()},
                 "reason": reason, "sim_time": self.sim_time(), "wall_time": wall,
-                "real_time_factor": self.sim_time() / max(wall, 1e-9), "poses_published": self.feed.published}
+                "real_time_factor": self.sim_time() / max(wall, 1e-9), "poses_published": self.feed.published,
+                "peak_object_speed": self.launch.peak, "max_stale_torque_ticks": self.robot.max_stale,
+                "command_gaps": self.robot.gaps}
 
 
 def write_json(data: dict, path: Path) -> None:
@@ -402,4 +468,4 @@ def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = N
     return result, cell.truth
 
 
-__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench"]
+__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]
