@@ -84,7 +84,7 @@ def retarget(
     dump_yaml(to_yaml_dict(plan), output)
     _print_plan(plan, output)
     if png is not None:
-        from .retarget.render import render_plan
+        from .render import render_plan
         render_plan(plan, scene_model, png)
         console.print(f"rendered {png}")
 

@@ -33,8 +33,8 @@ import pinocchio as pin
 from . import geometry
 from .formats import (ContactStat, LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult,
                       load_demo, load_plan, load_scene)
-from .primitives import REGISTRY
-from .primitives.push import PUSH_KINDS, push_controller
+from .primitives import REGISTRY, push_controller
+from .primitives.push import PUSH_KINDS
 from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
                               observe_mean, pre_contact, retreat)
 
@@ -182,7 +182,7 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
         q = relocate(backend, ik, step, X_obs, seed, home)
         task = Task(goal=step.goal, scene=scene, robot_q=q,
                     time_limit=TIME_LIMITS.get(step.primitive, 20.0),
-                    posture_at=ik_posture(scene, seed, ik))
+                    posture_at=ik_posture(ik, seed))
         try:
             controller = push_controller(push, push_policy) if step.primitive == "push" else prim.controller()
             out = controller(backend, task)

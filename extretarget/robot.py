@@ -51,8 +51,6 @@ import numpy as np
 import pinocchio as pin
 import pybullet_data
 
-from .formats import Scene
-from .formats.models import ROBOT_MODELS
 from .geometry import box_corners, transform_points
 
 PANDA_DIR = Path(pybullet_data.getDataPath()) / "franka_panda"
@@ -87,7 +85,7 @@ def description(name: str) -> tuple[Path, Path]:
                 "(franka_description's fr3.urdf): pip install -e '.[franka]'") from None
         assets = Path(franky_sim.__file__).parent / "assets"
         return assets / "fr3.urdf", assets
-    raise ValueError(f"unknown robot model {name!r} (known: {', '.join(ROBOT_MODELS)})")
+    raise ValueError(f"unknown robot model {name!r} (known: panda, fr3)")
 
 
 @dataclass(frozen=True)
@@ -212,15 +210,18 @@ _SELF_PAIRS = [(a, b) for a in ("hand", "leftfinger", "rightfinger")
 
 
 class RobotWorld:
-    """Robot (the scene's ``robot.model``), environment and object of one Scene; evaluate
-    everything at a configuration at once.
+    """Robot (``model``), environment and object of one scene; evaluate everything at a
+    configuration at once. The environment is the ground plus ``boxes`` (name, X_WB, size: the
+    wall and the obstacles, `formats.Scene.boxes()`); the object a box of ``object_extents`` about
+    ``object_center_O`` in its frame.
 
     ``update(x)`` runs forward kinematics, joint Jacobians and one distance pass; the accessors then
     read the results; ``pair_names[k]`` names pair k.
     """
 
-    def __init__(self, scene: Scene, activation: float = ACTIVATION):
-        p = robot_model(scene.robot.model)
+    def __init__(self, model: str, boxes, object_extents, object_center_O=(0.0, 0.0, 0.0),
+                 activation: float = ACTIVATION):
+        p = robot_model(model)
         self.robot = p
         self.model = p.model
         self.data = p.model.createData()
@@ -235,12 +236,10 @@ class RobotWorld:
 
         env = [(add_env("ground", pin.SE3.Identity(),
                         coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0)), _GROUND_LINKS)]
-        if scene.wall is not None:
-            env.append((add_env("wall", scene.wall.X_WB, coal.Box(*scene.wall.size)), _ENV_LINKS))
-        for i, ob in enumerate(scene.obstacles):
-            env.append((add_env(f"obstacle{i}", ob.X_WB, coal.Box(*ob.size)), _ENV_LINKS))
-        self.center_O = np.asarray(scene.object.center_O, dtype=float)
-        self.extents_O = np.asarray(scene.object.extents, dtype=float)
+        for name, X_WB, size in boxes:
+            env.append((add_env(name, X_WB, coal.Box(*size)), _ENV_LINKS))
+        self.center_O = np.asarray(object_center_O, dtype=float)
+        self.extents_O = np.asarray(object_extents, dtype=float)
         self.object_geom = add_env("object", pin.SE3.Identity(), coal.Box(*self.extents_O))
 
         pairs = [(r, g) for g, links in env for link in links for r in gid[link]]

@@ -12,9 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from extretarget.learn.env import make_env
-from extretarget.learn.evaluate import floating_success, panda_table, panda_trial, panda_tasks, policy_effector, summarise
-from extretarget.learn.policy import Policy
+from extretarget.learn.rollout import make_env
+from extretarget.evaluate.learned_push import panda_table, panda_trial, panda_tasks
+from extretarget.learn.rollout import floating_success, policy_effector, summarise
+from extretarget.primitives.push_policy import Policy
 
 SHIPPED = Path(__file__).resolve().parents[1] / "policies" / "push.npz"
 pytestmark = pytest.mark.benchmark

@@ -18,7 +18,7 @@ import pytest
 
 from conftest import DEMOS, SCENES
 from extretarget.formats import load_demo, load_scene
-from extretarget.retarget.evaluate import perturb
+from extretarget.evaluate.retarget import perturb
 from extretarget.retarget.plan import Infeasible, Retargeter
 
 N = 20

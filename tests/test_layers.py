@@ -27,8 +27,9 @@ LAYERS: list[tuple[str, ...]] = [
     ("retarget",),                        # remap_x, retarget_x, retarget_q, the plan (IV-C)
     ("execute",),                         # Algorithm 1 (IV-E)
     ("robot_trial", "demos", "report"),   # a real-robot trial; demonstrations (IV-D); trial runner, tables
-    ("robot_sim", "perception", "evaluate"),  # robot-sim trials; pose tracking; suites and benchmarks
+    ("robot_sim", "perception"),          # robot-sim trials; pose tracking from video
     ("learn",),                           # training only: environments, PPO, the training loop
+    ("evaluate",),                        # suites and benchmarks (one of them runs the training envs)
     ("subcli",),                          # the sub-commands' CLIs
     ("cli",),                             # the main Typer app that registers them
 ]
@@ -73,7 +74,7 @@ def imports(mods: dict[str, Path]):
                 targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in mods else base for a in node.names]
             else:
                 continue
-            for t in targets:
+            for t in dict.fromkeys(targets):
                 if t == "extretarget" or t.startswith("extretarget."):
                     yield name, t, path, node.lineno
 

@@ -14,7 +14,7 @@ import pytest
 from extretarget.learn.env import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Judge, Observer, PushEnv, PushTask,
                                    heldout_tasks, obs_dim, obs_layout, obs_names, planar, sample_object,
                                    sample_task, training_scene, within_reach, wrap)
-from extretarget.learn.policy import Policy, PolicyError
+from extretarget.primitives.push_policy import Policy, PolicyError
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "policies" / "push.npz"

@@ -141,7 +141,7 @@ def test_plain_env_rejects_obstacle_tasks_and_a_blind_policy_sees_none():
 def test_arm_policy_with_obstacle_inputs_sees_the_scenes_obstacles():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
     scene = Scene.model_validate({"name": "t", "wall": {"x": 0.75}, "object": "cracker",

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from extretarget.learn.evaluate import panda_tasks, panda_trial
+from extretarget.evaluate.learned_push import panda_tasks, panda_trial
 
 SHIPPED = Path(__file__).resolve().parents[1] / "policies" / "push.npz"
 pytestmark = pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
@@ -23,8 +23,8 @@ def test_learned_push_on_the_panda(index):
 
 
 def test_learned_push_needs_a_policy_file(tmp_path):
-    from extretarget.learn.policy import PolicyError
-    from extretarget.learn.push_controller import LearnedPushController
+    from extretarget.primitives.push_policy import PolicyError
+    from extretarget.primitives.push_learned import LearnedPushController
 
     with pytest.raises(PolicyError, match="not found"):
         LearnedPushController(tmp_path / "none.npz")
@@ -35,7 +35,8 @@ def test_panda_env_runs_the_learned_push_on_the_arm():
     the controller's own approach; episodes end within the step limit."""
     import numpy as np
 
-    from extretarget.learn.env import EPISODE_STEPS, heldout_tasks, make_env, obs_dim
+    from extretarget.learn.env import EPISODE_STEPS, heldout_tasks, obs_dim
+    from extretarget.learn.rollout import make_env
 
     env = make_env("panda", seed=0)
     try:
@@ -57,7 +58,7 @@ def test_panda_env_runs_the_learned_push_on_the_arm():
 
 def test_trials_run_the_policy_they_are_given(tmp_path):
     from extretarget.execute import run_trial
-    from extretarget.learn.policy import PolicyError
+    from extretarget.primitives.push_policy import PolicyError
 
     root = Path(__file__).resolve().parents[1]
     with pytest.raises(PolicyError, match="none.npz"):
@@ -81,7 +82,7 @@ def test_approach_next_to_the_wall_keeps_the_hand_body_off_it():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.learn.env import OBS_DIM
-    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
     scene = _arm_scene((0.636, -0.087), -23.5)
@@ -106,8 +107,9 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.learn.env import REACH
-    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task, ik_posture
+    from extretarget.retarget.robot_ik import RobotIK
 
     from extretarget.formats import Scene
 
@@ -116,7 +118,7 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
     goal = GoalBall(xyz=[0.628, -0.094, 0.03], rpy_deg=[0, 0, 15.0], pos_tol=0.02, rot_tol_deg=15.0)
     with SimBackend(scene) as b:
         assert b.robot_state().X_WE.translation[2] > 0.4          # from up high
-        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0, posture_at=ik_posture(scene)), 23)
+        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0, posture_at=ik_posture(RobotIK(scene))), 23)
         s = b.robot_state()
         assert s.q[3] < -0.3, s.q                                  # joint 4's limit is -0.07
         assert np.linalg.norm(s.X_WE.translation[:2]) <= REACH + 0.01
@@ -128,7 +130,7 @@ def test_squeeze_in_between_the_object_and_a_wall_close_behind_it():
     nearer the face has the fingers between object and wall, clear of both; 2 cm from the wall the
     fingers (2.2 cm thick) do not fit and there is none; 10 cm off the 4 cm start is clear."""
     from extretarget.formats import Scene
-    from extretarget.learn.push_controller import _comes_down_clear, _hand_options, _squeeze_in, push_height
+    from extretarget.primitives.push_learned import _comes_down_clear, _hand_options, _squeeze_in, push_height
     from extretarget.primitives.push import FINGERS, footprint_blocked
 
     d = np.array([1.0, 0.0])                                   # from the object toward the wall
@@ -168,7 +170,7 @@ def test_goal_stop_only_where_the_far_side_of_the_goal_is_out_of_reach():
 
     from extretarget.formats import GoalBall, Scene
     from extretarget.learn.env import FINGER_RADIUS
-    from extretarget.learn.push_controller import ARM_REACH, goal_stop_reach
+    from extretarget.primitives.push_learned import ARM_REACH, goal_stop_reach
 
     scene = Scene.model_validate({"name": "t", "wall": {"x": 0.80}, "object": "cracker",
                                   "initial_pose": {"xyz": [0.31, 0.24, 0.03], "rpy_deg": [0, 0, 0]}})
@@ -196,7 +198,7 @@ def test_aim_short_only_where_an_overshoot_would_leave_the_far_side_out_of_reach
     base, keeping G_i's orientation; a goal well inside the reach, one flush at the wall, one off a
     nearer wall (which would stop the overshoot itself) and no shortfall aim at G_i itself."""
     from extretarget.formats import GoalBall, Scene
-    from extretarget.learn.push_controller import aim_short, push_back_blocked
+    from extretarget.primitives.push_learned import aim_short, push_back_blocked
 
     scene = Scene.model_validate({"name": "t", "wall": {"x": 0.80}, "object": "cracker",
                                   "initial_pose": {"xyz": [0.31, 0.24, 0.03], "rpy_deg": [0, 0, 0]}})
@@ -227,7 +229,7 @@ def test_aim_short_along_a_wall_away_from_an_obstacle_corner():
     3 cm along the wall away from the obstacle (an overshoot into that corner cannot be pushed
     back); without the obstacle both sides are free and it aims at G_i."""
     from extretarget.formats import GoalBall, Scene
-    from extretarget.learn.push_controller import aim_short, push_back_blocked
+    from extretarget.primitives.push_learned import aim_short, push_back_blocked
 
     spec = {"name": "t", "wall": {"x": 0.75}, "object": "cereal",
             "obstacles": [{"name": "o", "size": [0.185, 0.235, 0.14], "xy": [0.53, 0.26]}],
@@ -249,8 +251,8 @@ def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
 
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.policy import Policy
-    from extretarget.learn.push_controller import LearnedPushController
+    from extretarget.primitives.push_policy import Policy
+    from extretarget.primitives.push_learned import LearnedPushController
     from extretarget.primitives.base import Task
 
     still = Policy.load(SHIPPED)
@@ -278,7 +280,7 @@ def test_a_restart_with_the_object_unmoved_starts_from_another_side():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.learn.env import OBS_DIM
-    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
     scene = _arm_scene((0.45, 0.0), 0.0)
@@ -304,7 +306,7 @@ def test_commands_outward_stop_at_the_arms_reach():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.learn.env import OBS_DIM
-    from extretarget.learn.push_controller import ARM_REACH, ArmPusher
+    from extretarget.primitives.push_learned import ARM_REACH, ArmPusher
     from extretarget.primitives.base import Task
 
     scene = _arm_scene((0.45, 0.0), 0.0)
@@ -326,7 +328,7 @@ def test_sub_goal_leads_along_the_line_to_the_goal():
     import pinocchio as pin
 
     from extretarget import geometry
-    from extretarget.learn.push_controller import sub_goal
+    from extretarget.primitives.push_learned import sub_goal
 
     def X(x, y, yaw):
         return pin.SE3(geometry.yaw_rotation(yaw), np.array([x, y, 0.03]))

@@ -9,7 +9,7 @@ from extretarget.backends.sim import SimBackend
 from extretarget.formats import GoalBall, Scene
 from extretarget.primitives import REGISTRY
 from extretarget.primitives.base import Task
-from extretarget.primitives.evaluate import run_one, table
+from extretarget.evaluate.primitives import run_one, table
 
 
 @pytest.mark.parametrize("primitive,obj,seed", [("pivot", "cracker", 0), ("grasp", "cocoa", 0),
@@ -72,7 +72,7 @@ def test_push_to_an_unreachable_goal_times_out():
 
 
 def test_table_counts():
-    from extretarget.primitives.evaluate import TrialRecord
+    from extretarget.evaluate.primitives import TrialRecord
     recs = [TrialRecord("pivot", "oat", k, k != 1, None, 0, 0, 0, 0) for k in range(3)]
     assert "2/3" in table(recs)
 

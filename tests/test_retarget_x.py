@@ -198,7 +198,7 @@ def test_retarget_cli_writes_plan_and_exits_3_when_infeasible(tmp_path):
 def test_shipped_plans_pass_the_independent_check():
     """Every shipped pair's plan, checked by code that shares nothing with the solvers: box-corner
     geometry for the goals, the URDF joint limits and PyBullet's collision detection."""
-    from extretarget.retarget.evaluate import PyBulletChecker, check_plan
+    from extretarget.evaluate.retarget import PyBulletChecker, check_plan
     checker = PyBulletChecker()
     for demo_name, scene_name in PAIRS:
         s = load_scene(SCENES / f"{scene_name}.yaml")
@@ -208,7 +208,7 @@ def test_shipped_plans_pass_the_independent_check():
 
 
 def test_independent_check_catches_penetration():
-    from extretarget.retarget.evaluate import PyBulletChecker, check_plan
+    from extretarget.evaluate.retarget import PyBulletChecker, check_plan
     s = load_scene(SCENES / "grasping_test.yaml")
     plan = build_plan(load_demo(DEMOS / "grasping.yaml"), s)
     checker = PyBulletChecker()

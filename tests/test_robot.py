@@ -6,7 +6,7 @@ import pybullet as pb
 import pytest
 
 from extretarget.formats import Scene
-from extretarget.robot import FINGERTIP_Z_F, PAD_Z_F, WIDTH_MAX, RobotWorld, pin_q, robot_model
+from extretarget.robot import FINGERTIP_Z_F, PAD_Z_F, WIDTH_MAX, pin_q, robot_model
 
 CRACKER = [0.158, 0.21, 0.06]
 
@@ -80,7 +80,7 @@ def test_forward_kinematics_matches_pybullet(bullet_robot):
 
 
 def test_frame_jacobian_matches_finite_differences():
-    w = RobotWorld(make_scene())
+    w = make_scene().robot_world()
     rng = np.random.default_rng(1)
     x = random_x(rng)
     w.update(x)
@@ -95,7 +95,7 @@ def test_frame_jacobian_matches_finite_differences():
 
 def test_distance_gradients_match_finite_differences():
     sc = make_scene()
-    w = RobotWorld(sc)
+    w = sc.robot_world()
     w.set_object_pose(pin.SE3(np.eye(3), np.array([0.45, 0.0, 0.03])))
     x = np.r_[0.0, 0.5, 0.0, -2.0, 0.0, 2.5, 0.785, 0.04]
     w.update(x)
@@ -117,7 +117,7 @@ def test_distance_gradients_match_finite_differences():
 
 def test_world_pairs_and_signed_penetration():
     sc = make_scene(obstacles=[((0.2, 0.2, 0.1), (0.3, 0.4))])
-    w = RobotWorld(sc)
+    w = sc.robot_world()
     names = " ".join(w.pair_names)
     for body in ("ground", "wall", "obstacle0", "object"):
         assert body in names

@@ -14,10 +14,10 @@ import pytest
 
 from extretarget.formats import load_demo, load_plan, load_scene
 from extretarget.formats.models import HOME_Q
-from extretarget.retarget.evaluate import PyBulletChecker, check_plan
+from extretarget.evaluate.retarget import PyBulletChecker, check_plan
 from extretarget.retarget.plan import build_plan
 from extretarget.retarget.robot_ik import RobotIK
-from extretarget.robot import (FINGERTIP_Z_F, TCP_Z_H, RobotModelUnavailable, RobotWorld,
+from extretarget.robot import (FINGERTIP_Z_F, TCP_Z_H, RobotModelUnavailable,
                                description, pin_q, robot_model)
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -214,10 +214,10 @@ def test_retarget_q_respects_fr3_limits_where_the_panda_would_not(fr3):
 
 
 def test_world_pairs_are_the_pandas_for_the_fr3(fr3):
-    w = RobotWorld(_fr3_scene())
+    w = _fr3_scene().robot_world()
     names = " ".join(w.pair_names)
     assert "fr3_leftfinger_0-object" in names and "fr3_rightfinger_0-wall" in names
-    assert len(w.pair_names) == len(RobotWorld(load_scene(ROOT / "scenes" / "grasping_test.yaml")).pair_names)
+    assert len(w.pair_names) == len(load_scene(ROOT / "scenes" / "grasping_test.yaml").robot_world().pair_names)
     assert "fr3_hand_0-fr3_link0_0" in names or "fr3_link0_0-fr3_hand_0" in names
 
 

@@ -1,27 +1,6 @@
-"""The built-in object catalogue (the paper's 13 objects), shipped inside the package."""
+"""The built-in object catalogue (the paper's 13 objects), shipped inside the package. Defined in
+`models.py` beside `ObjectSpec` (scenes resolve catalogue names while they validate)."""
 
-from __future__ import annotations
+from .models import catalogue, catalogue_entry, objects_of_class
 
-from functools import lru_cache
-from importlib import resources
-
-import yaml
-
-from .models import ObjectSpec
-
-
-@lru_cache(maxsize=1)
-def catalogue() -> dict[str, ObjectSpec]:
-    text = resources.files("extretarget").joinpath("data/objects.yaml").read_text()
-    return {name: ObjectSpec(name=name, **entry) for name, entry in yaml.safe_load(text).items()}
-
-
-def catalogue_entry(name: str) -> ObjectSpec:
-    objects = catalogue()
-    if name not in objects:
-        raise ValueError(f"unknown catalogue object {name!r} (known: {', '.join(objects)})")
-    return objects[name].model_copy()
-
-
-def objects_of_class(object_class: str) -> list[str]:
-    return [n for n, o in catalogue().items() if o.object_class == object_class]
+__all__ = ["catalogue", "catalogue_entry", "objects_of_class"]

@@ -7,6 +7,8 @@ robot base frame (x forward, z up, ground at z = 0).
 from __future__ import annotations
 
 import math
+from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
@@ -15,6 +17,7 @@ import pinocchio as pin
 from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, field_validator,
                       model_validator)
 from scipy.spatial.transform import Rotation
+import yaml
 
 from .. import geometry
 
@@ -258,7 +261,6 @@ class Scene(Strict):
     @classmethod
     def _catalogue(cls, v):
         if isinstance(v, str):
-            from .catalogue import catalogue_entry
             return catalogue_entry(v)
         return v
 
@@ -307,11 +309,20 @@ class Scene(Strict):
             X.translation -= (moved.wall_clearance(X) - before) * wall.normal_W
         return moved.model_copy(update={"initial_pose": Pose.from_se3(X)})
 
+    def boxes(self) -> list[tuple[str, pin.SE3, list[float]]]:
+        """The fixed boxes of the environment (name, X_WB, size m): the wall, then the obstacles."""
+        wall = [] if self.wall is None else [("wall", self.wall.X_WB, list(self.wall.size))]
+        return wall + [(f"obstacle{i}", ob.X_WB, list(ob.size)) for i, ob in enumerate(self.obstacles)]
+
+    def robot_world(self, **kw):
+        """The robot model's collision world of this scene (`robot.RobotWorld`: arrays in)."""
+        from ..robot import RobotWorld
+        return RobotWorld(self.robot.model, self.boxes(), self.object.extents, self.object.center_O, **kw)
+
     def with_object(self, obj: ObjectSpec | str) -> "Scene":
         """The same scene with another object at the same place: resting on the ground, and flush
         against the wall if the scene's object was (within 1 cm), so a task starting at the wall
         still starts there with a bigger or smaller object."""
-        from .catalogue import catalogue_entry
         obj = catalogue_entry(obj) if isinstance(obj, str) else obj
         return self._placed(self.initial_pose.X, obj)
 
@@ -361,6 +372,18 @@ class Source(Strict):
     notes: str | None = None
 
 
+#: The primitive labels of demos and plans (FORMATS.md), the keys of `primitives.REGISTRY` in order:
+#: the formats sit below the primitives, so they hold the labels and tests/test_layers.py checks the
+#: two agree (a new primitive adds its label here).
+PRIMITIVE_LABELS = ("push", "pull", "pivot", "grasp")
+
+
+def _known_primitive(name: str) -> str:
+    if name not in PRIMITIVE_LABELS:
+        raise ValueError(f"unknown primitive {name!r} (known: {', '.join(PRIMITIVE_LABELS)})")
+    return name
+
+
 class Demo(Strict):
     name: str
     scene: str
@@ -375,10 +398,8 @@ class Demo(Strict):
     @field_validator("primitives")
     @classmethod
     def _known(cls, v):
-        from ..primitives import REGISTRY
         for name in v:
-            if name not in REGISTRY:
-                raise ValueError(f"unknown primitive {name!r} (known: {', '.join(REGISTRY)})")
+            _known_primitive(name)
         return v
 
     @model_validator(mode="after")
@@ -448,10 +469,7 @@ class PlanStep(Strict):
     @field_validator("primitive")
     @classmethod
     def _known(cls, v):
-        from ..primitives import REGISTRY
-        if v not in REGISTRY:
-            raise ValueError(f"unknown primitive {v!r} (known: {', '.join(REGISTRY)})")
-        return v
+        return _known_primitive(v)
 
 
 class Diagnostics(Strict):
@@ -523,3 +541,24 @@ class TrialResult(Strict):
     robot_env_contacts: list[ContactStat] = Field(default_factory=list)
     collision: ContactStat | None = None
     object_obstacle_contacts: list[ContactStat] = Field(default_factory=list)
+
+
+# ----------------------------------------------------------------------------------- catalogue
+# The built-in object catalogue (the paper's 13 objects), shipped inside the package; here beside
+# ObjectSpec because scenes resolve catalogue names while they validate (`formats.catalogue` is
+# its public name).
+@lru_cache(maxsize=1)
+def catalogue() -> dict[str, ObjectSpec]:
+    text = resources.files("extretarget").joinpath("data/objects.yaml").read_text()
+    return {name: ObjectSpec(name=name, **entry) for name, entry in yaml.safe_load(text).items()}
+
+
+def catalogue_entry(name: str) -> ObjectSpec:
+    objects = catalogue()
+    if name not in objects:
+        raise ValueError(f"unknown catalogue object {name!r} (known: {', '.join(objects)})")
+    return objects[name].model_copy()
+
+
+def objects_of_class(object_class: str) -> list[str]:
+    return [n for n, o in catalogue().items() if o.object_class == object_class]

@@ -38,7 +38,7 @@ def train_push(
 ):
     """Train the push policy with PPO on a floating end effector or the simulated arm (needs the `train`
     extra: torch CPU)."""
-    from ..cli import console, fail
+    from ..console import console, fail
 
     if minutes <= 0 or workers < 1 or eval_every <= 0:
         fail("--minutes and --eval-every must be positive and --workers at least 1")

@@ -27,12 +27,13 @@ class PandaPushEnv:
     def __init__(self, seed: int = 0, scene=None, max_dist: float = 0.30, open_x_max: float = OPEN_X_MAX,
                  settle: bool = False):
         from ..backends.sim import SimBackend
+        from ..retarget.robot_ik import RobotIK
 
         self.scene = training_scene() if scene is None else scene
         self.max_dist, self.open_x_max, self.settle = max_dist, open_x_max, settle
         self.rng = np.random.default_rng(seed)
         self.backend = SimBackend(self.scene, seed=seed)
-        self.posture_at = ik_posture(self.scene, seed)      # one IK (and collision world) per env
+        self.posture_at = ik_posture(RobotIK(self.scene), seed)      # one IK (and collision world) per env
         self.task: PushTask | None = None
 
     def close(self) -> None:
@@ -46,7 +47,7 @@ class PandaPushEnv:
         return self.arm.tcp_xy()
 
     def reset(self, task: PushTask | None = None) -> np.ndarray:
-        from .push_controller import ArmPusher
+        from ..primitives.push_learned import ArmPusher
 
         task = self.sample() if task is None else task
         self.task = task

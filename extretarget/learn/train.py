@@ -30,8 +30,8 @@ from pathlib import Path
 import numpy as np
 
 from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, OBS_NAMES, OPEN_X_MAX, POS_TOL, ROT_TOL,
-                  heldout_tasks, make_env, obs_names)
-from .evaluate import run_episode, summarise
+                  heldout_tasks, obs_names)
+from .rollout import make_env, run_episode, summarise
 
 VALIDATION_SEED = 20_000
 HELDOUT_SEED = 10_000
@@ -63,7 +63,7 @@ def _worker(conn, seed: int, n_envs: int, effector: str, task_space: dict) -> No
                     out.append((o, r, term, trunc, final, info["success"] if done else None))
                 conn.send(out)
             elif cmd == "eval":
-                from .policy import Policy
+                from ..primitives.push_policy import Policy
                 weights, mean, var, seed_, n, part, parts = arg
                 key = (seed_, n)
                 if key not in tasks:
@@ -221,7 +221,7 @@ def load_policy(path, model, obs_rms, std: float, names: tuple[str, ...]) -> int
     Returns the number of inputs the policy had."""
     import torch
 
-    from .policy import Policy
+    from ..primitives.push_policy import Policy
     pol = Policy.load(path)
     _check_inputs(path, tuple(pol.meta.get("observation", {}).get("names", OBS_NAMES)), names)
     lin = [m for m in model.actor if isinstance(m, torch.nn.Linear)]

@@ -29,12 +29,10 @@ import pinocchio as pin  # noqa: E402
 from ..formats import GoalBall, Scene  # noqa: E402
 
 
-def ik_posture(scene: Scene, seed: int = 0, ik=None) -> Callable[[pin.SE3], np.ndarray | None]:
-    """`Task.posture_at` from retarget_q: the 'top' configuration at X_WO backed off 7 cm up
-    (a collision-free configuration hovering over the object)."""
-    from ..retarget.robot_ik import RobotIK
-
-    ik = RobotIK(scene) if ik is None else ik
+def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
+    """`Task.posture_at` from retarget_q (`ik`: the scene's `retarget.robot_ik.RobotIK`, built by
+    the caller: primitives sit below the retargeting): the 'top' configuration at X_WO backed off
+    7 cm up (a collision-free configuration hovering over the object)."""
 
     def posture(X_WO: pin.SE3) -> np.ndarray | None:
         r = ik.solve("top", X_WO, seed=seed)

@@ -305,15 +305,6 @@ PUSH = Primitive(
 
 
 # ----------------------------------------------------------------------------- learned push (issue 6)
+#: The push controllers by name (`primitives.push_controller`): this file's designed one, the
+#: learned one (`push_learned.py`).
 PUSH_KINDS = ("designed", "learned")
-
-
-def push_controller(kind: str = "designed", policy=None):
-    """The push primitive's controller by name: "designed" (above; the fallback and the baseline) or
-    "learned" (a PPO policy, by default the shipped policies/push.npz, `learn.push_controller`)."""
-    if kind == "learned":
-        from ..learn.push_controller import LearnedPushController
-        return LearnedPushController(policy)
-    if kind == "designed":
-        return PushController()
-    raise ValueError(f"push controller {kind!r} is not available (available: {', '.join(PUSH_KINDS)})")

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass
 
 from scipy import stats
+
+from ..formats import TrialResult
 
 CONFIDENCE = 0.95
 
@@ -79,3 +82,28 @@ def pvalue_str(p: float) -> str:
     if math.isnan(p):
         return "-"
     return f"{p:.2g}" if p < 0.001 else f"{p:.3f}"
+
+
+def failure_counts(trials: list[TrialResult]) -> dict:
+    """Per primitive: attempts (executions) and failures; per failed trial: the primitive that ended it."""
+    attempts, failures, ended = Counter(), Counter(), Counter()
+    reasons = Counter()
+    for t in trials:
+        for s in t.steps:
+            attempts[s.primitive] += 1
+            failures[s.primitive] += not s.success
+        if t.success or t.failed_primitive == "task_goal":   # every step succeeded: the goal judged
+            attempts["task_goal"] += 1
+            failures["task_goal"] += not t.success
+        if t.success:
+            continue
+        p = t.failed_primitive
+        if p is None:
+            reasons[t.failure_reason or "unknown"] += 1
+            continue
+        ended[p] += 1
+        if p != "task_goal" and not any(s.primitive == p and not s.success for s in t.steps):
+            attempts[p] += 1  # the failing execution was not among the recorded steps
+            failures[p] += 1
+    return {"attempts": dict(attempts), "failures": dict(failures), "ended": dict(ended),
+            "unattributed": dict(reasons)}

@@ -412,7 +412,7 @@ def plan_trials(suite: Suite, split: str | None = None) -> SuitePlan:
         primitives[cell.name] = d["primitives"]
         policy = None
         if cell.push == "learned":
-            from ..learn.push_controller import DEFAULT_POLICY
+            from ..primitives.push_learned import DEFAULT_POLICY
             policy = cell.push_policy or str(DEFAULT_POLICY)
             if policy not in policy_hash:
                 policy_hash[policy] = _sha256(policy)

@@ -25,7 +25,7 @@ from ..formats import TrialResult
 from ..formats.catalogue import catalogue
 from . import paper
 from .runner import LAYOUT_FILE, RUNS_FILE, TRIALS_FILE, read_records
-from .stats import Rate, fisher, pvalue_str
+from .stats import Rate, failure_counts, fisher, pvalue_str
 
 HARDWARE = "hardware (paper)"
 INFO_FILE = "eval_info.json"
@@ -292,31 +292,6 @@ def _summary(res: Results, csv_rows: list[dict]) -> tuple[Table, dict]:
                         "fisher_p_vs_paper": None if math.isnan(p) else p}
     return Table("summary", "Simulation vs hardware (paper)", columns, rows,
                  [f"hardware numbers: {paper.CITATION}"]), info
-
-
-def failure_counts(trials: list[TrialResult]) -> dict:
-    """Per primitive: attempts (executions) and failures; per failed trial: the primitive that ended it."""
-    attempts, failures, ended = Counter(), Counter(), Counter()
-    reasons = Counter()
-    for t in trials:
-        for s in t.steps:
-            attempts[s.primitive] += 1
-            failures[s.primitive] += not s.success
-        if t.success or t.failed_primitive == "task_goal":   # every step succeeded: the goal judged
-            attempts["task_goal"] += 1
-            failures["task_goal"] += not t.success
-        if t.success:
-            continue
-        p = t.failed_primitive
-        if p is None:
-            reasons[t.failure_reason or "unknown"] += 1
-            continue
-        ended[p] += 1
-        if p != "task_goal" and not any(s.primitive == p and not s.success for s in t.steps):
-            attempts[p] += 1  # the failing execution was not among the recorded steps
-            failures[p] += 1
-    return {"attempts": dict(attempts), "failures": dict(failures), "ended": dict(ended),
-            "unattributed": dict(reasons)}
 
 
 def _failures(res: Results, csv_rows: list[dict]) -> tuple[Table, dict]:

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..formats import TrialResult
-from .stats import Rate
+from .stats import Rate, failure_counts
 
 
 def _trials(res, cell: str) -> list[TrialResult]:
@@ -79,7 +79,6 @@ def condition_failures(res, spec: dict, csv_rows: list[dict], table_cls):
     failed trials (stage)."""
     cells = [c for c in spec["cells"] if c in res.cells]
     counts, stages = {}, {}
-    from .tables import failure_counts
     for c in cells:
         trials = _trials(res, c)
         counts[c] = failure_counts(trials)

@@ -56,7 +56,7 @@ from ..contacts.grasp import Grasp
 from ..contacts.joint_limits import JointLimits
 from ..contacts.top import Top
 from ..formats import Scene
-from ..robot import ARM_DOF, NX, RobotWorld, pin_q
+from ..robot import ARM_DOF, NX, pin_q
 
 MAX_RESTARTS = 3
 MAX_ITER = 25
@@ -132,7 +132,7 @@ class RobotIK:
 
     def __init__(self, scene: Scene, max_restarts: int = MAX_RESTARTS, max_iter: int = MAX_ITER):
         self.scene = scene
-        self.world = RobotWorld(scene)
+        self.world = scene.robot_world()
         self.limits = JointLimits(self.world)
         self.home = np.r_[np.clip(scene.robot.home_q, self.world.lower[:ARM_DOF],
                                   self.world.upper[:ARM_DOF]), SEED_WIDTH]

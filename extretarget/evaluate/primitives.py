@@ -1,6 +1,6 @@
 """Each primitive alone, over objects x seeded random starts: the primitive library's success table.
 
-    python -m extretarget.primitives.evaluate [--primitive pivot ...] [--objects cracker ...]
+    python -m extretarget.evaluate.primitives [--primitive pivot ...] [--objects cracker ...]
         [--trials 10] [--seed 0] [--pose-noise 0,0] [--json out.json]
 
 Every trial builds a random scene around one primitive's contact configuration σ (the state
@@ -29,10 +29,10 @@ import pinocchio as pin
 
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene, Wall, catalogue_entry
-from . import REGISTRY
-from .base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
+from ..primitives import REGISTRY
+from ..primitives.base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
                    pre_contact)
-from .pivot import PivotGeometry
+from ..primitives.pivot import PivotGeometry
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
 FINGER_HALF = 0.011         # closed fingers' half thickness along the hand x axis, m
@@ -160,11 +160,8 @@ class TrialRecord:
     wall_time: float
 
 
-def relocate(backend, scene: Scene, requirement: str, seed: int) -> np.ndarray:
+def relocate(backend, ik, scene: Scene, requirement: str, seed: int) -> np.ndarray:
     """retarget_q at the observed pose, then move_robot_to it (raises PrimitiveFailed)."""
-    from ..retarget.robot_ik import RobotIK
-
-    ik = RobotIK(scene)
     X_WO = backend.observe_object()
     r = ik.solve(requirement, X_WO, seed=seed)
     if not r.success:
@@ -177,19 +174,21 @@ def relocate(backend, scene: Scene, requirement: str, seed: int) -> np.ndarray:
 
 def run_one(primitive: str, obj: str, seed: int, pose_noise=(0.0, 0.0), gui: bool = False) -> TrialRecord:
     from ..backends.sim import ObjectKnockedOff, SimBackend
+    from ..retarget.robot_ik import RobotIK
 
     rng = np.random.default_rng(seed)
     sc = SCENARIOS[primitive](obj, rng)
     t0 = time.perf_counter()
+    ik = RobotIK(sc.scene)
     with SimBackend(sc.scene, seed=seed, pose_noise=pose_noise, gui=gui) as backend:
         try:
             q = None
             requirement = REGISTRY[primitive].robot_object
             if requirement is not None:
-                q = relocate(backend, sc.scene, requirement, seed)
+                q = relocate(backend, ik, sc.scene, requirement, seed)
             out = REGISTRY[primitive].controller()(backend, Task(
                 goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
-                posture_at=ik_posture(sc.scene, seed)))
+                posture_at=ik_posture(ik, seed)))
             ok, reason = out.success, out.reason
         except (ObjectKnockedOff, PrimitiveFailed) as e:
             ok, reason = False, str(e)

@@ -1,6 +1,6 @@
 """Robustness of retargeting over perturbed test scenes, checked independently.
 
-    python -m extretarget.retarget.evaluate --n 100 --seed 0 [--robot fr3]
+    python -m extretarget.evaluate.retarget --n 100 --seed 0 [--robot fr3]
 
 For each shipped demo/test pair, draws test scenes with the wall at x ∈ [0.65, 0.85] m and yaw ∈
 [-20, 20] deg and the object's initial pose moved by up to ±10 cm and turned by up to ±30 deg
@@ -28,7 +28,7 @@ from .. import geometry
 from ..contacts.clearance import Clearance
 from ..formats import Demo, Plan, Pose, Scene, load_demo, load_scene
 from ..formats.models import ROBOT_MODELS
-from .plan import Infeasible, Retargeter
+from ..retarget.plan import Infeasible, Retargeter
 
 ROOT = Path(__file__).resolve().parents[2]
 PAIRS = [("avoidance", "avoidance_test"), ("storage", "storage_test"),
@@ -217,7 +217,7 @@ class PairResult:
 
 
 def evaluate_pair(demo: Demo, base: Scene, n: int, seed: int, checker: PyBulletChecker) -> PairResult:
-    from .robot_ik import RobotIK
+    from ..retarget.robot_ik import RobotIK
     rng = np.random.default_rng(seed)
     res = PairResult(demo.name, base.name)
     for _ in range(n):

@@ -1,6 +1,6 @@
 """The learned push behind the push primitive's interface: `LearnedPushController()(backend, task)`.
 
-The policy was trained on a floating end effector (`env.py`: a fingertip, or the Panda's own hand
+The policy was trained on a floating end effector (`learn/env.py`: a fingertip, or the Panda's own hand
 and fingers); on the arm the same 10 Hz planar velocity commands move the TCP through the backend's
 Cartesian impedance: the TCP target advances by v * dt every backend tick, leashed to 2 cm ahead of
 the TCP (at the push stiffness of 1500 N/m that caps the pushing force at ~30 N, the training
@@ -36,12 +36,12 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..primitives.base import (Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, observe_frames,
+from .base import (Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, observe_frames,
                                observe_mean, retreat, servo, surely_within)
-from ..primitives.push import FINGERS, HAND_BODY, footprint_blocked
-from .env import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
+from .push import FINGERS, HAND_BODY, footprint_blocked
+from .push_observation import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
                   within_reach, wrap)
-from .policy import Policy
+from .push_policy import Policy
 
 def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
     """TCP height while pushing: the training height (mid-height of the object), raised so the hand

@@ -15,67 +15,10 @@ import numpy as np
 
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene
-from .env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, make_env, obs_layout,
-                  sample_object, sample_task, training_scene)
-from .policy import Policy
-
-
-@dataclass
-class EpisodeResult:
-    success: bool
-    at_wall: bool
-    pos_err: float
-    rot_err: float
-    steps: int
-    distance: float                  # start-goal distance, m
-
-
-def run_episode(env: PushEnv, policy, task: PushTask) -> EpisodeResult:
-    obs = env.reset(task)
-    info = {}
-    while True:
-        obs, _, term, trunc, info = env.step(policy(obs))
-        if term or trunc:
-            break
-    dist = float(np.linalg.norm(task.X_goal.translation[:2] - task.X_start.translation[:2]))
-    return EpisodeResult(bool(info["success"]), task.at_wall, info["pos_err"], info["rot_err"], env.t, dist)
-
-
-def policy_effector(policy: Policy) -> str:
-    """The effector a policy was trained on (policies from before the hand: the fingertip)."""
-    return policy.meta.get("observation", {}).get("effector", "fingertip")
-
-
-def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None,
-                     obstacles: bool = False, reach: bool = False, settle: bool = False) -> list[EpisodeResult]:
-    """The policy on its floating effector (default: the 200 fixed held-out tasks, with `obstacles`
-    the same with an obstacle beside the path in 60% of them; `reach`: a fingertip kept within the
-    arm's reach; `settle`: success needs the object at rest), in this process."""
-    tasks = heldout_tasks(obstacles=obstacles) if tasks is None else tasks
-    own = env is None
-    obstacles = obstacles or any(t.obstacles for t in tasks)
-    effector = policy_effector(policy)
-    if own:
-        _, sees_obstacles, sees_reach = obs_layout(policy.obs_dim)
-        env = make_env(effector, settle=settle) if effector == "panda" else \
-            PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=sees_obstacles,
-                    reach=reach, settle=settle, sees_reach=sees_reach)
-    try:
-        return [run_episode(env, policy, t) for t in tasks]
-    finally:
-        if own:
-            env.close()
-
-
-def summarise(results: list[EpisodeResult]) -> dict:
-    def rate(rs):
-        return round(100.0 * sum(r.success for r in rs) / len(rs), 1) if rs else None
-
-    return {"n": len(results), "success": rate(results),
-            "wall": rate([r for r in results if r.at_wall]),
-            "no_wall": rate([r for r in results if not r.at_wall]),
-            "short_5_15cm": rate([r for r in results if r.distance < 0.15]),
-            "long_15_30cm": rate([r for r in results if r.distance >= 0.15])}
+from ..learn.env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushTask, heldout_tasks, sample_object, sample_task,
+                        training_scene)
+from ..learn.rollout import floating_success, policy_effector, summarise
+from ..primitives.push_policy import Policy
 
 
 # ----------------------------------------------------------------------------------- Panda
@@ -117,8 +60,9 @@ def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed
     true object pose (2 cm, 0.25 rad)."""
     from ..backends.sim import ObjectKnockedOff, SimBackend
     from ..primitives.base import PrimitiveFailed, Task, ik_posture
+    from ..retarget.robot_ik import RobotIK
     from ..primitives.push import PushController
-    from .push_controller import LearnedPushController
+    from ..primitives.push_learned import LearnedPushController
 
     scene = Scene(name="push-eval", wall=training_scene().wall, object=name,
                   initial_pose=Pose.from_se3(task.X_start))
@@ -127,7 +71,7 @@ def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed
     t0 = time.perf_counter()
     with SimBackend(scene, seed=seed, pose_noise=pose_noise) as backend:
         try:
-            out = ctrl(backend, Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(scene, seed)))
+            out = ctrl(backend, Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(RobotIK(scene), seed)))
             ok, reason = out.success, out.reason
         except (ObjectKnockedOff, PrimitiveFailed) as e:
             ok, reason = False, str(e)
@@ -224,7 +168,7 @@ def main(argv=None) -> None:
     ap.add_argument("--settle", action="store_true", help="floating: success needs the object at rest in the goal")
     a = ap.parse_args(argv)
     console = Console()
-    from .push_controller import DEFAULT_POLICY
+    from ..primitives.push_learned import DEFAULT_POLICY
     policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
     if a.what == "floating":
         tasks = heldout_tasks(obstacles=a.obstacles, open_x_max=a.open_x_max)
