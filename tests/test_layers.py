@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1] / "extretarget"
 #: units sharing a layer do not import each other. A unit is a top-level module or package of
 #: extretarget; every command-line module (`*/cli.py`, `*_cli.py`) belongs to the CLI layers.
 LAYERS: list[tuple[str, ...]] = [
-    ("geometry", "console"),              # leaves: rigid transforms, console output
+    ("geometry", "console", "hardware"),  # leaves: rigid transforms, console output, arm/hand facts
     ("robot",),                           # the arm model: kinematics, collision geometry (arrays in)
     ("formats",),                         # pydantic models of the files (FORMATS.md)
     ("contacts",),                        # one contact requirement per file (paper IV-B)

@@ -15,6 +15,8 @@ from typing import Protocol, Sequence
 import numpy as np
 import pinocchio as pin
 
+from ..hardware import GRIP_FORCE
+
 
 @dataclass(frozen=True)
 class RobotState:
@@ -47,7 +49,7 @@ class Backend(Protocol):
         """Cartesian impedance setpoint of the TCP (stiffness: 3 translational N/m, 3 rotational
         Nm/rad); `q_null` is the posture the redundant joint motion is pulled toward."""
 
-    def command_gripper(self, width: float, force: float = 40.0) -> None:
+    def command_gripper(self, width: float, force: float = GRIP_FORCE) -> None:
         """Drive the gripper opening toward `width` (m), squeezing with at most `force` (N)."""
 
     def step(self) -> None:

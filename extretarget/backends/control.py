@@ -19,6 +19,8 @@ import numpy as np
 import pinocchio as pin
 import pybullet_data
 
+from ..hardware import CARTESIAN_STIFFNESS, JOINT_STIFFNESS, POSTURE_STIFFNESS
+
 ARM_DOF = 7
 TCP_FRAME = "panda_grasptarget"
 #: Franka joint torque limits (Nm), as in the URDF.
@@ -94,7 +96,7 @@ class JointImpedance(_Law):
     """tau = K (q_d - q) - D dq + nle; D critically damped against the arm's own inertia."""
 
     q_target: np.ndarray
-    stiffness: np.ndarray = field(default_factory=lambda: np.array([600.0] * 4 + [250.0, 150.0, 150.0]))
+    stiffness: np.ndarray = field(default_factory=JOINT_STIFFNESS.copy)
 
     def prepare(self, dyn: ArmDynamics) -> None:
         d = 2.0 * np.sqrt(self.stiffness * np.diag(dyn.M))
@@ -113,9 +115,9 @@ class CartesianImpedance(_Law):
     primitive presses with is K times the offset it commands, whatever the arm configuration.
     """
 
-    def __init__(self, X_target: pin.SE3, stiffness=None, q_null=None, null_stiffness: float = 10.0):
+    def __init__(self, X_target: pin.SE3, stiffness=None, q_null=None, null_stiffness: float = POSTURE_STIFFNESS):
         self.X_target = X_target
-        self.stiffness = np.array([1500.0] * 3 + [60.0] * 3) if stiffness is None else np.asarray(stiffness)
+        self.stiffness = CARTESIAN_STIFFNESS.copy() if stiffness is None else np.asarray(stiffness)
         self.q_null = q_null
         self.null_stiffness = null_stiffness
 

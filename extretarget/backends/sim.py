@@ -44,6 +44,7 @@ import pinocchio as pin
 import pybullet as pb
 
 from .. import geometry
+from ..hardware import GRIP_FORCE, MAX_WIDTH
 from ..formats import Scene
 from .base import RobotState
 from .contact_monitor import ContactMonitor
@@ -56,7 +57,6 @@ FINGER_JOINTS = (9, 10)
 ARM_JOINTS = tuple(range(ARM_DOF))
 ALL_JOINTS = ARM_JOINTS + FINGER_JOINTS
 FINGER_LINKS = (9, 10)
-MAX_WIDTH = 0.08
 
 
 @dataclass(frozen=True)
@@ -297,7 +297,7 @@ class SimBackend:
             self._prepared = False              # the damping includes the posture term's
         law.q_null = None if q_null is None else np.asarray(q_null, dtype=float)
 
-    def command_gripper(self, width: float, force: float = 40.0) -> None:
+    def command_gripper(self, width: float, force: float = GRIP_FORCE) -> None:
         half = 0.5 * float(np.clip(width, 0.0, MAX_WIDTH))
         pb.setJointMotorControlArray(self.robot, FINGER_JOINTS, pb.POSITION_CONTROL,
                                      targetPositions=[half, half], forces=[force, force],

@@ -29,13 +29,13 @@ import pinocchio as pin
 
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene, Wall, catalogue_entry
+from ..hardware import FINGER_HALF_THICKNESS
 from ..primitives import REGISTRY
 from ..primitives.base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
                    pre_contact)
 from ..primitives.pivot import PivotGeometry
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
-FINGER_HALF = 0.011         # closed fingers' half thickness along the hand x axis, m
 
 
 @dataclass
@@ -77,7 +77,7 @@ def pivot_scenario(obj: str, rng) -> Scenario:
     spec, wall, X = _lying_against_wall(obj, rng, 2.0)
     scene = _scene("eval-pivot", obj, X, wall.model_dump())
     geo = PivotGeometry.of(X, spec.extents, spec.center_O, wall.normal_W)
-    contact = pin.SE3(hand_down(-wall.normal_W), geo.face_point(X) + FINGER_HALF * wall.normal_W)
+    contact = pin.SE3(hand_down(-wall.normal_W), geo.face_point(X) + FINGER_HALF_THICKNESS * wall.normal_W)
     goal = Pose.from_se3(geo.stood_pose(X, scene.wall))
     return Scenario(scene, GoalBall(**goal.model_dump()), contact, wall.normal_W, 0.0)
 

@@ -27,6 +27,7 @@ import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402
 
 from ..formats import GoalBall, Scene  # noqa: E402
+from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, MAX_WIDTH  # noqa: E402
 
 
 def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
@@ -43,10 +44,6 @@ def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
 
     return posture
 
-#: Gripper opening of the Franka hand, m.
-MAX_WIDTH = 0.08
-#: Translational / rotational Cartesian stiffness for free motion (N/m, Nm/rad).
-FREE_STIFFNESS = np.array([1500.0, 1500.0, 1500.0, 60.0, 60.0, 60.0])
 
 
 class PrimitiveFailed(RuntimeError):
@@ -108,7 +105,7 @@ def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3
         s = min(t / duration, 1.0)
         s = s * s * (3.0 - 2.0 * s)                 # smooth start and stop
         X = pin.SE3.Interpolate(X0, X_target, s)
-        backend.command_cartesian(X, stiffness=FREE_STIFFNESS if stiffness is None else stiffness,
+        backend.command_cartesian(X, stiffness=CARTESIAN_STIFFNESS if stiffness is None else stiffness,
                                   q_null=q_null)
         backend.step()
         state = backend.robot_state()
@@ -126,7 +123,7 @@ def hold(backend, seconds: float) -> None:
         backend.step()
 
 
-def gripper_to(backend, width: float, force: float = 40.0, max_time: float = 1.5) -> float:
+def gripper_to(backend, width: float, force: float = GRIP_FORCE, max_time: float = 1.5) -> float:
     """Command the gripper and wait until the fingers stop moving; returns the width reached."""
     backend.command_gripper(width, force)
     last = backend.robot_state().width

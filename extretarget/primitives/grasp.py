@@ -17,6 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..hardware import GRIP_FORCE
 from .base import (MAX_WIDTH, Outcome, Primitive, Task, gripper_to, hand_down, hold,
                    nearest_hand_yaw, observe_mean, servo)
 
@@ -76,7 +77,7 @@ def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035
 @dataclass
 class GraspController:
     depth: float = 0.035            # fingertips this far below the top face
-    force: float = 40.0             # N per finger
+    force: float = GRIP_FORCE       # N per finger
     lift: float = 0.10              # m
     lift_speed: float = 0.05        # m/s
     min_lift: float = 0.08          # the object must rise at least this much

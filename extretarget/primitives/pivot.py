@@ -25,6 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE
 from .base import (Outcome, Primitive, Task, hand_down, hold, observe_mean, retreat, servo)
 
 
@@ -80,7 +81,7 @@ class PivotGeometry:
 class PivotController:
     lead: float = 0.03              # m along the arc ahead of the face centre
     push: float = 0.012             # m into the face (includes the finger's half thickness)
-    stiffness: float = 1500.0       # N/m, translational Cartesian stiffness while pivoting
+    stiffness: float = float(CARTESIAN_STIFFNESS[0])   # N/m, translational Cartesian stiffness while pivoting
     stop_deg: float = 86.0          # stop pushing at this tilt
     success_deg: float = 15.0       # upright within this after settling
     settle_s: float = 1.0
@@ -93,7 +94,7 @@ class PivotController:
         X_WO = observe_mean(backend)
         geo = PivotGeometry.of(X_WO, scene.object.extents, scene.object.center_O, n)
         R_hand = hand_down(-n)
-        backend.command_gripper(0.0, 40.0)
+        backend.command_gripper(0.0, GRIP_FORCE)
         t0 = backend.time()
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
         q_null = task.posture

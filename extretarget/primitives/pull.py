@@ -17,6 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..hardware import CARTESIAN_STIFFNESS
 from .base import Outcome, Primitive, Task, confirmed_in, hold, observe_mean, retreat, servo
 
 
@@ -26,7 +27,7 @@ class PullController:
     speed: float = 0.05             # m/s drag speed
     touch_force: float = 2.0        # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
-    stiffness: float = 1500.0
+    stiffness: float = float(CARTESIAN_STIFFNESS[0])
 
     def __call__(self, backend, task: Task) -> Outcome:
         goal = task.goal
