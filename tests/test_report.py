@@ -503,7 +503,7 @@ def test_learned_push_trials_are_keyed_by_their_policy_file(suite_file, tmp_path
     import shutil
 
     root = TESTS.parent / "policies"
-    shutil.copy(root / "push_60min.npz", suite_file.parent / "other.npz")
+    shutil.copy(root / "push_fingertip.npz", suite_file.parent / "other.npz")
     text = suite_text().replace("paper: grasping\n", "paper: grasping\n    push: learned\n", 1)
     suite_file.write_text(text)
     shipped = plan_trials(load_suite(suite_file))

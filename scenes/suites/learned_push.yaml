@@ -2,7 +2,7 @@
 # trials (a learned cell draws its designed cell's seeds: the same placements of the object). Run:
 #   extretarget report run scenes/suites/learned_push.yaml --workers 2 --out out/learned_push
 # Paths are relative to this file. A learned cell runs the shipped policies/push.npz unless it
-# names another (push_policy: ../../policies/push_obstacles.npz); the policy's bytes are part of
+# names another (push_policy: ../../docs/experiments/push_policy/push_obstacles.npz); the policy's bytes are part of
 # each trial's key, so a retrained policy reruns its trials.
 name: learned_push
 description: Table I tasks with pushes (avoidance, storage, push-pivot-grasp, retrieval), learned vs designed push
