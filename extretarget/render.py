@@ -38,19 +38,30 @@ def render_png(world, path: str | Path, **camera) -> Path:
     return path
 
 
+def robot_and_object(world, height: float = 0.3, distance: float = 1.6) -> dict:
+    """A camera (`frame`'s keywords) on the midpoint between the robot's base (the world origin)
+    and the object as it is now, from the front-left: both in the picture, the arm's top too."""
+    p = world.object_pose().translation
+    return {"target": (0.5 * float(p[0]), 0.5 * float(p[1]), height), "distance": distance,
+            "yaw": 60.0, "pitch": -25.0}
+
+
 class Recorder:
     """Collects frames at `fps` of simulated time while attached to a SimBackend; `save` writes a
-    GIF (or MP4 if the name ends in .mp4 and imageio's ffmpeg plugin is installed)."""
+    GIF (or MP4 if the name ends in .mp4 and imageio's ffmpeg plugin is installed). The camera is
+    fixed when recording starts: `camera` (`frame`'s keywords), by default `robot_and_object`."""
 
-    def __init__(self, world, fps: float = 10.0, width: int = 320, height: int = 240) -> None:
+    def __init__(self, world, fps: float = 10.0, width: int = 320, height: int = 240,
+                 camera: dict | None = None) -> None:
         self.fps, self.size = fps, (width, height)
+        self.camera = robot_and_object(world) if camera is None else camera
         self.frames: list[np.ndarray] = []
         self._next = world.time()
         world.observers.append(self)
 
     def __call__(self, world) -> None:
         if world.time() + 1e-9 >= self._next:
-            self.frames.append(frame(world, *self.size))
+            self.frames.append(frame(world, *self.size, **self.camera))
             self._next += 1.0 / self.fps
 
     def save(self, path: str | Path) -> Path:

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Regenerates the README quick start's pictures under docs/quickstart/ (run from the repository
+# root, after `pip install -e .`). Headless: PyBullet's CPU renderer, no display needed.
+set -euo pipefail
+mkdir -p docs/quickstart out
+# the plan: x_0, the goals G_i, the robot at each step's retarget_q
+extretarget retarget demos/grasping.yaml scenes/grasping_test.yaml -o out/plan.yaml --png docs/quickstart/plan.png
+# the rollout: Algorithm 1 on the simulated Panda (push, pivot, grasp), 10 frames per simulated second
+extretarget execute demos/grasping.yaml scenes/grasping_test.yaml --backend sim --video docs/quickstart/rollout.gif -o out/trial.json
+# The results chart is written by `report show` beside its trial records:
+# docs/results/generalization/results.png by `extretarget report show docs/results/generalization
+# --beside docs/results/generalization/learned`, and the README's main command writes out/paper/results.png.
