@@ -29,7 +29,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("robot_trial", "demos", "report"),   # a real-robot trial; demonstrations (IV-D); trial runner, tables
     ("robot_sim", "perception"),          # robot-sim trials; pose tracking from video
     ("learn",),                           # training only: environments, PPO, the training loop
-    ("evaluate",),                        # suites and benchmarks (one of them runs the training envs)
+    ("evaluate",),                        # suites and benchmarks (learned_push runs the training envs)
     ("subcli",),                          # the sub-commands' CLIs
     ("cli",),                             # the main Typer app that registers them
 ]

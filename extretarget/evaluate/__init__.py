@@ -1,5 +1,6 @@
 """Evaluation under one roof: the suites and benchmarks that measure a part of the pipeline in the
-sim backend and print a table. Each module is a command (`python -m extretarget.evaluate.<name>`):
+sim backend and print a table, one entry point: `python -m extretarget.evaluate SUITE [ARGS]` (or
+`python -m extretarget.evaluate.SUITE`). Their success tables are one (`tables.success_table`).
 
     primitives.py    each primitive's controller alone, from contact, per standard object
     retarget.py      retargeting on perturbed test scenes, every plan checked by PyBullet independently

@@ -19,6 +19,7 @@ from ..learn.env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushTask, heldo
                         training_scene)
 from ..learn.rollout import floating_success, policy_effector, summarise
 from ..primitives.push_policy import Policy
+from .tables import success_table
 
 
 # ----------------------------------------------------------------------------------- Panda
@@ -92,23 +93,9 @@ def _panda_job(args) -> PandaResult:
 def panda_table(results: list[PandaResult]) -> str:
     """Markdown: rows objects, columns controllers x (wall, no wall, all)."""
     ctrls = list(dict.fromkeys(r.controller for r in results))
-    objs = list(dict.fromkeys(r.object for r in results))
-
-    def cell(rs):
-        return f"{sum(r.success for r in rs)}/{len(rs)}" if rs else "-"
-
-    head = "| object | " + " | ".join(f"{c} wall | {c} no wall | {c} all" for c in ctrls) + " |"
-    lines = [head, "|---" * (1 + 3 * len(ctrls)) + "|"]
-    for o in objs + [None]:
-        row = []
-        for c in ctrls:
-            rs = [r for r in results if r.controller == c and (o is None or r.object == o)]
-            row += [cell([r for r in rs if r.at_wall]), cell([r for r in rs if not r.at_wall]), cell(rs)]
-        label = "**all**" if o is None else o
-        if o is None:
-            row = [f"{x} ({100 * int(x.split('/')[0]) / max(int(x.split('/')[1]), 1):.1f}%)" for x in row]
-        lines.append(f"| {label} | " + " | ".join(row) + " |")
-    return "\n".join(lines)
+    return success_table(results, lambda r: r.object,
+                         lambda r: (f"{r.controller} {'wall' if r.at_wall else 'no wall'}", f"{r.controller} all"),
+                         "object", column_order=[f"{c} {k}" for c in ctrls for k in ("wall", "no wall", "all")])
 
 
 # ----------------------------------------------------------------------------------- Table I
@@ -131,16 +118,8 @@ def _table1_job(args) -> dict:
 
 
 def table1_table(rows: list[dict]) -> str:
-    pushes = list(dict.fromkeys(r["push"] for r in rows))
-    tasks = list(dict.fromkeys(r["task"] for r in rows))
-    lines = ["| task | " + " | ".join(pushes) + " |", "|---" * (1 + len(pushes)) + "|"]
-    for t in tasks:
-        cells = []
-        for p in pushes:
-            rs = [r for r in rows if r["task"] == t and r["push"] == p]
-            cells.append(f"{sum(r['success'] for r in rs)}/{len(rs)}")
-        lines.append(f"| {t} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    return success_table(rows, lambda r: r["task"], lambda r: (r["push"],), "task",
+                         success=lambda r: bool(r["success"]), total=False)
 
 
 def main(argv=None) -> None:

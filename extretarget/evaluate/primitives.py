@@ -34,6 +34,7 @@ from ..primitives import REGISTRY
 from ..primitives.base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
                    pre_contact)
 from ..primitives.pivot import PivotGeometry
+from .tables import success_table
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
 
@@ -216,22 +217,7 @@ def evaluate(primitives=tuple(SCENARIOS), objects=STANDARD, trials: int = 10, se
 
 def table(records: list[TrialRecord]) -> str:
     """Markdown success table: rows objects, columns primitives, cells k/n."""
-    prims = list(dict.fromkeys(r.primitive for r in records))
-    objs = list(dict.fromkeys(r.object for r in records))
-    cell = {}
-    for r in records:
-        k, n = cell.get((r.object, r.primitive), (0, 0))
-        cell[(r.object, r.primitive)] = (k + r.success, n + 1)
-    lines = ["| object | " + " | ".join(prims) + " |", "|---" * (len(prims) + 1) + "|"]
-    for o in objs:
-        lines.append(f"| {o} | " + " | ".join("%d/%d" % cell.get((o, p), (0, 0)) for p in prims) + " |")
-    tot = []
-    for p in prims:
-        k = sum(cell.get((o, p), (0, 0))[0] for o in objs)
-        n = sum(cell.get((o, p), (0, 0))[1] for o in objs)
-        tot.append(f"{k}/{n} ({100 * k / max(n, 1):.0f}%)")
-    lines.append("| **all** | " + " | ".join(tot) + " |")
-    return "\n".join(lines)
+    return success_table(records, lambda r: r.object, lambda r: (r.primitive,), "object")
 
 
 def main(argv=None) -> None:

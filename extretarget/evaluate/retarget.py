@@ -266,7 +266,7 @@ def evaluate_pair(demo: Demo, base: Scene, n: int, seed: int, checker: PyBulletC
     return res
 
 
-def main(n: int = 50, seed: int = 0, robot: str = "panda") -> list[PairResult]:
+def run(n: int = 50, seed: int = 0, robot: str = "panda") -> list[PairResult]:
     from rich.console import Console
     from rich.progress import track
     from rich.table import Table
@@ -297,11 +297,16 @@ def main(n: int = 50, seed: int = 0, robot: str = "panda") -> list[PairResult]:
     return results
 
 
-if __name__ == "__main__":
+def main(argv=None) -> list[PairResult]:
     import argparse
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=50)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--robot", choices=ROBOT_MODELS, default="panda", help="robot model to plan for")
-    a = ap.parse_args()
-    main(a.n, a.seed, a.robot)
+    a = ap.parse_args(argv)
+    return run(a.n, a.seed, a.robot)
+
+
+if __name__ == "__main__":
+    main()
