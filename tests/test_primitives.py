@@ -73,7 +73,8 @@ def test_push_to_an_unreachable_goal_times_out():
 
 def test_table_counts():
     from extretarget.evaluate.primitives import TrialRecord
-    recs = [TrialRecord("pivot", "oat", k, k != 1, None, 0, 0, 0, 0) for k in range(3)]
+    recs = [TrialRecord("pivot", "oat", k, success=k != 1, reason=None, pos_err=0, rot_err_deg=0, sim_time=0,
+                        wall_time=0) for k in range(3)]
     assert "2/3" in table(recs)
 
 

@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import geometry
 from ..formats import GoalBall, Pose, Scene
 from ..learn.env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushTask, heldout_tasks, sample_object, sample_task,
                         training_scene)
 from ..learn.rollout import floating_success, policy_effector, summarise
 from ..primitives.push_policy import Policy
+from .outcome import TrialOutcome, judged
 from .tables import success_table
 
 
@@ -42,25 +42,19 @@ def panda_tasks(per_object: int = 20, seed: int = PANDA_SEED, objects=STANDARD,
 
 
 @dataclass
-class PandaResult:
+class PandaResult(TrialOutcome):
     object: str
     controller: str
     index: int
     at_wall: bool
-    success: bool
-    reason: str | None
-    pos_err: float
-    rot_err_deg: float
-    sim_time: float
-    wall_time: float
 
 
 def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed: int = 0,
                 pose_noise=(0.0, 0.0), policy=None) -> PandaResult:
     """One push on the simulated Panda with the learned or the designed controller; success on the
     true object pose (2 cm, 0.25 rad)."""
-    from ..backends.sim import ObjectKnockedOff, SimBackend
-    from ..primitives.base import PrimitiveFailed, Task, ik_posture
+    from ..backends.sim import SimBackend
+    from ..primitives.base import Task, ik_posture
     from ..retarget.robot_ik import RobotIK
     from ..primitives.push import PushController
     from ..primitives.push_learned import LearnedPushController
@@ -71,18 +65,9 @@ def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed
     ctrl = LearnedPushController(policy) if controller == "learned" else PushController()
     t0 = time.perf_counter()
     with SimBackend(scene, seed=seed, pose_noise=pose_noise) as backend:
-        try:
-            out = ctrl(backend, Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(RobotIK(scene), seed)))
-            ok, reason = out.success, out.reason
-        except (ObjectKnockedOff, PrimitiveFailed) as e:
-            ok, reason = False, str(e)
-        X = backend.object_pose()
-        pos = float(np.linalg.norm(X.translation - goal.X.translation))
-        rot = math.degrees(geometry.rotation_angle(X.rotation, goal.X.rotation))
-        if ok and not goal.contains(X):
-            ok, reason = False, f"true pose outside G_i ({pos * 100:.1f} cm, {rot:.0f} deg)"
-        return PandaResult(name, controller, index, task.at_wall, ok, reason, pos, rot, backend.time(),
-                           time.perf_counter() - t0)
+        push_task = Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(RobotIK(scene), seed))
+        return PandaResult(name, controller, index, task.at_wall,
+                           **judged(backend, goal, lambda: ctrl(backend, push_task), t0))
 
 
 def _panda_job(args) -> PandaResult:

@@ -34,6 +34,7 @@ from ..primitives import REGISTRY
 from ..primitives.base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
                    pre_contact)
 from ..primitives.pivot import PivotGeometry
+from .outcome import TrialOutcome, judged
 from .tables import success_table
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
@@ -149,16 +150,10 @@ SCENARIOS = {"pivot": pivot_scenario, "grasp": grasp_scenario, "push": push_scen
 
 
 @dataclass
-class TrialRecord:
+class TrialRecord(TrialOutcome):
     primitive: str
     object: str
     seed: int
-    success: bool
-    reason: str | None
-    pos_err: float
-    rot_err_deg: float
-    sim_time: float
-    wall_time: float
 
 
 def relocate(backend, ik, scene: Scene, requirement: str, seed: int) -> np.ndarray:
@@ -174,7 +169,7 @@ def relocate(backend, ik, scene: Scene, requirement: str, seed: int) -> np.ndarr
 
 
 def run_one(primitive: str, obj: str, seed: int, pose_noise=(0.0, 0.0), gui: bool = False) -> TrialRecord:
-    from ..backends.sim import ObjectKnockedOff, SimBackend
+    from ..backends.sim import SimBackend
     from ..retarget.robot_ik import RobotIK
 
     rng = np.random.default_rng(seed)
@@ -182,24 +177,18 @@ def run_one(primitive: str, obj: str, seed: int, pose_noise=(0.0, 0.0), gui: boo
     t0 = time.perf_counter()
     ik = RobotIK(sc.scene)
     with SimBackend(sc.scene, seed=seed, pose_noise=pose_noise, gui=gui) as backend:
-        try:
+        def run():
             q = None
             requirement = REGISTRY[primitive].robot_object
             if requirement is not None:
                 q = relocate(backend, ik, sc.scene, requirement, seed)
-            out = REGISTRY[primitive].controller()(backend, Task(
+            return REGISTRY[primitive].controller()(backend, Task(
                 goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
                 posture_at=ik_posture(ik, seed)))
-            ok, reason = out.success, out.reason
-        except (ObjectKnockedOff, PrimitiveFailed) as e:
-            ok, reason = False, str(e)
-        X = backend.object_pose()
-        pos_err = float(np.linalg.norm(X.translation - sc.goal.X.translation))
-        rot_err = math.degrees(geometry.rotation_angle(X.rotation, sc.goal.X.rotation))
-        if ok and primitive in ("push", "pull") and not sc.goal.contains(X):
-            ok, reason = False, f"true pose outside G_i ({pos_err * 100:.1f} cm, {rot_err:.0f} deg)"
-        return TrialRecord(primitive, obj, seed, ok, reason, pos_err, rot_err, backend.time(),
-                           time.perf_counter() - t0)
+
+        # push and pull are judged on the true pose; pivot and grasp on their own criteria
+        return TrialRecord(primitive, obj, seed,
+                           **judged(backend, sc.goal, run, t0, check_goal=primitive in ("push", "pull")))
 
 
 def evaluate(primitives=tuple(SCENARIOS), objects=STANDARD, trials: int = 10, seed: int = 0,
