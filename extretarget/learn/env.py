@@ -3,7 +3,7 @@
 The world is the sim backend's (`backends.world.build_world`: ground, wall and object from a
 `formats.Scene`), with an end effector where the sim backend puts the Panda, on two velocity-controlled
 sliding joints at a fixed height: the end effector the policy later drives on the Panda through
-Cartesian control (`push_controller.py`). Two effectors (`EFFECTORS`): "fingertip", a 1.1 cm
+Cartesian control (`primitives/push_learned.py`). Two effectors (`EFFECTORS`): "fingertip", a 1.1 cm
 cylinder (the closed fingers' thin side), and "hand", the Panda's own hand and closed fingers (the
 URDF's collision meshes) pointing down, yawed so the fingers' thin side faces the object from the
 start, as the Panda approaches; the hand body (6.3 x 20.4 cm, from 3.9 cm above the TCP) meets the

@@ -1,6 +1,6 @@
 """Training env of the learned push on the simulated Panda itself: the sim backend (torque-level
 arm under Cartesian impedance, 240 Hz physics), driven exactly as the push primitive drives it
-(`push_controller.ArmPusher`: the approach, then leashed 10 Hz TCP velocity commands).
+(`primitives.push_learned.ArmPusher`: the approach, then leashed 10 Hz TCP velocity commands).
 
 The floating effectors of `env.py` are fast but not the arm: the hand yields and turns under
 contact on the real impedance, and the arm has a reach. Fine-tuning a floating-effector policy

@@ -95,7 +95,7 @@ def surface_distance(p_O: np.ndarray, half: np.ndarray) -> float:
 # ----------------------------------------------------------------------------------- observation
 class Observer:
     """The policy's observation from an observed object pose and the fingertip position (world).
-    The same code runs in training and on the Panda (`push_controller.py`)."""
+    The same code runs in training and on the Panda (`push_learned.py`)."""
 
     def __init__(self, X_WG: pin.SE3, obj: ObjectSpec, wall: Wall | None, dt: float = CONTROL_DT,
                  hand_yaw: float | None = None, obstacles=None, reach: float | None = None):
