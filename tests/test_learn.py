@@ -11,9 +11,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from extretarget.learn.env import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Judge, Observer, PushEnv, PushTask,
-                                   heldout_tasks, obs_dim, obs_layout, obs_names, planar, sample_object,
-                                   sample_task, training_scene, within_reach, wrap)
+from extretarget.learn.env import Judge, PushEnv, PushTask, heldout_tasks, sample_object, sample_task, training_scene
+from extretarget.primitives.push_observation import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Observer, obs_dim,
+                                                     obs_layout, obs_names, planar, within_reach, wrap)
 from extretarget.primitives.push_policy import Policy, PolicyError
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -12,9 +12,9 @@ import pytest
 from extretarget import geometry
 from extretarget.formats import Scene
 from extretarget.formats.models import Obstacle
-from extretarget.learn.env import (OBS_DIM, OBSTACLE_OBS_NAMES, OBSTACLE_RANGE, OBSTACLE_SIZES, Observer, PushEnv,
-                                   PushTask, heldout_tasks, obs_dim, obs_layout, obs_names, planar, sample_object,
-                                   surface_distance, training_scene)
+from extretarget.learn.env import OBSTACLE_SIZES, PushEnv, PushTask, heldout_tasks, sample_object, training_scene
+from extretarget.primitives.push_observation import (OBS_DIM, OBSTACLE_OBS_NAMES, OBSTACLE_RANGE, Observer, obs_dim,
+                                                     obs_layout, obs_names, planar, surface_distance)
 
 
 def _gap(obj, X, ob: Obstacle) -> float:

@@ -35,7 +35,8 @@ def test_panda_env_runs_the_learned_push_on_the_arm():
     the controller's own approach; episodes end within the step limit."""
     import numpy as np
 
-    from extretarget.learn.env import EPISODE_STEPS, heldout_tasks, obs_dim
+    from extretarget.learn.env import EPISODE_STEPS, heldout_tasks
+    from extretarget.primitives.push_observation import obs_dim
     from extretarget.learn.rollout import make_env
 
     env = make_env("panda", seed=0)
@@ -81,7 +82,7 @@ def test_approach_next_to_the_wall_keeps_the_hand_body_off_it():
 
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.env import OBS_DIM
+    from extretarget.primitives.push_observation import OBS_DIM
     from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
@@ -106,7 +107,7 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
     the elbow straightened to its limit and the TCP stalled past the reach."""
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.env import REACH
+    from extretarget.primitives.push_observation import REACH
     from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task, ik_posture
     from extretarget.retarget.robot_ik import RobotIK
@@ -169,7 +170,7 @@ def test_goal_stop_only_where_the_far_side_of_the_goal_is_out_of_reach():
     import pinocchio as pin
 
     from extretarget.formats import GoalBall, Scene
-    from extretarget.learn.env import FINGER_RADIUS
+    from extretarget.primitives.push_observation import FINGER_RADIUS
     from extretarget.primitives.push_learned import ARM_REACH, goal_stop_reach
 
     scene = Scene.model_validate({"name": "t", "wall": {"x": 0.80}, "object": "cracker",
@@ -279,7 +280,7 @@ def test_a_restart_with_the_object_unmoved_starts_from_another_side():
 
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.env import OBS_DIM
+    from extretarget.primitives.push_observation import OBS_DIM
     from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
@@ -305,7 +306,7 @@ def test_commands_outward_stop_at_the_arms_reach():
 
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.env import OBS_DIM
+    from extretarget.primitives.push_observation import OBS_DIM
     from extretarget.primitives.push_learned import ARM_REACH, ArmPusher
     from extretarget.primitives.base import Task
 
