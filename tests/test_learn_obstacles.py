@@ -12,9 +12,9 @@ import pytest
 from extretarget import geometry
 from extretarget.formats import Scene
 from extretarget.formats.models import Obstacle
-from extretarget.learn.env import (OBS_DIM, OBSTACLE_OBS_NAMES, OBSTACLE_RANGE, OBSTACLE_SIZES, Observer, PushEnv,
-                                   PushTask, heldout_tasks, obs_dim, obs_layout, obs_names, planar, sample_object,
-                                   surface_distance, training_scene)
+from extretarget.learn.env import OBSTACLE_SIZES, PushEnv, PushTask, heldout_tasks, sample_object, training_scene
+from extretarget.primitives.push_observation import (OBS_DIM, OBSTACLE_OBS_NAMES, OBSTACLE_RANGE, Observer, obs_dim,
+                                                     obs_layout, obs_names, planar, surface_distance)
 
 
 def _gap(obj, X, ob: Obstacle) -> float:
@@ -141,7 +141,7 @@ def test_plain_env_rejects_obstacle_tasks_and_a_blind_policy_sees_none():
 def test_arm_policy_with_obstacle_inputs_sees_the_scenes_obstacles():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.learn.push_controller import ArmPusher
+    from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
     scene = Scene.model_validate({"name": "t", "wall": {"x": 0.75}, "object": "cracker",

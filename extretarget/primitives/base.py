@@ -27,14 +27,13 @@ import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402
 
 from ..formats import GoalBall, Scene  # noqa: E402
+from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, MAX_WIDTH  # noqa: E402
 
 
-def ik_posture(scene: Scene, seed: int = 0, ik=None) -> Callable[[pin.SE3], np.ndarray | None]:
-    """`Task.posture_at` from retarget_q: the 'top' configuration at X_WO backed off 7 cm up
-    (a collision-free configuration hovering over the object)."""
-    from ..retarget.robot_ik import RobotIK
-
-    ik = RobotIK(scene) if ik is None else ik
+def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
+    """`Task.posture_at` from retarget_q (`ik`: the scene's `retarget.robot_ik.RobotIK`, built by
+    the caller: primitives sit below the retargeting): the 'top' configuration at X_WO backed off
+    7 cm up (a collision-free configuration hovering over the object)."""
 
     def posture(X_WO: pin.SE3) -> np.ndarray | None:
         r = ik.solve("top", X_WO, seed=seed)
@@ -45,10 +44,6 @@ def ik_posture(scene: Scene, seed: int = 0, ik=None) -> Callable[[pin.SE3], np.n
 
     return posture
 
-#: Gripper opening of the Franka hand, m.
-MAX_WIDTH = 0.08
-#: Translational / rotational Cartesian stiffness for free motion (N/m, Nm/rad).
-FREE_STIFFNESS = np.array([1500.0, 1500.0, 1500.0, 60.0, 60.0, 60.0])
 
 
 class PrimitiveFailed(RuntimeError):
@@ -110,7 +105,7 @@ def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3
         s = min(t / duration, 1.0)
         s = s * s * (3.0 - 2.0 * s)                 # smooth start and stop
         X = pin.SE3.Interpolate(X0, X_target, s)
-        backend.command_cartesian(X, stiffness=FREE_STIFFNESS if stiffness is None else stiffness,
+        backend.command_cartesian(X, stiffness=CARTESIAN_STIFFNESS if stiffness is None else stiffness,
                                   q_null=q_null)
         backend.step()
         state = backend.robot_state()
@@ -128,7 +123,7 @@ def hold(backend, seconds: float) -> None:
         backend.step()
 
 
-def gripper_to(backend, width: float, force: float = 40.0, max_time: float = 1.5) -> float:
+def gripper_to(backend, width: float, force: float = GRIP_FORCE, max_time: float = 1.5) -> float:
     """Command the gripper and wait until the fingers stop moving; returns the width reached."""
     backend.command_gripper(width, force)
     last = backend.robot_state().width

@@ -13,69 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import geometry
 from ..formats import GoalBall, Pose, Scene
-from .env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushEnv, PushTask, heldout_tasks, make_env, obs_layout,
-                  sample_object, sample_task, training_scene)
-from .policy import Policy
-
-
-@dataclass
-class EpisodeResult:
-    success: bool
-    at_wall: bool
-    pos_err: float
-    rot_err: float
-    steps: int
-    distance: float                  # start-goal distance, m
-
-
-def run_episode(env: PushEnv, policy, task: PushTask) -> EpisodeResult:
-    obs = env.reset(task)
-    info = {}
-    while True:
-        obs, _, term, trunc, info = env.step(policy(obs))
-        if term or trunc:
-            break
-    dist = float(np.linalg.norm(task.X_goal.translation[:2] - task.X_start.translation[:2]))
-    return EpisodeResult(bool(info["success"]), task.at_wall, info["pos_err"], info["rot_err"], env.t, dist)
-
-
-def policy_effector(policy: Policy) -> str:
-    """The effector a policy was trained on (policies from before the hand: the fingertip)."""
-    return policy.meta.get("observation", {}).get("effector", "fingertip")
-
-
-def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None,
-                     obstacles: bool = False, reach: bool = False, settle: bool = False) -> list[EpisodeResult]:
-    """The policy on its floating effector (default: the 200 fixed held-out tasks, with `obstacles`
-    the same with an obstacle beside the path in 60% of them; `reach`: a fingertip kept within the
-    arm's reach; `settle`: success needs the object at rest), in this process."""
-    tasks = heldout_tasks(obstacles=obstacles) if tasks is None else tasks
-    own = env is None
-    obstacles = obstacles or any(t.obstacles for t in tasks)
-    effector = policy_effector(policy)
-    if own:
-        _, sees_obstacles, sees_reach = obs_layout(policy.obs_dim)
-        env = make_env(effector, settle=settle) if effector == "panda" else \
-            PushEnv(effector=effector, obstacles=obstacles, observe_obstacles=sees_obstacles,
-                    reach=reach, settle=settle, sees_reach=sees_reach)
-    try:
-        return [run_episode(env, policy, t) for t in tasks]
-    finally:
-        if own:
-            env.close()
-
-
-def summarise(results: list[EpisodeResult]) -> dict:
-    def rate(rs):
-        return round(100.0 * sum(r.success for r in rs) / len(rs), 1) if rs else None
-
-    return {"n": len(results), "success": rate(results),
-            "wall": rate([r for r in results if r.at_wall]),
-            "no_wall": rate([r for r in results if not r.at_wall]),
-            "short_5_15cm": rate([r for r in results if r.distance < 0.15]),
-            "long_15_30cm": rate([r for r in results if r.distance >= 0.15])}
+from ..learn.env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushTask, heldout_tasks, sample_object, sample_task,
+                        training_scene)
+from ..learn.rollout import floating_success, policy_effector, summarise
+from ..primitives.push_policy import Policy
+from .outcome import TrialOutcome, judged
+from .tables import success_table
 
 
 # ----------------------------------------------------------------------------------- Panda
@@ -98,27 +42,22 @@ def panda_tasks(per_object: int = 20, seed: int = PANDA_SEED, objects=STANDARD,
 
 
 @dataclass
-class PandaResult:
+class PandaResult(TrialOutcome):
     object: str
     controller: str
     index: int
     at_wall: bool
-    success: bool
-    reason: str | None
-    pos_err: float
-    rot_err_deg: float
-    sim_time: float
-    wall_time: float
 
 
 def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed: int = 0,
                 pose_noise=(0.0, 0.0), policy=None) -> PandaResult:
     """One push on the simulated Panda with the learned or the designed controller; success on the
     true object pose (2 cm, 0.25 rad)."""
-    from ..backends.sim import ObjectKnockedOff, SimBackend
-    from ..primitives.base import PrimitiveFailed, Task, ik_posture
+    from ..backends.sim import SimBackend
+    from ..primitives.base import Task, ik_posture
+    from ..retarget.robot_ik import RobotIK
     from ..primitives.push import PushController
-    from .push_controller import LearnedPushController
+    from ..primitives.push_learned import LearnedPushController
 
     scene = Scene(name="push-eval", wall=training_scene().wall, object=name,
                   initial_pose=Pose.from_se3(task.X_start))
@@ -126,18 +65,9 @@ def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed
     ctrl = LearnedPushController(policy) if controller == "learned" else PushController()
     t0 = time.perf_counter()
     with SimBackend(scene, seed=seed, pose_noise=pose_noise) as backend:
-        try:
-            out = ctrl(backend, Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(scene, seed)))
-            ok, reason = out.success, out.reason
-        except (ObjectKnockedOff, PrimitiveFailed) as e:
-            ok, reason = False, str(e)
-        X = backend.object_pose()
-        pos = float(np.linalg.norm(X.translation - goal.X.translation))
-        rot = math.degrees(geometry.rotation_angle(X.rotation, goal.X.rotation))
-        if ok and not goal.contains(X):
-            ok, reason = False, f"true pose outside G_i ({pos * 100:.1f} cm, {rot:.0f} deg)"
-        return PandaResult(name, controller, index, task.at_wall, ok, reason, pos, rot, backend.time(),
-                           time.perf_counter() - t0)
+        push_task = Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(RobotIK(scene), seed))
+        return PandaResult(name, controller, index, task.at_wall,
+                           **judged(backend, goal, lambda: ctrl(backend, push_task), t0))
 
 
 def _panda_job(args) -> PandaResult:
@@ -148,23 +78,9 @@ def _panda_job(args) -> PandaResult:
 def panda_table(results: list[PandaResult]) -> str:
     """Markdown: rows objects, columns controllers x (wall, no wall, all)."""
     ctrls = list(dict.fromkeys(r.controller for r in results))
-    objs = list(dict.fromkeys(r.object for r in results))
-
-    def cell(rs):
-        return f"{sum(r.success for r in rs)}/{len(rs)}" if rs else "-"
-
-    head = "| object | " + " | ".join(f"{c} wall | {c} no wall | {c} all" for c in ctrls) + " |"
-    lines = [head, "|---" * (1 + 3 * len(ctrls)) + "|"]
-    for o in objs + [None]:
-        row = []
-        for c in ctrls:
-            rs = [r for r in results if r.controller == c and (o is None or r.object == o)]
-            row += [cell([r for r in rs if r.at_wall]), cell([r for r in rs if not r.at_wall]), cell(rs)]
-        label = "**all**" if o is None else o
-        if o is None:
-            row = [f"{x} ({100 * int(x.split('/')[0]) / max(int(x.split('/')[1]), 1):.1f}%)" for x in row]
-        lines.append(f"| {label} | " + " | ".join(row) + " |")
-    return "\n".join(lines)
+    return success_table(results, lambda r: r.object,
+                         lambda r: (f"{r.controller} {'wall' if r.at_wall else 'no wall'}", f"{r.controller} all"),
+                         "object", column_order=[f"{c} {k}" for c in ctrls for k in ("wall", "no wall", "all")])
 
 
 # ----------------------------------------------------------------------------------- Table I
@@ -187,16 +103,8 @@ def _table1_job(args) -> dict:
 
 
 def table1_table(rows: list[dict]) -> str:
-    pushes = list(dict.fromkeys(r["push"] for r in rows))
-    tasks = list(dict.fromkeys(r["task"] for r in rows))
-    lines = ["| task | " + " | ".join(pushes) + " |", "|---" * (1 + len(pushes)) + "|"]
-    for t in tasks:
-        cells = []
-        for p in pushes:
-            rs = [r for r in rows if r["task"] == t and r["push"] == p]
-            cells.append(f"{sum(r['success'] for r in rs)}/{len(rs)}")
-        lines.append(f"| {t} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    return success_table(rows, lambda r: r["task"], lambda r: (r["push"],), "task",
+                         success=lambda r: bool(r["success"]), total=False)
 
 
 def main(argv=None) -> None:
@@ -224,7 +132,7 @@ def main(argv=None) -> None:
     ap.add_argument("--settle", action="store_true", help="floating: success needs the object at rest in the goal")
     a = ap.parse_args(argv)
     console = Console()
-    from .push_controller import DEFAULT_POLICY
+    from ..primitives.push_learned import DEFAULT_POLICY
     policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
     if a.what == "floating":
         tasks = heldout_tasks(obstacles=a.obstacles, open_x_max=a.open_x_max)

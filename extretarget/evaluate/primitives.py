@@ -1,6 +1,6 @@
 """Each primitive alone, over objects x seeded random starts: the primitive library's success table.
 
-    python -m extretarget.primitives.evaluate [--primitive pivot ...] [--objects cracker ...]
+    python -m extretarget.evaluate.primitives [--primitive pivot ...] [--objects cracker ...]
         [--trials 10] [--seed 0] [--pose-noise 0,0] [--json out.json]
 
 Every trial builds a random scene around one primitive's contact configuration σ (the state
@@ -29,13 +29,15 @@ import pinocchio as pin
 
 from .. import geometry
 from ..formats import GoalBall, Pose, Scene, Wall, catalogue_entry
-from . import REGISTRY
-from .base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
+from ..hardware import FINGER_HALF_THICKNESS
+from ..primitives import REGISTRY
+from ..primitives.base import (MAX_WIDTH, PrimitiveFailed, Task, hand_down, ik_posture, move_robot_to,
                    pre_contact)
-from .pivot import PivotGeometry
+from ..primitives.pivot import PivotGeometry
+from .outcome import TrialOutcome, judged
+from .tables import success_table
 
 STANDARD = ("cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer")
-FINGER_HALF = 0.011         # closed fingers' half thickness along the hand x axis, m
 
 
 @dataclass
@@ -77,7 +79,7 @@ def pivot_scenario(obj: str, rng) -> Scenario:
     spec, wall, X = _lying_against_wall(obj, rng, 2.0)
     scene = _scene("eval-pivot", obj, X, wall.model_dump())
     geo = PivotGeometry.of(X, spec.extents, spec.center_O, wall.normal_W)
-    contact = pin.SE3(hand_down(-wall.normal_W), geo.face_point(X) + FINGER_HALF * wall.normal_W)
+    contact = pin.SE3(hand_down(-wall.normal_W), geo.face_point(X) + FINGER_HALF_THICKNESS * wall.normal_W)
     goal = Pose.from_se3(geo.stood_pose(X, scene.wall))
     return Scenario(scene, GoalBall(**goal.model_dump()), contact, wall.normal_W, 0.0)
 
@@ -148,23 +150,14 @@ SCENARIOS = {"pivot": pivot_scenario, "grasp": grasp_scenario, "push": push_scen
 
 
 @dataclass
-class TrialRecord:
+class TrialRecord(TrialOutcome):
     primitive: str
     object: str
     seed: int
-    success: bool
-    reason: str | None
-    pos_err: float
-    rot_err_deg: float
-    sim_time: float
-    wall_time: float
 
 
-def relocate(backend, scene: Scene, requirement: str, seed: int) -> np.ndarray:
+def relocate(backend, ik, scene: Scene, requirement: str, seed: int) -> np.ndarray:
     """retarget_q at the observed pose, then move_robot_to it (raises PrimitiveFailed)."""
-    from ..retarget.robot_ik import RobotIK
-
-    ik = RobotIK(scene)
     X_WO = backend.observe_object()
     r = ik.solve(requirement, X_WO, seed=seed)
     if not r.success:
@@ -176,30 +169,26 @@ def relocate(backend, scene: Scene, requirement: str, seed: int) -> np.ndarray:
 
 
 def run_one(primitive: str, obj: str, seed: int, pose_noise=(0.0, 0.0), gui: bool = False) -> TrialRecord:
-    from ..backends.sim import ObjectKnockedOff, SimBackend
+    from ..backends.sim import SimBackend
+    from ..retarget.robot_ik import RobotIK
 
     rng = np.random.default_rng(seed)
     sc = SCENARIOS[primitive](obj, rng)
     t0 = time.perf_counter()
+    ik = RobotIK(sc.scene)
     with SimBackend(sc.scene, seed=seed, pose_noise=pose_noise, gui=gui) as backend:
-        try:
+        def run():
             q = None
             requirement = REGISTRY[primitive].robot_object
             if requirement is not None:
-                q = relocate(backend, sc.scene, requirement, seed)
-            out = REGISTRY[primitive].controller()(backend, Task(
+                q = relocate(backend, ik, sc.scene, requirement, seed)
+            return REGISTRY[primitive].controller()(backend, Task(
                 goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
-                posture_at=ik_posture(sc.scene, seed)))
-            ok, reason = out.success, out.reason
-        except (ObjectKnockedOff, PrimitiveFailed) as e:
-            ok, reason = False, str(e)
-        X = backend.object_pose()
-        pos_err = float(np.linalg.norm(X.translation - sc.goal.X.translation))
-        rot_err = math.degrees(geometry.rotation_angle(X.rotation, sc.goal.X.rotation))
-        if ok and primitive in ("push", "pull") and not sc.goal.contains(X):
-            ok, reason = False, f"true pose outside G_i ({pos_err * 100:.1f} cm, {rot_err:.0f} deg)"
-        return TrialRecord(primitive, obj, seed, ok, reason, pos_err, rot_err, backend.time(),
-                           time.perf_counter() - t0)
+                posture_at=ik_posture(ik, seed)))
+
+        # push and pull are judged on the true pose; pivot and grasp on their own criteria
+        return TrialRecord(primitive, obj, seed,
+                           **judged(backend, sc.goal, run, t0, check_goal=primitive in ("push", "pull")))
 
 
 def evaluate(primitives=tuple(SCENARIOS), objects=STANDARD, trials: int = 10, seed: int = 0,
@@ -217,22 +206,7 @@ def evaluate(primitives=tuple(SCENARIOS), objects=STANDARD, trials: int = 10, se
 
 def table(records: list[TrialRecord]) -> str:
     """Markdown success table: rows objects, columns primitives, cells k/n."""
-    prims = list(dict.fromkeys(r.primitive for r in records))
-    objs = list(dict.fromkeys(r.object for r in records))
-    cell = {}
-    for r in records:
-        k, n = cell.get((r.object, r.primitive), (0, 0))
-        cell[(r.object, r.primitive)] = (k + r.success, n + 1)
-    lines = ["| object | " + " | ".join(prims) + " |", "|---" * (len(prims) + 1) + "|"]
-    for o in objs:
-        lines.append(f"| {o} | " + " | ".join("%d/%d" % cell.get((o, p), (0, 0)) for p in prims) + " |")
-    tot = []
-    for p in prims:
-        k = sum(cell.get((o, p), (0, 0))[0] for o in objs)
-        n = sum(cell.get((o, p), (0, 0))[1] for o in objs)
-        tot.append(f"{k}/{n} ({100 * k / max(n, 1):.0f}%)")
-    lines.append("| **all** | " + " | ".join(tot) + " |")
-    return "\n".join(lines)
+    return success_table(records, lambda r: r.object, lambda r: (r.primitive,), "object")
 
 
 def main(argv=None) -> None:
