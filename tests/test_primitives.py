@@ -114,11 +114,12 @@ def test_pose_filter_averages_tracker_noise_and_follows_a_move():
 
 
 def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
-    from extretarget.primitives.push import HAND_BODY, PushController, footprint_blocked
+    from extretarget.primitives.push import PushController
+    from extretarget.primitives.push_clearance import HandClearance
 
     # Pushing the -x face of a box near its end, 6.5 cm from a 16 cm high obstacle: with the
     # thin side of the fingers toward the face the hand (+-10 cm along the closing axis) would come
-    # down on the obstacle, so the hand is turned 90 deg.
+    # down on the obstacle (coal: it overlaps it), so the hand is turned 90 deg.
     sc = Scene.model_validate(dict(name="t", object="cracker", obstacles=[
         {"name": "ob", "size": [0.2, 0.2, 0.16], "xy": [0.5, -0.25]}],
         initial_pose={"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]}))
@@ -127,13 +128,35 @@ def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
     f = min(faces, key=lambda f: f["n"] @ np.array([1.0, 0.0]))           # the -x face
     p_c = f["c"] + 0.8 * f["b"] * np.sign(f["t"][1]) * -f["t"]          # its end near the obstacle
     z = 0.03
-    R = PushController._hand(f, p_c, z, np.diag([1.0, -1.0, -1.0]), sc)
-    assert not footprint_blocked(HAND_BODY, p_c + 0.02 * f["n"], R, z, sc, margin=0.02)
-    assert abs(R[:2, 0] @ f["n"]) < 1e-6                                 # turned: closing axis along n
+    push = PushController()
+    push._clear = HandClearance(sc)
+    thin, turned = push._hands(f)
+    assert push._clear.distance(push._touch(f, p_c, z, thin)) < 0.0     # would overlap the obstacle
+    assert push._free_hand(f, p_c, z) == 1
+    assert push._clear.distance(push._touch(f, p_c, z, turned)) >= push.clearance
+    assert abs(turned[:2, 0] @ f["n"]) < 1e-6                            # closing axis along n
     # Without the obstacle: the thin side toward the face.
-    free = _flat_scene()
-    R = PushController._hand(f, p_c, z, np.diag([1.0, -1.0, -1.0]), free)
-    assert abs(abs(R[:2, 0] @ f["n"]) - 1.0) < 1e-6
+    push._clear = HandClearance(_flat_scene())
+    assert push._free_hand(f, p_c, z) == 0
+
+
+def test_push_never_comes_down_on_an_obstacle_behind_the_face():
+    # The face to push (-x, toward a goal 8 cm along +x) has an obstacle as tall as avoidance's
+    # 2.5 cm behind it: too little room for the closed fingers beside the face either way round.
+    # The push must give that face up rather than come down on the obstacle (the 2-D footprint
+    # check it replaced did, fingers at 62 N) and get there from other faces. No robot link may
+    # press on the obstacle (the trial-failing collision criterion, recorded here, not raised).
+    from extretarget.backends.contact_monitor import COLLISION_FORCE
+
+    sc = Scene.model_validate(dict(name="t", object="cracker", obstacles=[
+        {"name": "ob", "size": [0.2, 0.4, 0.077], "xy": [0.421 - 0.025 - 0.1, 0.0]}],
+        initial_pose={"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]}))
+    goal = GoalBall(xyz=[0.58, 0.0, 0.03], quat_xyzw=[0, 0, 0, 1], pos_tol=0.02, rot_tol_deg=15.0)
+    with SimBackend(sc, collision_force=None) as b:
+        out = REGISTRY["push"].controller()(b, Task(goal=goal, scene=sc, time_limit=25.0))
+        on_obstacle = [c for c in b.contacts.summary()["robot_env"] if c["b"] == "ob"]
+    assert all(c["peak_force"] < COLLISION_FORCE for c in on_obstacle), on_obstacle
+    assert out.success, out.reason
 
 
 def test_push_to_the_wall_past_an_obstacle_corner():

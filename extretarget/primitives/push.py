@@ -16,8 +16,12 @@ Far from G_i the contact point stays put on the face (fingers sliding along a fa
 sideways, into the obstacles of the avoidance and retrieval scenes); the commanded point moves at
 most `max_speed`, so the object is pushed quasi-statically instead of coasting past G_i. A face
 pushed for `stall_s` without progress is given up for another. Re-contacts (a new face or offset, or
-the object turned away from the fingers) go over the top of the object, never around it, with the
-hand turned so neither fingers nor hand body come down on the wall or an obstacle. Goals flush
+the object turned away from the fingers) go over the top of the object, never around it; every pose
+and path of a re-contact is checked against the real hand and finger geometry (coal,
+`push_clearance.HandClearance`): the hand orientation and the standoff are the ones the check finds
+free, the traverse rises until it is clear, and a face the hand cannot get down beside (or push
+without running into a fixture) is given up. While pushing, the pose ahead of the hand is checked
+every centimetre of travel, and the push stops short of a fixture. Goals flush
 against a wall need nothing special: pushing into the wall uses it as a fence that squares the
 face. Done when the observed pose is well inside G_i and stays there.
 """
@@ -31,6 +35,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from .push_clearance import HandClearance
 from .base import (Outcome, PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
                    nearest_hand_yaw, observe_mean, retreat, servo, within)
 
@@ -40,7 +45,9 @@ def _cross2(a, b) -> float:
 
 
 #: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
-#: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis).
+#: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis). The
+#: learned push's quick 2-D check (learn/push_controller.py); the designed push uses coal distances
+#: of the real hand geometry (push_clearance.HandClearance).
 FINGERS = (np.array([0.011, 0.022]), -0.012)
 HAND_BODY = (np.array([0.03, 0.105]), 0.045)
 
@@ -84,6 +91,10 @@ class PushController:
     filter_tau: float = 0.08        # s, smoothing of the tracked pose (a noisy yaw flips the offset)
     stall_s: float = 4.0            # s without progress on one face before trying another
     stiffness: float = 1500.0
+    clearance: float = 0.012        # m the hand keeps from fixtures at the poses it comes down to
+    traverse_clearance: float = 0.02  # m over fixtures while crossing over the object
+    ahead: float = 0.015            # m ahead of the commanded TCP checked while pushing
+    push_clearance: float = 0.008   # m from a fixture at which a push stops short
 
     def __call__(self, backend, task: Task) -> Outcome:
         obj, goal = task.scene.object, task.goal
@@ -100,6 +111,11 @@ class PushController:
         self._posture, self._first = task.posture, True
         backend.command_gripper(0.0)
         observe = PoseFilter(self.filter_tau)
+        # the hand geometry against this scene's fixtures, built once per push
+        self._clear = HandClearance(task.scene)
+        hand_k = 0                      # which of the face's two hand orientations is in use
+        s_raw_held = None               # the unlimited offset the held contact was chosen for
+        guard_at = None                 # commanded TCP at the last look-ahead check
         while True:
             X = observe(backend)
             e = X_G.translation[:2] - X.translation[:2]
@@ -146,14 +162,16 @@ class PushController:
             z = max(0.5 * f["h"], 0.02)
             heading = math.atan2(_cross2(-f["n"], u), float(-f["n"] @ u)) if u is not None else 0.0
             turn_by = yaw_err if near else self._steer(heading, yaw_err, goal)
-            s_want = self._offset(f, turn_by, z, task.scene)
+            s_want = self._turning_offset(f, turn_by)
             # Far from G_i the contact point stays fixed on the face (sliding the fingers along a
             # face drags the object sideways, off course); a clearly different offset is a new
-            # contact, from above. Near G_i, turning in place, the fingers follow the offset.
+            # contact, from above, limited to where the hand can get down. Near G_i, turning in
+            # place, the fingers follow the offset (the look-ahead check guards them).
             if near:
                 s_held = s_want
-            elif contact or s_held is None or abs(s_want - s_held) > self.regrip:
-                s_held = s_want
+            elif contact or s_held is None or abs(s_want - s_raw_held) > self.regrip:
+                s_raw_held = s_want
+                s_held = self._offset(f, s_want, z)
                 contact = True
             s = s_held
             d = -f["n"]
@@ -162,19 +180,23 @@ class PushController:
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
             tcp = backend.robot_state().X_WE
-            R = self._hand(f, p_c, z, tcp.rotation, task.scene)
             off = p_c - tcp.translation[:2]
             far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
             if contact or far:
-                cmd = None
-                if not self._recontact(backend, task, X, f, p_c, z, R):
-                    if within(goal, observe_mean(backend, 0.2), 0.85):
-                        break           # in G_i already, and no room to push any closer
-                    blocked.add(face)
-                    blocked_at = X.translation[:2].copy()
-                    face = None
+                cmd, guard_at = None, None
+                k = self._free_hand(f, p_c, z)
+                if k is not None and self._recontact(backend, task, X, f, p_c, z,
+                                                     nearest_hand_yaw(self._hands(f)[k], tcp.rotation)):
+                    hand_k = k
+                    continue
+                if within(goal, observe_mean(backend, 0.2), 0.85):
+                    break               # in G_i already, and no room to push any closer
+                blocked.add(face)
+                blocked_at = X.translation[:2].copy()
+                face = None
                 continue
+            R = nearest_hand_yaw(self._hands(f)[hand_k], tcp.rotation)
             # Near the goal, small steps (the object coasts); the turning term only while far.
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
             turn_need = f["b"] * abs(turn_by) if not near or turning else 0.0
@@ -187,6 +209,22 @@ class PushController:
             delta = target - cmd
             reach = self.max_speed * backend.control_dt
             cmd = cmd + delta * min(1.0, reach / max(float(np.linalg.norm(delta)), 1e-9))
+            # Every centimetre of commanded travel: is the hand (where it is, moved a little ahead)
+            # still clear of the wall and the obstacles? If not, stop short: this face is done (or
+            # G_i reached).
+            if guard_at is None or np.linalg.norm(cmd - guard_at) > 0.01:
+                guard_at = cmd.copy()
+                ahead = np.append(tcp.translation[:2] + self.ahead * d, z)
+                if self._clear.distance(pin.SE3(R, ahead)) < self.push_clearance:
+                    cmd = None
+                    if within(goal, observe_mean(backend, 0.2), 0.85):
+                        break
+                    retreat(backend, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
+                            q_null=self._posture)
+                    blocked.add(face)
+                    blocked_at = X.translation[:2].copy()
+                    face = None
+                    continue
             backend.command_cartesian(pin.SE3(R, cmd), stiffness=K, q_null=self._posture)
             backend.step()
         # Off the face last pushed (if any) horizontally first, so lifting cannot drag the object.
@@ -210,37 +248,35 @@ class PushController:
         window = self.steer_window * math.radians(goal.rot_tol_deg)
         return float(np.clip(heading, yaw_err - window, yaw_err + window))
 
-    def _offset(self, f: dict, turn_by: float, z: float, scene) -> float:
+    def _turning_offset(self, f: dict, turn_by: float) -> float:
         """Contact offset s along face f that turns the object by `turn_by`: pushing at
-        r = a n + s t with force -n gives a torque -s (t x n)_z. Less offset where the fingers or
-        the hand would come down on an obstacle or the wall beside the face's end."""
-        s = float(np.clip(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]),
-                          -self.max_offset * f["b"], self.max_offset * f["b"]))
-        return next((k * s for k in (1.0, 0.5) if self._room(f, f["c"] + k * s * f["t"], z, scene)), 0.0)
+        r = a n + s t with force -n gives a torque -s (t x n)_z."""
+        return float(np.clip(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]),
+                             -self.max_offset * f["b"], self.max_offset * f["b"]))
+
+    def _offset(self, f: dict, s: float, z: float) -> float:
+        """The offset s, or less where the hand could not get down beside the face's end."""
+        return next((k * s for k in (1.0, 0.5) if self._free_hand(f, f["c"] + k * s * f["t"], z) is not None), 0.0)
 
     @staticmethod
     def _hands(f: dict) -> list[np.ndarray]:
-        """The two hand orientations for pushing face f: the thin side of the closed fingers (1.1 cm
+        """The two hand orientations for pushing face f: the thin side of the closed fingers (1 cm
         half thickness) toward the face, and the hand turned 90 deg (closing axis along the normal)."""
         return [hand_down(np.append(f["n"], 0.0)), hand_down(np.append(f["t"], 0.0))]
 
-    @classmethod
-    def _room(cls, f: dict, p_c, z: float, scene) -> bool:
-        """Can the fingers get down beside face f at p_c, with the hand either way round?"""
-        at = p_c + 0.02 * f["n"]
-        hands = cls._hands(f)
-        return not footprint_blocked(FINGERS, at, hands[0], z, scene) and \
-            any(not footprint_blocked(HAND_BODY, at, R, z, scene, margin=0.02) for R in hands)
+    def _touch(self, f: dict, p_c, z: float, R: np.ndarray, standoff: float = 0.0) -> pin.SE3:
+        """TCP pose with the fingers `standoff` m out from face f at p_c (hand at R)."""
+        n = np.append(f["n"], 0.0)
+        return pin.SE3(R, np.append(p_c, z) + (self._clear.reach(R, -n) + standoff) * n)
 
-    @classmethod
-    def _hand(cls, f: dict, p_c, z: float, R_now, scene) -> np.ndarray:
-        """Hand orientation for pushing face f: the thin side toward the face, unless the hand body
-        (+-10 cm along the closing axis) would then come down on the wall or an obstacle and the
-        turned hand would not."""
-        at = p_c + 0.02 * f["n"]
-        hands = cls._hands(f)
-        R = next((R for R in hands if not footprint_blocked(HAND_BODY, at, R, z, scene, margin=0.02)), hands[0])
-        return nearest_hand_yaw(R, R_now)
+    def _free_hand(self, f: dict, p_c, z: float) -> int | None:
+        """Which hand orientation (index into `_hands`) can come down beside face f at p_c and
+        push it, by coal distances of the real hand: the fingers touching the face and 2 cm out
+        from it, clear of every fixture by `clearance`. The thin side first; None if neither."""
+        for k, R in enumerate(self._hands(f)):
+            if min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.02)) >= self.clearance:
+                return k
+        return None
 
     @staticmethod
     def _faces(X: pin.SE3, ext: np.ndarray, center_O) -> list[dict]:
@@ -261,32 +297,45 @@ class PushController:
         return faces
 
     def _recontact(self, backend, task: Task, X: pin.SE3, f: dict, p_c, z, R) -> bool:
-        """Over the top of the object to a point a few cm out from the face, then down beside it.
-        Returns whether the fingers got down there."""
+        """Over the top of the object to a point a few cm out from the face, then down beside it,
+        along a path the clearance check finds free. Returns whether the fingers got down there
+        (False, without moving, if no standoff is free all the way down)."""
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
-        tcp = backend.robot_state().X_WE
         high = top + 0.04
-        # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is closer.
-        standoff = next((d for d in (0.04, 0.03, 0.024, 0.018)
-                         if not footprint_blocked(FINGERS, p_c + d * f["n"], R, z, task.scene)), 0.018)
-        pre = np.append(p_c + standoff * f["n"], z)
+        # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is
+        # closer; the descent to it must be clear all the way down.
+        pre = next((P for d in (0.04, 0.03, 0.024, 0.018) for P in [self._touch(f, p_c, z, R, d)]
+                    if self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
+                    >= self.clearance), None)
+        if pre is None:
+            return False
+        tcp = backend.robot_state().X_WE
         if tcp.translation[2] < high:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
                   speed=0.3, max_time=0.3, q_null=self._posture)
         # From far away (the first contact, or the arm far from the new face), joint space to a
         # posture hovering over the object: long Cartesian moves can stretch the arm into its joint
         # limits.
-        far = np.linalg.norm(pre[:2] - tcp.translation[:2]) > 0.15 or self._first
+        far = np.linalg.norm(pre.translation[:2] - tcp.translation[:2]) > 0.15 or self._first
         self._first = False
         if far and task.posture_at is not None:
             q = task.posture_at(X)
             if q is not None:
                 self._posture = q
                 move_joints(backend, q, speed=2.0)
-        high = max(high, backend.robot_state().X_WE.translation[2] if far else high)
-        servo(backend, pin.SE3(R, np.append(pre[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
+        tcp = backend.robot_state().X_WE
+        high = max(high, tcp.translation[2])
+        # The traverse (turning the hand on the way) rises until it clears every fixture.
+        while high < self._clear.top + 0.05 and self._clear.path_distance(
+                pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)),
+                pin.SE3(R, np.append(pre.translation[:2], high))) < self.traverse_clearance:
+            high += 0.02
+        if tcp.translation[2] < high - 0.01:
+            servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
+                  speed=0.3, max_time=0.3, q_null=self._posture)
+        servo(backend, pin.SE3(R, np.append(pre.translation[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
               q_null=self._posture)
-        servo(backend, pin.SE3(R, pre), tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
+        servo(backend, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
               max_time=0.2, q_null=self._posture)
         # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
