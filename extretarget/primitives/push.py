@@ -93,8 +93,10 @@ class PushController:
     stiffness: float = 1500.0
     clearance: float = 0.012        # m the hand keeps from fixtures at the poses it comes down to
     traverse_clearance: float = 0.02  # m over fixtures while crossing over the object
-    ahead: float = 0.015            # m ahead of the commanded TCP checked while pushing
+    ahead: float = 0.015            # m ahead of the hand checked while pushing
     push_clearance: float = 0.008   # m from a fixture at which a push stops short
+    guard_s: float = 0.1            # s between two checks of the hand while pushing
+    max_travel: float = 0.2         # m of a face's push checked when choosing the hand orientation
 
     def __call__(self, backend, task: Task) -> Outcome:
         obj, goal = task.scene.object, task.goal
@@ -115,7 +117,7 @@ class PushController:
         self._clear = HandClearance(task.scene)
         hand_k = 0                      # which of the face's two hand orientations is in use
         s_raw_held = None               # the unlimited offset the held contact was chosen for
-        guard_at = None                 # commanded TCP at the last look-ahead check
+        guard_at = -np.inf              # time of the last look-ahead check
         while True:
             X = observe(backend)
             e = X_G.translation[:2] - X.translation[:2]
@@ -184,8 +186,8 @@ class PushController:
             far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
             if contact or far:
-                cmd, guard_at = None, None
-                k = self._free_hand(f, p_c, z)
+                cmd, guard_at = None, -np.inf
+                k = self._free_hand(f, p_c, z, travel=float(np.clip(e @ -f["n"], 0.0, self.max_travel)))
                 if k is not None and self._recontact(backend, task, X, f, p_c, z,
                                                      nearest_hand_yaw(self._hands(f)[k], tcp.rotation)):
                     hand_k = k
@@ -209,13 +211,12 @@ class PushController:
             delta = target - cmd
             reach = self.max_speed * backend.control_dt
             cmd = cmd + delta * min(1.0, reach / max(float(np.linalg.norm(delta)), 1e-9))
-            # Every centimetre of commanded travel: is the hand (where it is, moved a little ahead)
-            # still clear of the wall and the obstacles? If not, stop short: this face is done (or
-            # G_i reached).
-            if guard_at is None or np.linalg.norm(cmd - guard_at) > 0.01:
-                guard_at = cmd.copy()
-                ahead = np.append(tcp.translation[:2] + self.ahead * d, z)
-                if self._clear.distance(pin.SE3(R, ahead)) < self.push_clearance:
+            # Every `guard_s`: is the hand (where it is, and moved a little ahead) still clear of the
+            # wall and the obstacles? If not, stop short: this face is done (or G_i reached).
+            if backend.time() - guard_at >= self.guard_s:
+                guard_at = backend.time()
+                ahead = pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z))
+                if min(self._clear.distance(tcp), self._clear.distance(ahead)) < self.push_clearance:
                     cmd = None
                     if within(goal, observe_mean(backend, 0.2), 0.85):
                         break
@@ -269,14 +270,18 @@ class PushController:
         n = np.append(f["n"], 0.0)
         return pin.SE3(R, np.append(p_c, z) + (self._clear.reach(R, -n) + standoff) * n)
 
-    def _free_hand(self, f: dict, p_c, z: float) -> int | None:
+    def _free_hand(self, f: dict, p_c, z: float, travel: float = 0.0) -> int | None:
         """Which hand orientation (index into `_hands`) can come down beside face f at p_c and
         push it, by coal distances of the real hand: the fingers touching the face and 2 cm out
-        from it, clear of every fixture by `clearance`. The thin side first; None if neither."""
-        for k, R in enumerate(self._hands(f)):
-            if min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.02)) >= self.clearance:
-                return k
-        return None
+        from it clear of every fixture by `clearance`, and, preferably, still clear after pushing
+        the face `travel` m. The thin side first; None if neither can come down."""
+        down = [k for k, R in enumerate(self._hands(f))
+                if min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.02)) >= self.clearance]
+        if travel <= 0.0 or len(down) < 2:
+            return down[0] if down else None
+        return next((k for k in down if self._clear.path_distance(
+            self._touch(f, p_c, z, self._hands(f)[k]),
+            self._touch(f, p_c, z, self._hands(f)[k], -travel), step=0.02) >= self.push_clearance), down[0])
 
     @staticmethod
     def _faces(X: pin.SE3, ext: np.ndarray, center_O) -> list[dict]:
