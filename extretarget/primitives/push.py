@@ -92,7 +92,7 @@ class PushController:
     stall_s: float = 4.0            # s without progress on one face before trying another
     stiffness: float = 1500.0
     clearance: float = 0.012        # m the hand keeps from fixtures at the poses it comes down to
-    traverse_clearance: float = 0.02  # m over fixtures while crossing over the object
+    traverse_clearance: float = 0.03  # m over fixtures while crossing over the object
     ahead: float = 0.015            # m ahead of the hand checked while pushing
     push_clearance: float = 0.008   # m from a fixture at which a push stops short
     guard_s: float = 0.1            # s between two checks of the hand while pushing
@@ -330,14 +330,19 @@ class PushController:
                 move_joints(backend, q, speed=2.0)
         tcp = backend.robot_state().X_WE
         high = max(high, tcp.translation[2])
-        # The traverse (turning the hand on the way) rises until it clears every fixture.
-        while high < self._clear.top + 0.05 and self._clear.path_distance(
+        # The traverse: the hand turns first, where it is, then crosses (a turn while crossing
+        # sweeps the hand out sideways), as high as it takes to clear every fixture.
+        while high < self._clear.top + 0.08 and min(self._clear.path_distance(
                 pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)),
-                pin.SE3(R, np.append(pre.translation[:2], high))) < self.traverse_clearance:
+                pin.SE3(R, np.append(tcp.translation[:2], high))), self._clear.path_distance(
+                pin.SE3(R, np.append(tcp.translation[:2], high)),
+                pin.SE3(R, np.append(pre.translation[:2], high)))) < self.traverse_clearance:
             high += 0.02
         if tcp.translation[2] < high - 0.01:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
                   speed=0.3, max_time=0.3, q_null=self._posture)
+        servo(backend, pin.SE3(R, np.append(tcp.translation[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
+              q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(pre.translation[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
               q_null=self._posture)
         servo(backend, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
