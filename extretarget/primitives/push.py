@@ -272,11 +272,11 @@ class PushController:
 
     def _free_hand(self, f: dict, p_c, z: float, travel: float = 0.0) -> int | None:
         """Which hand orientation (index into `_hands`) can come down beside face f at p_c and
-        push it, by coal distances of the real hand: the fingers touching the face and 2 cm out
+        push it, by coal distances of the real hand: the fingers touching the face and 1 cm out
         from it clear of every fixture by `clearance`, and, preferably, still clear after pushing
         the face `travel` m. The thin side first; None if neither can come down."""
         down = [k for k, R in enumerate(self._hands(f))
-                if min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.02)) >= self.clearance]
+                if min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.01)) >= self.clearance]
         if travel <= 0.0 or len(down) < 2:
             return down[0] if down else None
         return next((k for k in down if self._clear.path_distance(
@@ -309,7 +309,7 @@ class PushController:
         high = top + 0.04
         # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is
         # closer; the descent to it must be clear all the way down.
-        pre = next((P for d in (0.04, 0.03, 0.024, 0.018) for P in [self._touch(f, p_c, z, R, d)]
+        pre = next((P for d in (0.04, 0.03, 0.02, 0.012) for P in [self._touch(f, p_c, z, R, d)]
                     if self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
                     >= self.clearance), None)
         if pre is None:
