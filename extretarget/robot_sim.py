@@ -17,6 +17,12 @@ Physics (MuJoCo, an engine independent of the PyBullet one the primitives were t
   impratio 10 (`IMPRATIO`: the default pyramidal cone lets a pressed contact creep, PyBullet's
   friction does not), franky-sim's 1 ms step; the two fingers do not collide with each other (a
   closed gripper otherwise makes 16 contacts a step). Boxes only (every catalogue object is one).
+- joint friction: libfranka's torque commands are "without gravity and friction": the robot's joint
+  torque controllers (link-side torque sensors) cancel the joints' friction. franky-sim adds the
+  gravity torque but not the friction, which its MJCF models (frictionloss 1.1 Nm on joints 1-4,
+  0.25-0.76 on 5-7): an impedance law then falls short by the friction (a 1500 N/m Cartesian target
+  ~4 mm short, a push ~6 N weaker). The cell removes it (`compensate_joint_friction`), as the
+  robot would; MuJoCo's joint damping (0.21 Nms/rad) and the rotor armature stay.
 - external wrench: franky-sim reports O_F_ext_hat_K as zero; here it is the sum of MuJoCo's contact
   forces on the hand and fingers from anything not the robot (the environment's wrench on the robot,
   force and torque about the stiffness frame K, in W; K_F_ext_hat_K the same in K). Hardware reports
@@ -58,7 +64,7 @@ PREFIX = "robot0_"
 #: face); the noslip post-solver (10 iterations) did not stop it. Elliptic cones with a frictional
 #: impedance 10x the normal one (MuJoCo's documented remedy against slip) do: the box follows.
 IMPRATIO = 10.0
-STALL_MARGIN = 1.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
+STALL_MARGIN = 1.5                # s added to robot.yaml's pose max_age / max_gap (see RobotCell.config)
 #: franky-sim reapplies the last torque command for as long as the client sends none. On a loaded
 #: machine the client (franky's 1 kHz loop in the backend's process) misses 30-170 ms at a time
 #: (measured, max_stale_torque_ticks); the frozen impedance torque then drives the arm open loop,
@@ -98,6 +104,16 @@ def _box(parent: ET.Element, name: str, size, X: pin.SE3, mu: float, rgba: str) 
     return ET.SubElement(parent, "geom", name=name, type="box", size=" ".join(f"{h:.9g}" for h in half),
                          pos=f"{p[0]:.9g} {p[1]:.9g} {p[2]:.9g}", quat=_quat_wxyz(X.rotation),
                          friction=_friction(mu), rgba=rgba)
+
+
+def compensate_joint_friction(model, prefix: str = PREFIX) -> None:
+    """What a Franka's joint torque controllers do to its joint friction (module docstring): none
+    left on the 7 arm joints of robot `prefix` in a started franky-sim MuJoCo model."""
+    import mujoco
+
+    for i in range(1, 8):
+        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{prefix}fr3_joint{i}")
+        model.dof_frictionloss[model.jnt_dofadr[j]] = 0.0
 
 
 def add_scene(sim, scene: Scene) -> None:
@@ -292,6 +308,7 @@ class RobotCell:
             self.sim, self.robot = sim, robot
             m, d = sim.model, sim.data
             m.opt.cone, m.opt.impratio = mujoco.mjtCone.mjCONE_ELLIPTIC, IMPRATIO
+            compensate_joint_friction(m)
             robot.wrench = HandWrench(m, d)
             hand = np.flatnonzero(robot.wrench.is_hand & (m.geom_contype > 0))
             m.geom_friction[hand, 0] = FINGER_FRICTION * self.scene.object.friction
@@ -337,14 +354,17 @@ class RobotCell:
         """The robot.yaml that reaches this cell (a simulator: no real-time kernel, an FR3)."""
         from .formats.robot_config import PoseSourceConfig, RobotConfig
 
-        # A frame is a period plus the latency old when the next one arrives; on top, the cell's
-        # process stalls (robot and stream together) on a loaded 2-core machine (measured: frame
-        # gaps median 33 ms, max 89 ms idle at load 9.6; 0.3-0.9 s during Table I trials at load
-        # 13, robot and stream frozen together), which is not a tracker fault.
-        max_age = self.options.latency + 1.0 / self.options.perception_hz + STALL_MARGIN
+        # A frame is a period past its arrival, and a period plus the latency past its capture, when
+        # the next one arrives; on top, the cell's process stalls (robot and stream together) on a
+        # loaded 2-core machine (measured: frame gaps median 33 ms, max 89 ms idle at load 9.6;
+        # 0.3-0.9 s during Table I trials at load 13, robot and stream frozen together), which is
+        # not a tracker fault. A lab sets its own tracker's limits (robot_config).
+        period = 1.0 / self.options.perception_hz
         return RobotConfig(model="fr3", fci_host=self.hostname, realtime="ignore",
                            pose_source=PoseSourceConfig(address=self.publisher.endpoint,
-                                                        object=self.scene.object.name, max_age=max_age))
+                                                        object=self.scene.object.name,
+                                                        max_age=self.options.latency + period + STALL_MARGIN,
+                                                        max_gap=period + STALL_MARGIN))
 
     def truth(self, goal) -> dict:
         """TRUTH.json: `goal` (from `execute.task_goal`) judged on the true pose now."""
@@ -468,4 +488,4 @@ def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = N
     return result, cell.truth
 
 
-__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]
+__all__ = ["CellOptions", "RobotCell", "compensate_joint_friction", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]

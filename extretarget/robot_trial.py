@@ -87,12 +87,9 @@ class DryRunBackend:
         self._new = False
 
     def command_joint(self, q_target, stiffness=None) -> None:
-        from .backends.control import tcp_pose
-
         q = np.asarray(q_target, dtype=float)[:7]
-        self.robot.limits.check_joints(q)
-        X = tcp_pose(q)
-        self.robot.limits.check_tcp(X.translation, "TCP of the joint target")
+        self.robot.limits.check_joint_target(q)
+        X = self.robot.kinematics.tcp_pose(q)
         self._record("joint", np.round(self._q, 4).tolist(), np.round(q, 4).tolist())
         self._q, self._X = q, X
 

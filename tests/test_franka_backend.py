@@ -38,9 +38,11 @@ import json, os, sys
 os.nice(10)   # the CPU hog of the cell yields to the pose publisher and the control loop
 from franky_sim import SimulationServer
 from franky_sim.mujoco_simulator import MujocoSimulator
+from extretarget.robot_sim import compensate_joint_friction
 with MujocoSimulator() as sim:
     sim.add_robot(initial_q=json.loads(sys.argv[1]), initial_hand_width=0.08)
     with SimulationServer(sim) as server:
+        compensate_joint_friction(sim.model)   # as the robot's joint torque control does
         server.run_async()
         print(server.robot_servers[0].hostname, flush=True)
         sys.stdin.read()          # until the test closes the pipe
@@ -131,13 +133,14 @@ _PORTS = iter(range(55811, 55899))
 @pytest.fixture
 def cell(sim_host):
     """(config, scene, publisher): a robot.yaml for the server and a pose stream of the scene object.
-    max_age 2 s: with ~5 jobs on 2 cores (load 9) the publisher process is at times not scheduled for
-    0.1-0.4 s (measured gaps: 115, 167, 424 ms), which would stop tests not about the watchdog."""
+    max_age and max_gap 2 s: with ~5 jobs on 2 cores (load 9) the publisher process is at times not
+    scheduled for 0.1-0.4 s (measured gaps: 115, 167, 424 ms), which would stop tests not about the
+    watchdog."""
     scene = load_scene(SCENE)
     address = f"tcp://127.0.0.1:{next(_PORTS)}"
     pub = Publisher(address, scene.object.name, scene.initial_pose.X)
     cfg = RobotConfig(fci_host=sim_host, realtime="ignore",
-                      pose_source={"address": address, "max_age": 2.0})
+                      pose_source={"address": address, "max_age": 2.0, "max_gap": 2.0})
     yield cfg, scene, pub
     pub.close()
 
@@ -175,8 +178,10 @@ def _move(backend, X0: pin.SE3, v: float, seconds: float, on_tick=None):
             on_tick(t)
 
 
-def _with_max_age(cfg: RobotConfig, max_age: float) -> RobotConfig:
-    return cfg.model_copy(update={"pose_source": cfg.pose_source.model_copy(update={"max_age": max_age})})
+def _with_pose_limits(cfg: RobotConfig, limit: float) -> RobotConfig:
+    """Both pose-age limits (by capture stamp and by arrival) at `limit` s."""
+    return cfg.model_copy(update={"pose_source": cfg.pose_source.model_copy(
+        update={"max_age": limit, "max_gap": limit})})
 
 
 def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
@@ -185,9 +190,10 @@ def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
         X0 = b.robot_state().X_WE
         _move(b, X0, 0.1, 0.8)                       # up to speed
         v_before = float(np.linalg.norm(b.robot_state().v_WE[:3]))
-        # The limit under test from here on (a loaded machine starves the publisher at times, so a
-        # tight limit from the start would stop the robot before the stream does).
-        b.max_age = 0.08
+        # The limits under test from here on (a loaded machine starves the publisher at times, so a
+        # tight limit from the start would stop the robot before the stream does): 3 frame periods
+        # of this 100 Hz stream since the last arrival; its capture stamp may be 80 ms old.
+        b.max_age, b.max_gap = 0.08, 0.03
         t_last = pub.stop()
         with pytest.raises(SafetyStop, match="pose stream") as e:
             _move(b, b.robot_state().X_WE, 0.1, 2.0)
@@ -200,15 +206,17 @@ def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
     print(f"\nwatchdog: TCP at {v_before:.3f} m/s; {rec}; drift 0.3 s after rest {drift * 1000:.2f} mm")
     assert v_before > 0.05                           # it was moving when the stream stopped
     assert last_seen == t_last                       # timed from the very last pose published
-    assert "80 ms" in e.value.reason
-    assert rec["last_pose_to_hold_s"] <= 0.1         # max_age 0.08 + the ~1 ms polling
-    assert rec["last_pose_to_rest_s"] is not None    # the TCP came below 5 mm/s
+    assert "since its arrival (limit pose_source.max_gap = 30 ms)" in e.value.reason
+    # max_gap 0.03 + the ~1 ms polling + this zero-latency stream's publish-to-arrival time
+    assert rec["last_arrival_to_hold_s"] <= 0.04 and rec["last_pose_to_hold_s"] <= 0.045
+    # at rest (the TCP below 5 mm/s for 10 ms), wall clock, from the last pose's capture stamp
+    assert rec["last_pose_to_rest_s"] is not None and rec["last_pose_to_rest_s"] <= 0.1
     assert not in_control and drift < 0.002
 
 
 def test_an_object_reported_not_seen_stops_the_robot_too(cell):
     cfg, scene, pub = cell
-    cfg = _with_max_age(cfg, 0.5)
+    cfg = _with_pose_limits(cfg, 0.5)
     with FrankaBackend(cfg, scene) as b:
         X0 = b.robot_state().X_WE
         _move(b, X0, 0.05, 0.3)
@@ -346,7 +354,7 @@ def test_the_trial_json_says_why_when_the_pose_stream_stops(cell, monkeypatch):
     from extretarget.robot_trial import run_robot_trial
 
     cfg, scene, pub = cell
-    cfg = _with_max_age(cfg, 0.5)
+    cfg = _with_pose_limits(cfg, 0.5)
     orig_step = FrankaBackend.step
 
     def step(self):
@@ -410,7 +418,8 @@ def test_connect_sets_the_collision_thresholds_dynamics_factor_and_tcp(cell, mon
     assert calls == [[list(cfg.collision.torque_thresholds), list(cfg.collision.force_thresholds)]]
     assert np.isclose(rdf.velocity, 0.1) and np.isclose(rdf.acceleration, 0.1) and np.isclose(rdf.jerk, 0.1)
     # The EE is the project's TCP: the robot's O_T_EE equals the planner's forward kinematics at q.
-    from extretarget.backends.control import tcp_pose
+    from extretarget.backends.safety import ArmKinematics
 
     assert np.allclose(ne, [0.0, 0.0, 0.105 - 0.1034], atol=1e-6)
-    assert np.allclose(X.translation, tcp_pose(np.asarray(b.robot.state.q)).translation, atol=2e-3)
+    fk = ArmKinematics("fr3").tcp_pose(np.asarray(b.robot.state.q))    # the FR3's own description
+    assert np.allclose(X.translation, fk.translation, atol=2e-3)

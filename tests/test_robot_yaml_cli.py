@@ -6,7 +6,7 @@ import pinocchio as pin
 import pytest
 from typer.testing import CliRunner
 
-from extretarget.backends.safety import SafetyLimits, SafetyStop
+from extretarget.backends.safety import ArmKinematics, SafetyLimits, SafetyStop
 from extretarget.cli import app
 from extretarget.formats.robot_config import Safety
 
@@ -47,7 +47,7 @@ def test_robot_options_need_the_franka_backend_and_a_robot_yaml():
 
 
 def test_limits_fence_margins_and_speed():
-    lim = SafetyLimits(Safety(), np.full(7, -2.0), np.full(7, 2.0))
+    lim = SafetyLimits(Safety(), np.full(7, -2.0), np.full(7, 2.0), ArmKinematics("panda"))
     lim.check_tcp([0.5, 0.0, 0.2])
     with pytest.raises(SafetyStop, match="5.0 cm outside"):
         lim.check_tcp([0.95, 0.0, 0.2])                    # workspace max x 0.9
@@ -59,6 +59,32 @@ def test_limits_fence_margins_and_speed():
     assert slowed and np.isclose(X.translation[0], 0.25 / 60)
     X, slowed = lim.limit_pose(X0, pin.SE3(np.eye(3), np.array([0.001, 0.0, 0.0])), 1 / 60)
     assert not slowed and X.translation[0] == 0.001
+
+
+@pytest.mark.parametrize("model", ["panda", "fr3"])
+def test_joint_targets_are_fenced_with_the_robots_own_kinematics(model):
+    if model == "fr3":
+        pytest.importorskip("franky_sim", reason="the FR3 description ships with franky-sim ('.[franka]')")
+    from extretarget.robot import robot_model
+
+    kin = ArmKinematics(model)
+    assert kin.robot is robot_model(model)
+    lim = SafetyLimits(Safety(), kin.robot.lower[:7], kin.robot.upper[:7], kin)
+    home = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    lim.check_joint_target(home)                                  # TCP at x 0.31 m: inside
+    stretched = home.copy()
+    stretched[1], stretched[3] = 1.7, -0.5                         # reaching down below the ground
+    p = kin.tcp_pose(stretched).translation
+    assert p[0] > 0.9 or p[2] < 0.0
+    with pytest.raises(SafetyStop, match="fence: TCP of the joint target"):
+        lim.check_joint_target(stretched)
+    # the TCP twist is the model's Jacobian times dq: a finite difference of its FK
+    dq = np.linspace(0.1, -0.1, 7)
+    dt = 1e-6
+    v = (kin.tcp_pose(home + dt * dq).translation - kin.tcp_pose(home).translation) / dt
+    assert np.allclose(kin.tcp_twist(home, dq)[:3], v, atol=1e-5)
+    assert lim.limit_joint_step(home, home + 0.01 * dq, 1 / 60) == 1.0
+    assert lim.limit_joint_step(home, stretched, 1 / 60) < 0.1
 
 
 def test_a_robot_that_cannot_be_reached_still_writes_the_trial_json_with_the_reason(tmp_path):

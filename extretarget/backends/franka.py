@@ -16,12 +16,20 @@ collision thresholds and the dynamics factor are set on connect (franky applies 
 motion generators, not to the impedance trackers this backend streams to: here the TCP setpoint
 speed limit is what caps the speed); every target passes the fence, the joint-limit margins and the
 TCP speed limit before it reaches franky; refused targets stop the robot.
-The pose stream is watched every tick, and between ticks while `step()` waits (every ~1 ms): a
-pose older than `pose_source.max_age` (or an object not seen for longer) stops the robot. A robot
-error (a libfranka reflex, a lost connection) stops the trial with libfranka's reason. Stopping =
-holding: the tracker's target is frozen at the measured pose and franky's TorqueStopMotion brings
-the arm to rest; `SafetyStop` then ends the trial. Errors are never recovered silently: call
+The pose stream is watched every tick, and between ticks while `step()` waits (every ~1 ms): no
+pose of the object younger than `pose_source.max_age` by its capture stamp, or `max_gap` since its
+arrival (robot_config says why two), stops the robot. A robot error (a libfranka reflex, a lost
+connection) stops the trial with libfranka's reason. Errors are never recovered silently: call
 `recover()` (`recover_from_errors`) explicitly.
+
+Stopping: franky's TorqueStopMotion preempts the tracker: a damping-only joint torque law
+(gravity compensated by the robot, Coriolis by franky) whose torque may change by at most
+MAX_DELTA_TAU per 1 ms tick, the Franka's own torque-rate limit (1000 Nm/s; a faster change is a
+reflex on the robot). That limit, not the damping, bounds how fast the arm stops: a joint with
+momentum p needs at least 2 sqrt(p / 1000 Nm/s) (the FR3's shoulder at a TCP speed of 0.1 m/s:
+~30 ms). Too much damping makes the rate-limited torque overshoot and ring (STOP_DAMPING says how
+it was chosen). `SafetyStop` then ends the trial; the stop record has the times from the last pose
+(by its stamp and by its arrival) to the stop and to rest (the TCP below REST_SPEED for REST_HOLD).
 
 Contact. A Franka has one external wrench estimate (`O_F_ext_hat_K`, at the TCP, base frame) where
 the simulator separates the fingers' contacts with the object from those with the environment.
@@ -49,7 +57,7 @@ from ..formats import Scene
 from ..formats.robot_config import RobotConfig
 from .base import RobotState
 from .pose_stream import PoseSample, ZmqPoseSource
-from .safety import SafetyLimits, SafetyStop
+from .safety import ArmKinematics, SafetyLimits, SafetyStop
 
 log = logging.getLogger(__name__)
 
@@ -61,11 +69,16 @@ POSTURE_STIFFNESS = 10.0           # Nm/rad, null space
 GRIPPER_SPEED = 0.05               # m/s
 #: A grasp that ends wider than this holds something: its weight becomes the payload.
 HOLDS_OBJECT_WIDTH = 0.005
-#: Joint damping of the stop (Nms/rad) and its ramp into it (s). On franky-sim (2 loaded cores), from
-#: 0.1 m/s: at rest 0.12-0.19 s (wall) after the stop with these, 0.14-0.35 s with 60-150 / 0.02 s.
-STOP_DAMPING = np.array([300.0, 300.0, 300.0, 300.0, 80.0, 80.0, 30.0])
-STOP_RAMP = 0.005
-REST_SPEED = 0.005                 # m/s of the TCP: at rest
+#: Joint damping of the stop, Nms/rad. Chosen offline on franky-sim's FR3 MJCF (MuJoCo at 1 ms, the
+#: measured velocity 1 ms old, the 1 Nm/tick rate limit) over 27 stops (3 postures x 3 directions x
+#: 0.05 / 0.1 / 0.25 m/s), with and without joint friction (a real Franka compensates its friction:
+#: libfranka's torques are "without gravity and friction"): at rest (< 5 mm/s for 20 ms) after at
+#: worst 105 ms, 30-76 ms from 0.1 m/s, without friction. The former 300/80/30 rang without friction
+#: (rate-limited torque overshooting: 3 of the 27 never settled within 1.5 s).
+STOP_DAMPING = np.array([150.0, 150.0, 150.0, 150.0, 40.0, 40.0, 15.0])
+MAX_DELTA_TAU = 1.0                # Nm per 1 ms tick: the Franka's torque-rate limit, 1000 Nm/s
+REST_SPEED = 0.005                 # m/s of the TCP: at rest ...
+REST_HOLD = 0.01                   # ... for this long (s): a ringing arm passes through zero speed
 
 
 def _se3(affine) -> pin.SE3:
@@ -92,6 +105,7 @@ class FrankaBackend:
         self.config = config
         self.scene = scene
         self.max_age = config.pose_source.max_age
+        self.max_gap = config.pose_source.max_gap
         self.speed_limited_ticks = 0
         self.stop_record: dict | None = None            # why and how fast the robot was stopped
         self._tracker = None
@@ -114,14 +128,13 @@ class FrankaBackend:
         self.robot.set_collision_behavior(list(config.collision.torque_thresholds),
                                           list(config.collision.force_thresholds))
         # TCP = the project's TCP frame: NE_T_EE = F_T_NE^-1 F_T_TCP (F_T_NE is the hand set in Desk).
-        from ..robot import robot_model
-
-        self.F_T_TCP = robot_model(config.model).X_FT
+        self.kinematics = ArmKinematics(config.model)
+        self.F_T_TCP = self.kinematics.robot.X_FT
         F_T_NE = _se3(self.robot.state.F_T_NE)
         self.NE_T_EE = F_T_NE.actInv(self.F_T_TCP)
         self.robot.set_ee(self.NE_T_EE.homogeneous.flatten(order="F").tolist())
         self._set_load(0.0)
-        self.limits = SafetyLimits(config.safety, *self._joint_limits())
+        self.limits = SafetyLimits(config.safety, *self._joint_limits(), self.kinematics)
         self.gripper = franky.Gripper(config.gripper)
         name = config.pose_source.object or scene.object.name
         X_WC = config.X_WC.X if config.X_WC is not None else None
@@ -147,7 +160,7 @@ class FrankaBackend:
         deadline = _time.monotonic() + timeout
         while _time.monotonic() < deadline:
             self._poll_poses()
-            if self._last_seen is not None and self._pose_age() <= self.max_age:
+            if self._last_seen is not None and self._stale() is None:
                 return
             _time.sleep(0.005)
         raise SafetyStop(f"pose stream: no fresh pose of '{self.poses.object}' on "
@@ -186,13 +199,13 @@ class FrankaBackend:
     def _read_state(self) -> None:
         try:
             s = self.robot.state
-            cart = self.robot.current_cartesian_state
         except Exception as e:
             self._robot_fault(f"{type(e).__name__}: {e}")
-        tw = cart.velocity.end_effector_twist
-        self._state = RobotState(q=np.asarray(s.q, dtype=float), dq=np.asarray(s.dq, dtype=float),
-                                 width=float(self.gripper.width),
-                                 X_WE=_se3(s.O_T_EE), v_WE=np.r_[tw.linear, tw.angular])
+        q, dq = np.asarray(s.q, dtype=float), np.asarray(s.dq, dtype=float)
+        # The twist from the measured joint velocities (libfranka's O_dP_EE_c is the last
+        # *commanded* twist, not defined for torque control on a robot).
+        self._state = RobotState(q=q, dq=dq, width=float(self.gripper.width), X_WE=_se3(s.O_T_EE),
+                                 v_WE=self.kinematics.tcp_twist(q, dq))
         self._F_ext = np.asarray(s.O_F_ext_hat_K, dtype=float)
 
     def robot_state(self) -> RobotState:
@@ -207,10 +220,19 @@ class FrankaBackend:
         if s is not None and s.seen and (self._last_seen is None or s.t > self._last_seen.t):
             self._last_seen = s
 
-    def _pose_age(self) -> float:
-        """Age of the newest pose in which the object was seen (capture time, publisher's clock:
-        the tracker PC and this one must be NTP/PTP synchronised)."""
-        return _time.time() - self._last_seen.t if self._last_seen is not None else float("inf")
+    def _stale(self) -> str | None:
+        """Why the newest pose in which the object was seen is too old, or None: by its capture
+        stamp (the publisher's clock: synchronise the PCs) or by its arrival (this PC's clock)."""
+        s = self._last_seen
+        if s is None:
+            return "no pose yet"
+        now = _time.time()
+        for age, limit, name, since in ((now - s.arrived, self.max_gap, "max_gap", "its arrival"),
+                                        (now - s.t, self.max_age, "max_age", "its capture")):
+            if age > limit:
+                return (f"for {age * 1000:.0f} ms since {since} (limit pose_source.{name} = "
+                        f"{limit * 1000:.0f} ms)")
+        return None
 
     def observe_object(self) -> pin.SE3:
         self._watch()
@@ -218,11 +240,8 @@ class FrankaBackend:
 
     # ------------------------------------------------------------------------------ commands
     def command_joint(self, q_target: Sequence[float], stiffness: Sequence[float] | None = None) -> None:
-        from .control import tcp_pose
-
         q = np.asarray(q_target, dtype=float)[:7]
-        self._refuse_unless(lambda: (self.limits.check_joints(q), self.limits.check_tcp(
-            tcp_pose(q).translation, "TCP of the joint target")))
+        self._refuse_unless(lambda: self.limits.check_joint_target(q))
         self._set_command("joint", q, JOINT_STIFFNESS if stiffness is None else np.asarray(stiffness, dtype=float), None)
 
     def command_cartesian(self, X_WE_target: pin.SE3, stiffness: Sequence[float] | None = None,
@@ -325,9 +344,7 @@ class FrankaBackend:
             X, slowed = self.limits.limit_pose(self._sent, self._cmd, dt)
             self._tracker.set_target(_affine(X))
         else:
-            from .control import tcp_pose
-
-            s = self.limits.limit_step(tcp_pose(self._sent).translation, tcp_pose(self._cmd).translation, dt)
+            s = self.limits.limit_joint_step(self._sent, self._cmd, dt)
             slowed = s < 1.0
             X = self._sent + s * (self._cmd - self._sent)
             self._tracker.set_target(X)
@@ -359,22 +376,32 @@ class FrankaBackend:
             self._tracker.set_gains(stiffness=K)
         self._stiffness = K.copy()
 
+    def _stop_motion(self):
+        return self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=0.0,
+                                             max_delta_tau=MAX_DELTA_TAU)
+
     def _end_tracker(self) -> None:
         """Bring the arm to rest with a damping-only torque law (franky's TorqueStopMotion)."""
         if self._tracker is None:
             return
         tracker, self._tracker, self._kind = self._tracker, None, None
-        tracker.stop(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP))
+        tracker.stop(self._stop_motion())
         self._wait_rest()
 
-    def _wait_rest(self, timeout: float = 1.0) -> float | None:
-        """Wait until the TCP moves slower than REST_SPEED; the wall time it was reached (None: not
-        within `timeout`)."""
+    def _wait_rest(self, timeout: float = 1.0) -> tuple[float, float] | None:
+        """Wait until the TCP has moved slower than REST_SPEED for REST_HOLD; when it came below
+        (wall time, robot time), or None if not within `timeout`."""
         deadline = _time.time() + timeout
+        since = None
         while _time.time() < deadline:
-            v = np.asarray(self.robot.current_cartesian_state.velocity.end_effector_twist.linear)
-            if np.linalg.norm(v) < REST_SPEED:
-                return _time.time()
+            s = self.robot.state
+            v = self.kinematics.tcp_twist(s.q, s.dq)[:3]
+            if np.linalg.norm(v) >= REST_SPEED:
+                since = None
+            elif since is None:
+                since = (_time.time(), s.time.to_sec() - self._t0)
+            elif _time.time() - since[0] >= REST_HOLD:
+                return since
             _time.sleep(0.001)
         return None
 
@@ -385,12 +412,11 @@ class FrankaBackend:
         if self._tracker is not None and not self.robot.is_in_control:
             self._robot_fault()
         self._poll_poses()
-        age = self._pose_age()
-        if age > self.max_age:
+        stale = self._stale()
+        if stale is not None:
             newest = self.poses.latest()
             what = "not seen" if newest is not None and not newest.seen else "no new pose"
-            self.halt(f"pose stream: {what} of '{self.poses.object}' for {age * 1000:.0f} ms "
-                      f"(limit pose_source.max_age = {self.max_age * 1000:.0f} ms)")
+            self.halt(f"pose stream: {what} of '{self.poses.object}' {stale}")
             raise SafetyStop(self.stop_record["reason"])
 
     def _robot_fault(self, reason: str | None = None) -> None:
@@ -413,8 +439,9 @@ class FrankaBackend:
         raise SafetyStop(self.stop_record["reason"])
 
     def halt(self, reason: str) -> dict:
-        """Stop now: freeze the target at the measured pose, bring the arm to rest, and record the
-        reason with the times from the last pose (publisher's capture time) to the hold and to rest."""
+        """Stop now: the stop motion preempts the tracker, the arm is brought to rest, and the
+        reason is recorded with the times from the last pose (by its capture stamp and by its
+        arrival) to the stop being commanded and to rest."""
         if self._stopped:
             return self.stop_record
         t_halt, r_halt = _time.time(), self.time()
@@ -424,10 +451,8 @@ class FrankaBackend:
                    "q": np.round(self._state.q, 4).tolist(),
                    "object_W": None if self._last_seen is None else np.round(self._last_seen.X.translation, 4).tolist()}
         if self._tracker is not None and self.robot.is_in_control:
-            self.robot.move(self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=STOP_RAMP),
-                            asynchronous=True)
-        t_rest = self._wait_rest()
-        r_rest = self.time()
+            self.robot.move(self._stop_motion(), asynchronous=True)
+        rest = self._wait_rest()
         if self._tracker is not None:
             self._tracker, self._kind = None, None
             try:
@@ -435,14 +460,25 @@ class FrankaBackend:
             except Exception as e:      # a stop that faults is reported, not raised over the reason
                 log.warning("stopping the tracker: %s", e)
         self._stopped = True
-        t_pose = self._last_seen.t if self._last_seen is not None else None
+        s = self._last_seen
+
+        def since(t0, t1):
+            return None if t0 is None or t1 is None else round(t1 - t0, 4)
+
+        t_rest, r_rest = rest if rest is not None else (None, None)
+        t_pose, t_arrived = (s.t, s.arrived) if s is not None else (None, None)
         self.stop_record = {
             "reason": reason,
-            "last_pose_to_hold_s": None if t_pose is None else round(t_halt - t_pose, 4),
-            "last_pose_to_rest_s": None if (t_pose is None or t_rest is None) else round(t_rest - t_pose, 4),
-            "hold_to_rest_s": None if t_rest is None else round(t_rest - t_halt, 4),
-            "hold_to_rest_robot_clock_s": None if t_rest is None else round(r_rest - r_halt, 4),
-            "clock": "wall (Unix) from the pose's capture time; the robot clock for hold_to_rest_robot_clock_s",
+            "last_pose_to_hold_s": since(t_pose, t_halt),
+            "last_pose_to_rest_s": since(t_pose, t_rest),
+            "last_arrival_to_hold_s": since(t_arrived, t_halt),
+            "last_arrival_to_rest_s": since(t_arrived, t_rest),
+            "hold_to_rest_s": since(t_halt, t_rest),
+            "hold_to_rest_robot_clock_s": since(r_halt, r_rest),
+            "clock": ("wall (Unix): last_pose_* from the pose's capture stamp t, last_arrival_* from "
+                      "its arrival here; hold = the stop commanded; rest = the TCP below "
+                      f"{REST_SPEED * 1000:.0f} mm/s for {REST_HOLD * 1000:.0f} ms; "
+                      "hold_to_rest_robot_clock_s on the robot's clock"),
             **at_stop,
         }
         log.warning("robot stopped: %s", reason)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,7 @@ class PoseSample:
     t: float                      # capture time, s, publisher's Unix clock
     object: str
     X: pin.SE3 | None
+    arrived: float = math.nan     # when the subscriber received it, s, its own Unix clock (not sent)
 
     @property
     def seen(self) -> bool:
@@ -117,7 +119,8 @@ class ZmqPoseSource(_Socket):
     """Subscribes to a pose stream and keeps the newest sample of one object, mapped into W.
 
     `latest()` drains what has arrived (non-blocking, so it is cheap at the control rate) and returns
-    the newest sample of `object` with its pose as X_WO = X_WC * X_CO, or None before the first one.
+    the newest sample of `object` with its pose as X_WO = X_WC * X_CO, or None before the first one;
+    its `arrived` is the time it was drained (called every ~1 ms by the robot backend).
     Malformed messages are counted in `bad_messages`, never turned into poses."""
 
     def __init__(self, address: str, object: str, X_WC: pin.SE3 | None = None):
@@ -136,6 +139,7 @@ class ZmqPoseSource(_Socket):
 
     def latest(self) -> PoseSample | None:
         zmq = self._zmq
+        now = time.time()
         while True:
             try:
                 data = self._sock.recv(zmq.NOBLOCK)
@@ -149,7 +153,7 @@ class ZmqPoseSource(_Socket):
             if s.object != self.object or (self._latest is not None and s.t < self._latest.t):
                 continue
             X = s.X if (s.X is None or self.X_WC is None) else self.X_WC * s.X
-            self._latest = PoseSample(s.t, s.object, X)
+            self._latest = PoseSample(s.t, s.object, X, now)
         return self._latest
 
 

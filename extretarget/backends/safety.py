@@ -4,7 +4,8 @@ Pure numpy, so the checks are the same whether a `FrankaBackend` streams the set
 the dry run only prints them, and testable without a robot:
 
 - workspace fence: a TCP target outside the box `safety.workspace` (W, m) is refused (`SafetyStop`),
-  so it is never sent; for a joint target its TCP (forward kinematics) is fenced;
+  so it is never sent; for a joint target its TCP (forward kinematics of the robot's own model,
+  `robot.robot_model(config.model)`: an FR3 is fenced with FR3 kinematics) is fenced;
 - joint-limit margins: a joint target closer than `safety.joint_margin` rad to the robot's joint
   limits is refused; the trackers' joint-limit avoidance works at the same band;
 - TCP setpoint speed: the setpoint sent moves toward the commanded one at most `max_tcp_speed` m/s
@@ -21,6 +22,30 @@ import pinocchio as pin
 from ..formats.robot_config import Safety
 
 
+class ArmKinematics:
+    """TCP pose and twist of one arm model (`robot.robot_model`: "fr3" | "panda"), fingers closed
+    (the TCP frame is fixed to the hand)."""
+
+    def __init__(self, model: str):
+        from ..robot import robot_model
+
+        self.robot = robot_model(model)
+        self._data = self.robot.model.createData()
+        self._q9 = np.zeros(self.robot.model.nq)
+
+    def tcp_pose(self, q7) -> pin.SE3:
+        self._q9[:7] = np.asarray(q7, dtype=float)[:7]
+        pin.framesForwardKinematics(self.robot.model, self._data, self._q9)
+        return self._data.oMf[self.robot.tcp].copy()
+
+    def tcp_twist(self, q7, dq7) -> np.ndarray:
+        """(6,) TCP velocity, linear then angular, in W (world-aligned) from joint velocities."""
+        self._q9[:7] = np.asarray(q7, dtype=float)[:7]
+        J = pin.computeFrameJacobian(self.robot.model, self._data, self._q9, self.robot.tcp,
+                                     pin.LOCAL_WORLD_ALIGNED)
+        return J[:, :7] @ np.asarray(dq7, dtype=float)[:7]
+
+
 class SafetyStop(RuntimeError):
     """The backend stopped the robot: a refused target, a stale pose, a robot error or an abort.
     `reason` is what the trial JSON records."""
@@ -35,6 +60,7 @@ class SafetyLimits:
     safety: Safety
     q_lower: np.ndarray            # (7,) the robot's joint limits, rad
     q_upper: np.ndarray
+    kinematics: ArmKinematics      # the robot's own model: the TCP of joint targets
 
     @property
     def q_lo(self) -> np.ndarray:
@@ -62,6 +88,16 @@ class SafetyLimits:
                              f"{self.safety.joint_margin:.3f} rad of its limits [{self.q_lower[j]:.3f}, "
                              f"{self.q_upper[j]:.3f}] (refused, not sent)")
 
+    def check_joint_target(self, q) -> None:
+        """A joint target: inside the joint margins, and its TCP inside the fence."""
+        self.check_joints(q)
+        self.check_tcp(self.kinematics.tcp_pose(q).translation, "TCP of the joint target")
+
+    def limit_joint_step(self, q_from, q_to, dt: float) -> float:
+        """The fraction (0, 1] of the joint step q_from -> q_to that keeps its TCP under the limit."""
+        tcp = self.kinematics.tcp_pose
+        return self.limit_step(tcp(q_from).translation, tcp(q_to).translation, dt)
+
     def limit_step(self, p_from: np.ndarray, p_to: np.ndarray, dt: float) -> float:
         """The fraction (0, 1] of the step p_from -> p_to a setpoint may take in dt s."""
         d = float(np.linalg.norm(np.asarray(p_to) - np.asarray(p_from)))
@@ -78,4 +114,4 @@ class SafetyLimits:
         return pin.SE3(X_to.rotation, X_from.translation + s * (X_to.translation - X_from.translation)), True
 
 
-__all__ = ["SafetyStop", "SafetyLimits"]
+__all__ = ["ArmKinematics", "SafetyStop", "SafetyLimits"]

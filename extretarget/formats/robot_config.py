@@ -13,7 +13,8 @@ pose_source:
   kind: zmq                         # the FORMATS.md pose stream
   address: tcp://127.0.0.1:5557
   object: cracker                   # the object name in the messages (default: the scene object's)
-  max_age: 0.1                      # s: an older pose stops the robot
+  max_age: 0.1                      # s since the newest pose's capture time t (its stamp)
+  max_gap: 0.05                     # s since the newest pose arrived here
 X_WC: {xyz: [0, 0, 0], quat_xyzw: [0, 0, 0, 1]}   # tracker frame in W (default: poses arrive in W)
 safety:
   workspace: {min: [0.15, -0.6, 0.0], max: [0.9, 0.6, 0.6]}   # TCP fence in W, m
@@ -23,6 +24,17 @@ collision:                          # libfranka reflex thresholds (Robot.set_col
   torque_thresholds: [20, 20, 18, 18, 16, 14, 12]   # Nm, joints 1-7
   force_thresholds: [20, 20, 20, 25, 25, 25]        # N, Nm: TCP wrench x y z, rx ry rz
 ```
+
+Pose age, two limits, checked every control tick and every ~1 ms while a tick waits; either one
+stops the robot (poses with `seen: false` do not count as poses of the object):
+- `max_age` ages the newest pose from its capture time `t` (the FORMATS.md stamp, the publisher's
+  clock: synchronise the two PCs). It catches an estimator that lags (frames queued, a slow
+  network) and must exceed the stream's latency + one frame period + jitter.
+- `max_gap` ages it from its arrival at the backend (this PC's clock). It catches a stream that
+  stops and needs only one frame period + jitter, whatever the latency: a stream of 30 Hz at 50 ms
+  latency (robot-sim's `--latency 0.05`) is 50-83 ms old by its stamp in normal running but never
+  more than ~33 ms past its last arrival, so only the arrival limit can stop the robot within
+  100 ms of the last pose. The stop record gives both times (`safety_stop` in the trial JSON).
 """
 
 from __future__ import annotations
@@ -42,7 +54,8 @@ class PoseSourceConfig(Strict):
     kind: Literal["zmq"] = "zmq"
     address: str = "tcp://127.0.0.1:5557"
     object: str | None = None
-    max_age: Positive = 0.1
+    max_age: Positive = 0.1          # s, from the pose's capture stamp t
+    max_gap: Positive = 0.05         # s, from the pose's arrival
 
     @model_validator(mode="after")
     def _address(self):
