@@ -17,12 +17,15 @@ Physics (MuJoCo, an engine independent of the PyBullet one the primitives were t
   impratio 10 (`IMPRATIO`: the default pyramidal cone lets a pressed contact creep, PyBullet's
   friction does not), franky-sim's 1 ms step; the two fingers do not collide with each other (a
   closed gripper otherwise makes 16 contacts a step). Boxes only (every catalogue object is one).
-- joint friction: libfranka's torque commands are "without gravity and friction": the robot's joint
-  torque controllers (link-side torque sensors) cancel the joints' friction. franky-sim adds the
-  gravity torque but not the friction, which its MJCF models (frictionloss 1.1 Nm on joints 1-4,
-  0.25-0.76 on 5-7): an impedance law then falls short by the friction (a 1500 N/m Cartesian target
-  ~4 mm short, a push ~6 N weaker). The cell removes it (`compensate_joint_friction`), as the
-  robot would; MuJoCo's joint damping (0.21 Nms/rad) and the rotor armature stay.
+- joint friction: libfranka's torque commands are "without gravity and friction": the robot adds
+  the gravity torque (arm and the hand set in Desk; franky-sim does too, from its URDF model with
+  a 0.73 kg hand) and its joint torque controllers (link-side torque sensors) cancel the joints'
+  friction. franky-sim simulates that friction (MJCF frictionloss 1.1 Nm on joints 1-4, 0.25-0.76
+  on 5-7) and leaves it uncompensated: every impedance law then fell short by it (a 1500 N/m
+  Cartesian target 4.1-4.4 mm short: every retrieval of the cf071c1 Table I run missed the pull's
+  first contact waypoint, tolerance 4 mm, by that; a push ~6 N weaker). The cell removes the arm
+  joints' friction (`compensate_joint_friction`), as the robot would; MuJoCo's joint damping
+  (0.21 Nms/rad) and the rotor armature stay.
 - external wrench: franky-sim reports O_F_ext_hat_K as zero; here it is the sum of MuJoCo's contact
   forces on the hand and fingers from anything not the robot (the environment's wrench on the robot,
   force and torque about the stiffness frame K, in W; K_F_ext_hat_K the same in K). Hardware reports
@@ -214,8 +217,11 @@ class LaunchMonitor:
                      "stale_torque_ticks": getattr(self.robot, "stale", None)}
 
 
-def _simulator_classes():
-    """franky-sim classes with the wrench filled in (franky_sim is imported only here)."""
+def cell_simulator():
+    """franky-sim's MujocoSimulator class whose robots are braked after COMMAND_GAP missed commands
+    (as a Franka's reflex stops it) and report the hand's contact wrench once `robot.wrench` is set
+    (franky_sim is imported only here). Remove the joint friction with `compensate_joint_friction`
+    once the model is built."""
     from franky_sim.mujoco_simulator import FrankaMujocoRobot, MujocoSimulator
 
     class WrenchRobot(FrankaMujocoRobot):
@@ -296,7 +302,7 @@ class RobotCell:
         from .backends.pose_stream import PosePublisher
 
         try:
-            sim = _simulator_classes()()
+            sim = cell_simulator()()
             self._stack.append(sim)
             sim.__enter__()
             robot = sim.add_robot(initial_q=tuple(self.scene.robot.home_q))
@@ -488,4 +494,4 @@ def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = N
     return result, cell.truth
 
 
-__all__ = ["CellOptions", "RobotCell", "compensate_joint_friction", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]
+__all__ = ["CellOptions", "RobotCell", "cell_simulator", "compensate_joint_friction", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]

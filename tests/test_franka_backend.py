@@ -37,12 +37,12 @@ _SERVER = """
 import json, os, sys
 os.nice(10)   # the CPU hog of the cell yields to the pose publisher and the control loop
 from franky_sim import SimulationServer
-from franky_sim.mujoco_simulator import MujocoSimulator
-from extretarget.robot_sim import compensate_joint_friction
-with MujocoSimulator() as sim:
+from extretarget.robot_sim import cell_simulator, compensate_joint_friction
+# robot-sim's FR3 without a scene: joint friction compensated as on a robot (robot_sim docstring)
+with cell_simulator()() as sim:
     sim.add_robot(initial_q=json.loads(sys.argv[1]), initial_hand_width=0.08)
     with SimulationServer(sim) as server:
-        compensate_joint_friction(sim.model)   # as the robot's joint torque control does
+        compensate_joint_friction(sim.model)
         server.run_async()
         print(server.robot_servers[0].hostname, flush=True)
         sys.stdin.read()          # until the test closes the pipe

@@ -54,6 +54,32 @@ def test_scene_frictions_follow_pybullets_products(root):
     assert pad.size > 0 and np.allclose(pad, 1.0 * o)
 
 
+def test_the_cell_compensates_gravity_and_friction_as_a_franka_does(root):
+    """libfranka's torques are "without gravity and friction": at rest the torque applied for a zero
+    command is MuJoCo's own gravity torque, and no joint friction is left (a Franka's torque
+    controllers cancel it): 0.3 Nm turns joint 1, which MuJoCo's 1.1 Nm frictionloss would hold.
+    Stepped by hand, no client, not real time."""
+    import mujoco
+
+    scene = load_scene(root / "scenes" / PIVOT_SCENE)
+    with RobotCell(scene) as cell:
+        robot, m, d = cell.robot, cell.sim.model, cell.sim.data
+        dofs, qadr = robot._dof_addrs, robot._qpos_addrs
+        frictionloss = m.dof_frictionloss[dofs].copy()
+        robot.torque_control(np.zeros(7))
+        bias = np.zeros(m.nv)
+        mujoco.mj_rne(m, d, 0, bias)
+        applied = d.qfrc_applied[dofs].copy()
+        q0 = d.qpos[qadr].copy()
+        for _ in range(200):
+            robot.torque_control(np.r_[0.3, np.zeros(6)])
+            cell.sim.step()
+        turned = d.qpos[qadr[0]] - q0[0]
+    assert np.all(frictionloss == 0.0)
+    assert np.allclose(applied, bias[dofs], atol=0.15)   # the URDF's hand (0.73 kg) vs the MJCF's 0.76
+    assert turned > 0.002                                # 0.3 Nm / ~1.3 kg m^2 for 0.2 s: ~5 mrad
+
+
 def test_pose_stream_is_mujocos_state_with_the_noise_and_latency_asked(root):
     scene = load_scene(root / "scenes" / PIVOT_SCENE)
     with RobotCell(scene, CellOptions(latency=0.0)) as cell:
