@@ -191,9 +191,10 @@ def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
         _move(b, X0, 0.1, 0.8)                       # up to speed
         v_before = float(np.linalg.norm(b.robot_state().v_WE[:3]))
         # The limits under test from here on (a loaded machine starves the publisher at times, so a
-        # tight limit from the start would stop the robot before the stream does): 3 frame periods
-        # of this 100 Hz stream since the last arrival; its capture stamp may be 80 ms old.
-        b.max_age, b.max_gap = 0.08, 0.03
+        # tight limit from the start would stop the robot before the stream does): 2 frame periods
+        # of this 100 Hz stream since the last arrival (one frame may be missed); its capture
+        # stamp may be 80 ms old.
+        b.max_age, b.max_gap = 0.08, 0.02
         t_last = pub.stop()
         with pytest.raises(SafetyStop, match="pose stream") as e:
             _move(b, b.robot_state().X_WE, 0.1, 2.0)
@@ -203,14 +204,20 @@ def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
         drift = float(np.linalg.norm(np.asarray(b.robot.state.O_T_EE.translation) - p_stop))
         in_control = b.robot.is_in_control
         last_seen = b._last_seen.t
-    print(f"\nwatchdog: TCP at {v_before:.3f} m/s; {rec}; drift 0.3 s after rest {drift * 1000:.2f} mm")
+    times = {k: v for k, v in rec.items() if k.endswith("_s")}
+    print(f"\nwatchdog: TCP at {v_before:.3f} m/s; {times}; drift 0.3 s after rest {drift * 1000:.2f} mm")
     assert v_before > 0.05                           # it was moving when the stream stopped
     assert last_seen == t_last                       # timed from the very last pose published
-    assert "since its arrival (limit pose_source.max_gap = 30 ms)" in e.value.reason
-    # max_gap 0.03 + the ~1 ms polling + this zero-latency stream's publish-to-arrival time
-    assert rec["last_arrival_to_hold_s"] <= 0.04 and rec["last_pose_to_hold_s"] <= 0.045
-    # at rest (the TCP below 5 mm/s for 10 ms), wall clock, from the last pose's capture stamp
-    assert rec["last_pose_to_rest_s"] is not None and rec["last_pose_to_rest_s"] <= 0.1
+    assert "since its arrival (limit pose_source.max_gap = 20 ms)" in e.value.reason
+    # max_gap 0.02 + the ~1 ms polling; the last pose arrives (is drained) only once pub.stop()
+    # has returned, ~10 ms after its capture (the publisher's period), as nothing polls meanwhile
+    assert rec["last_arrival_to_hold_s"] <= 0.025 and rec["last_pose_to_hold_s"] <= 0.035
+    # At rest (the TCP below 5 mm/s for 10 ms) within 100 ms of the last pose's capture: its stamp
+    # to the stop on the wall clock, the stop to rest on the robot's clock (the arm's physics;
+    # franky-sim runs it at 0.2-0.3x real time here, so the wall-clock figure, also recorded and
+    # printed, is 2-4x longer than on a robot).
+    assert rec["last_pose_to_rest_s"] is not None
+    assert rec["last_pose_to_rest_robot_clock_s"] <= 0.1
     assert not in_control and drift < 0.002
 
 

@@ -69,14 +69,20 @@ POSTURE_STIFFNESS = 10.0           # Nm/rad, null space
 GRIPPER_SPEED = 0.05               # m/s
 #: A grasp that ends wider than this holds something: its weight becomes the payload.
 HOLDS_OBJECT_WIDTH = 0.005
-#: Joint damping of the stop, Nms/rad. Chosen offline on franky-sim's FR3 MJCF (MuJoCo at 1 ms, the
-#: measured velocity 1 ms old, the 1 Nm/tick rate limit) over 27 stops (3 postures x 3 directions x
-#: 0.05 / 0.1 / 0.25 m/s), with and without joint friction (a real Franka compensates its friction:
-#: libfranka's torques are "without gravity and friction"): at rest (< 5 mm/s for 20 ms) after at
-#: worst 105 ms, 30-76 ms from 0.1 m/s, without friction. The former 300/80/30 rang without friction
-#: (rate-limited torque overshooting: 3 of the 27 never settled within 1.5 s).
-STOP_DAMPING = np.array([150.0, 150.0, 150.0, 150.0, 40.0, 40.0, 15.0])
+#: Joint damping of the stop, Nms/rad. Under the torque-rate limit a joint rings when its damping
+#: torque must fall faster than the limit allows as it stops (D / M * tau > 1 Nm/ms), and the
+#: coupled shoulder (joint 2) and elbow (joint 4) ring when the lighter elbow stops first: the
+#: shoulder's deceleration then swings it backward (measured on franky-sim: joint 4 reversing to
+#: -0.10 rad/s, the TCP speeding up again mid-stop). Chosen offline on franky-sim's FR3 MJCF
+#: (MuJoCo at 1 ms, the velocity 1 ms or 2 ms old, every third command missed, the rate limit, no
+#: joint friction: a Franka compensates it) from the state measured at a watchdog stop (TCP at
+#: 0.1 m/s): at rest (< 5 mm/s for 20 ms) 51-63 ms after the stop (86 ms from 0.25 m/s); the
+#: former 300/80/30 never settled there (the shoulder and elbow ringing for > 1 s), 150/../15 58.
+STOP_DAMPING = np.array([150.0, 300.0, 150.0, 75.0, 15.0, 15.0, 8.0])
 MAX_DELTA_TAU = 1.0                # Nm per 1 ms tick: the Franka's torque-rate limit, 1000 Nm/s
+#: The stop motion ends once every joint is slower than this (rad/s). franky's 0.02 leaves the TCP at
+#: up to ~1 cm/s when the damping law hands over (franky-sim then reapplies the last torque).
+STOP_EPSILON = 0.002
 REST_SPEED = 0.005                 # m/s of the TCP: at rest ...
 REST_HOLD = 0.01                   # ... for this long (s): a ringing arm passes through zero speed
 
@@ -378,7 +384,7 @@ class FrankaBackend:
 
     def _stop_motion(self):
         return self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=0.0,
-                                             max_delta_tau=MAX_DELTA_TAU)
+                                             velocity_epsilon=STOP_EPSILON, max_delta_tau=MAX_DELTA_TAU)
 
     def _end_tracker(self) -> None:
         """Bring the arm to rest with a damping-only torque law (franky's TorqueStopMotion)."""
@@ -388,13 +394,17 @@ class FrankaBackend:
         tracker.stop(self._stop_motion())
         self._wait_rest()
 
-    def _wait_rest(self, timeout: float = 1.0) -> tuple[float, float] | None:
+    def _wait_rest(self, timeout: float = 1.0, wall_timeout: float = 10.0) -> tuple[float, float] | None:
         """Wait until the TCP has moved slower than REST_SPEED for REST_HOLD; when it came below
-        (wall time, robot time), or None if not within `timeout`."""
-        deadline = _time.time() + timeout
+        (wall time, robot time), or None if not within `timeout` s of the robot's clock (a
+        simulator may run far below real time) or `wall_timeout` s of the wall clock."""
+        wall_deadline = _time.time() + wall_timeout
+        robot_deadline = self.robot.state.time.to_sec() + timeout
         since = None
-        while _time.time() < deadline:
+        while _time.time() < wall_deadline:
             s = self.robot.state
+            if s.time.to_sec() > robot_deadline:
+                break
             v = self.kinematics.tcp_twist(s.q, s.dq)[:3]
             if np.linalg.norm(v) >= REST_SPEED:
                 since = None
@@ -475,10 +485,14 @@ class FrankaBackend:
             "last_arrival_to_rest_s": since(t_arrived, t_rest),
             "hold_to_rest_s": since(t_halt, t_rest),
             "hold_to_rest_robot_clock_s": since(r_halt, r_rest),
+            # what last_pose_to_rest_s is on a robot, whose clock is real time (a simulator's may
+            # run slower: franky-sim at 0.2-0.3x real time on this loaded machine)
+            "last_pose_to_rest_robot_clock_s": None if t_pose is None or r_rest is None
+            else round(t_halt - t_pose + r_rest - r_halt, 4),
             "clock": ("wall (Unix): last_pose_* from the pose's capture stamp t, last_arrival_* from "
                       "its arrival here; hold = the stop commanded; rest = the TCP below "
                       f"{REST_SPEED * 1000:.0f} mm/s for {REST_HOLD * 1000:.0f} ms; "
-                      "hold_to_rest_robot_clock_s on the robot's clock"),
+                      "*_robot_clock_s: hold -> rest on the robot's clock"),
             **at_stop,
         }
         log.warning("robot stopped: %s", reason)
