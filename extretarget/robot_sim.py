@@ -22,8 +22,8 @@ Physics (MuJoCo, an engine independent of the PyBullet one the primitives were t
   a 0.73 kg hand) and its joint torque controllers (link-side torque sensors) cancel the joints'
   friction. franky-sim simulates that friction (MJCF frictionloss 1.1 Nm on joints 1-4, 0.25-0.76
   on 5-7) and leaves it uncompensated: every impedance law then fell short by it (a 1500 N/m
-  Cartesian target 4.1-4.4 mm short: every retrieval of the cf071c1 Table I run missed the pull's
-  first contact waypoint, tolerance 4 mm, by that; a push ~6 N weaker). The cell removes the arm
+  Cartesian target 4.1-4.4 mm short: 8 trials of the cf071c1 Table I run missed a contact
+  waypoint, tolerance 4 mm, by that; a push ~6 N weaker). The cell removes the arm
   joints' friction (`compensate_joint_friction`), as the robot would; MuJoCo's joint damping
   (0.21 Nms/rad) and the rotor armature stay.
 - external wrench: franky-sim reports O_F_ext_hat_K as zero; here it is the sum of MuJoCo's contact
