@@ -27,7 +27,7 @@ Stopping: franky's TorqueStopMotion preempts the tracker: a damping-only joint t
 MAX_DELTA_TAU per 1 ms tick, the Franka's own torque-rate limit (1000 Nm/s; a faster change is a
 reflex on the robot). That limit, not the damping, bounds how fast the arm stops: a joint with
 momentum p needs at least 2 sqrt(p / 1000 Nm/s) (the FR3's shoulder at a TCP speed of 0.1 m/s:
-~30 ms). Too much damping makes the rate-limited torque overshoot and ring (STOP_DAMPING says how
+30-40 ms). Too much damping makes the rate-limited torque overshoot and ring (STOP_DAMPING says how
 it was chosen). `SafetyStop` then ends the trial; the stop record has the times from the last pose
 (by its stamp and by its arrival) to the stop and to rest (the TCP below REST_SPEED for REST_HOLD).
 
