@@ -80,9 +80,6 @@ HOLDS_OBJECT_WIDTH = 0.005
 #: former 300/80/30 never settled there (the shoulder and elbow ringing for > 1 s), 150/../15 58.
 STOP_DAMPING = np.array([150.0, 300.0, 150.0, 75.0, 15.0, 15.0, 8.0])
 MAX_DELTA_TAU = 1.0                # Nm per 1 ms tick: the Franka's torque-rate limit, 1000 Nm/s
-#: The stop motion ends once every joint is slower than this (rad/s). franky's 0.02 leaves the TCP at
-#: up to ~1 cm/s when the damping law hands over (franky-sim then reapplies the last torque).
-STOP_EPSILON = 0.002
 REST_SPEED = 0.005                 # m/s of the TCP: at rest ...
 REST_HOLD = 0.01                   # ... for this long (s): a ringing arm passes through zero speed
 
@@ -384,7 +381,7 @@ class FrankaBackend:
 
     def _stop_motion(self):
         return self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=0.0,
-                                             velocity_epsilon=STOP_EPSILON, max_delta_tau=MAX_DELTA_TAU)
+                                             max_delta_tau=MAX_DELTA_TAU)
 
     def _end_tracker(self) -> None:
         """Bring the arm to rest with a damping-only torque law (franky's TorqueStopMotion)."""
