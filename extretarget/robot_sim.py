@@ -109,14 +109,13 @@ def _box(parent: ET.Element, name: str, size, X: pin.SE3, mu: float, rgba: str) 
                          friction=_friction(mu), rgba=rgba)
 
 
-def compensate_joint_friction(model, prefix: str = PREFIX) -> None:
+def compensate_joint_friction(robot) -> None:
     """What a Franka's joint torque controllers do to its joint friction (module docstring): none
-    left on the 7 arm joints of robot `prefix` in a started franky-sim MuJoCo model."""
-    import mujoco
-
-    for i in range(1, 8):
-        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{prefix}fr3_joint{i}")
-        model.dof_frictionloss[model.jnt_dofadr[j]] = 0.0
+    left on the 7 arm joints of a `cell_simulator()` robot while it is torque controlled (idle,
+    franky-sim holds the joints with a PD, as a robot holds them, and the MJCF friction stays:
+    without it the PD's steady error from franky-sim's 0.73 kg hand model against the MJCF's
+    0.76 kg showed as a 1.4e-4 rad sag of an idle arm). Call once the model is built."""
+    robot.friction = robot.model.dof_frictionloss[robot._dof_addrs].copy()
 
 
 def add_scene(sim, scene: Scene) -> None:
@@ -229,10 +228,22 @@ def cell_simulator():
         stale = 0          # ticks in a row without a new torque command from the client
         max_stale = 0
         gaps = 0           # command gaps longer than COMMAND_GAP (a reflex on the robot)
+        friction = None    # the MJCF's joint friction, removed under torque control (set by
+        _idle = False      # compensate_joint_friction)
+
+        def joint_position_control(self, target_q, has_new_command: bool = True):
+            # franky-sim's idle hold (and position mode): a PD through torque_control
+            self._idle = True
+            try:
+                super().joint_position_control(target_q, has_new_command)
+            finally:
+                self._idle = False
 
         def torque_control(self, torques, has_new_command: bool = True):
             # franky-sim reapplies the last torque while no new command comes; past COMMAND_GAP
             # ticks the arm is braked instead (COMMAND_GAP says why).
+            if self.friction is not None:
+                self._model.dof_frictionloss[self._dof_addrs] = self.friction if self._idle else 0.0
             self.stale = 0 if has_new_command else self.stale + 1
             self.max_stale = max(self.max_stale, self.stale)
             if self.stale > COMMAND_GAP:
@@ -314,7 +325,7 @@ class RobotCell:
             self.sim, self.robot = sim, robot
             m, d = sim.model, sim.data
             m.opt.cone, m.opt.impratio = mujoco.mjtCone.mjCONE_ELLIPTIC, IMPRATIO
-            compensate_joint_friction(m)
+            compensate_joint_friction(robot)
             robot.wrench = HandWrench(m, d)
             hand = np.flatnonzero(robot.wrench.is_hand & (m.geom_contype > 0))
             m.geom_friction[hand, 0] = FINGER_FRICTION * self.scene.object.friction

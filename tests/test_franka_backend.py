@@ -40,9 +40,9 @@ from franky_sim import SimulationServer
 from extretarget.robot_sim import cell_simulator, compensate_joint_friction
 # robot-sim's FR3 without a scene: joint friction compensated as on a robot (robot_sim docstring)
 with cell_simulator()() as sim:
-    sim.add_robot(initial_q=json.loads(sys.argv[1]), initial_hand_width=0.08)
+    robot = sim.add_robot(initial_q=json.loads(sys.argv[1]), initial_hand_width=0.08)
     with SimulationServer(sim) as server:
-        compensate_joint_friction(sim.model)
+        compensate_joint_friction(robot)
         server.run_async()
         print(server.robot_servers[0].hostname, flush=True)
         sys.stdin.read()          # until the test closes the pipe

@@ -65,8 +65,8 @@ def test_the_cell_compensates_gravity_and_friction_as_a_franka_does(root):
     with RobotCell(scene) as cell:
         robot, m, d = cell.robot, cell.sim.model, cell.sim.data
         dofs, qadr = robot._dof_addrs, robot._qpos_addrs
-        frictionloss = m.dof_frictionloss[dofs].copy()
         robot.torque_control(np.zeros(7))
+        frictionloss = m.dof_frictionloss[dofs].copy()
         bias = np.zeros(m.nv)
         mujoco.mj_rne(m, d, 0, bias)
         applied = d.qfrc_applied[dofs].copy()

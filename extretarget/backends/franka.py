@@ -80,8 +80,14 @@ HOLDS_OBJECT_WIDTH = 0.005
 #: former 300/80/30 never settled there (the shoulder and elbow ringing for > 1 s), 150/../15 58.
 STOP_DAMPING = np.array([150.0, 300.0, 150.0, 75.0, 15.0, 15.0, 8.0])
 MAX_DELTA_TAU = 1.0                # Nm per 1 ms tick: the Franka's torque-rate limit, 1000 Nm/s
+#: The stop motion hands over to the robot's own hold once every joint is slower than this (rad/s;
+#: franky's 0.02 left the TCP at up to 8 mm/s then, the last state franky reports), or after
+#: STOP_MAX_DURATION s (franky's 2 s kept a stop that never got below 0.002 running, and the next
+#: tracker waited behind it).
+STOP_EPSILON = 0.005
+STOP_MAX_DURATION = 0.5
 REST_SPEED = 0.005                 # m/s of the TCP: at rest ...
-REST_HOLD = 0.01                   # ... for this long (s): a ringing arm passes through zero speed
+REST_HOLD = 0.03                   # ... for this long (s): a ringing arm passes through zero speed
 
 
 def _se3(affine) -> pin.SE3:
@@ -381,6 +387,7 @@ class FrankaBackend:
 
     def _stop_motion(self):
         return self._franky.TorqueStopMotion(damping=STOP_DAMPING, ramp_duration=0.0,
+                                             velocity_epsilon=STOP_EPSILON, max_duration=STOP_MAX_DURATION,
                                              max_delta_tau=MAX_DELTA_TAU)
 
     def _end_tracker(self) -> None:
