@@ -212,7 +212,7 @@ def test_watchdog_stops_the_moving_robot_soon_after_the_last_pose(cell):
     # max_gap 0.02 + the ~1 ms polling; the last pose arrives (is drained) only once pub.stop()
     # has returned, ~10 ms after its capture (the publisher's period), as nothing polls meanwhile
     assert rec["last_arrival_to_hold_s"] <= 0.025 and rec["last_pose_to_hold_s"] <= 0.035
-    # At rest (the TCP below 5 mm/s for 10 ms) within 100 ms of the last pose's capture: its stamp
+    # At rest (the TCP below 5 mm/s for 30 ms) within 100 ms of the last pose's capture: its stamp
     # to the stop on the wall clock, the stop to rest on the robot's clock (the arm's physics;
     # franky-sim runs it at 0.2-0.3x real time here, so the wall-clock figure, also recorded and
     # printed, is 2-4x longer than on a robot).
