@@ -17,6 +17,15 @@ Physics (MuJoCo, an engine independent of the PyBullet one the primitives were t
   impratio 10 (`IMPRATIO`: the default pyramidal cone lets a pressed contact creep, PyBullet's
   friction does not), franky-sim's 1 ms step; the two fingers do not collide with each other (a
   closed gripper otherwise makes 16 contacts a step). Boxes only (every catalogue object is one).
+- joint friction: libfranka's torque commands are "without gravity and friction": the robot adds
+  the gravity torque (arm and the hand set in Desk; franky-sim does too, from its URDF model with
+  a 0.73 kg hand) and its joint torque controllers (link-side torque sensors) cancel the joints'
+  friction. franky-sim simulates that friction (MJCF frictionloss 1.1 Nm on joints 1-4, 0.25-0.76
+  on 5-7) and leaves it uncompensated: every impedance law then fell short by it (a 1500 N/m
+  Cartesian target 4.1-4.4 mm short: 8 trials of the cf071c1 Table I run missed a contact
+  waypoint, tolerance 4 mm, by that; a push ~6 N weaker). The cell removes the arm
+  joints' friction (`compensate_joint_friction`), as the robot would; MuJoCo's joint damping
+  (0.21 Nms/rad) and the rotor armature stay.
 - external wrench: franky-sim reports O_F_ext_hat_K as zero; here it is the sum of MuJoCo's contact
   forces on the hand and fingers from anything not the robot (the environment's wrench on the robot,
   force and torque about the stiffness frame K, in W; K_F_ext_hat_K the same in K). Hardware reports
@@ -58,7 +67,7 @@ PREFIX = "robot0_"
 #: face); the noslip post-solver (10 iterations) did not stop it. Elliptic cones with a frictional
 #: impedance 10x the normal one (MuJoCo's documented remedy against slip) do: the box follows.
 IMPRATIO = 10.0
-STALL_MARGIN = 1.5                # s added to robot.yaml's pose max_age (see RobotCell.config)
+STALL_MARGIN = 1.5                # s added to robot.yaml's pose max_age / max_gap (see RobotCell.config)
 #: franky-sim reapplies the last torque command for as long as the client sends none. On a loaded
 #: machine the client (franky's 1 kHz loop in the backend's process) misses 30-170 ms at a time
 #: (measured, max_stale_torque_ticks); the frozen impedance torque then drives the arm open loop,
@@ -98,6 +107,15 @@ def _box(parent: ET.Element, name: str, size, X: pin.SE3, mu: float, rgba: str) 
     return ET.SubElement(parent, "geom", name=name, type="box", size=" ".join(f"{h:.9g}" for h in half),
                          pos=f"{p[0]:.9g} {p[1]:.9g} {p[2]:.9g}", quat=_quat_wxyz(X.rotation),
                          friction=_friction(mu), rgba=rgba)
+
+
+def compensate_joint_friction(robot) -> None:
+    """What a Franka's joint torque controllers do to its joint friction (module docstring): none
+    left on the 7 arm joints of a `cell_simulator()` robot while it is torque controlled (idle,
+    franky-sim holds the joints with a PD, as a robot holds them, and the MJCF friction stays:
+    without it the PD's steady error from franky-sim's 0.73 kg hand model against the MJCF's
+    0.76 kg showed as a 1.4e-4 rad sag of an idle arm). Call once the model is built."""
+    robot.friction = robot.model.dof_frictionloss[robot._dof_addrs].copy()
 
 
 def add_scene(sim, scene: Scene) -> None:
@@ -198,8 +216,11 @@ class LaunchMonitor:
                      "stale_torque_ticks": getattr(self.robot, "stale", None)}
 
 
-def _simulator_classes():
-    """franky-sim classes with the wrench filled in (franky_sim is imported only here)."""
+def cell_simulator():
+    """franky-sim's MujocoSimulator class whose robots are braked after COMMAND_GAP missed commands
+    (as a Franka's reflex stops it) and report the hand's contact wrench once `robot.wrench` is set
+    (franky_sim is imported only here). Remove the joint friction with `compensate_joint_friction`
+    once the model is built."""
     from franky_sim.mujoco_simulator import FrankaMujocoRobot, MujocoSimulator
 
     class WrenchRobot(FrankaMujocoRobot):
@@ -207,10 +228,22 @@ def _simulator_classes():
         stale = 0          # ticks in a row without a new torque command from the client
         max_stale = 0
         gaps = 0           # command gaps longer than COMMAND_GAP (a reflex on the robot)
+        friction = None    # the MJCF's joint friction, removed under torque control (set by
+        _idle = False      # compensate_joint_friction)
+
+        def joint_position_control(self, target_q, has_new_command: bool = True):
+            # franky-sim's idle hold (and position mode): a PD through torque_control
+            self._idle = True
+            try:
+                super().joint_position_control(target_q, has_new_command)
+            finally:
+                self._idle = False
 
         def torque_control(self, torques, has_new_command: bool = True):
             # franky-sim reapplies the last torque while no new command comes; past COMMAND_GAP
             # ticks the arm is braked instead (COMMAND_GAP says why).
+            if self.friction is not None:
+                self._model.dof_frictionloss[self._dof_addrs] = self.friction if self._idle else 0.0
             self.stale = 0 if has_new_command else self.stale + 1
             self.max_stale = max(self.max_stale, self.stale)
             if self.stale > COMMAND_GAP:
@@ -280,7 +313,7 @@ class RobotCell:
         from .backends.pose_stream import PosePublisher
 
         try:
-            sim = _simulator_classes()()
+            sim = cell_simulator()()
             self._stack.append(sim)
             sim.__enter__()
             robot = sim.add_robot(initial_q=tuple(self.scene.robot.home_q))
@@ -292,6 +325,7 @@ class RobotCell:
             self.sim, self.robot = sim, robot
             m, d = sim.model, sim.data
             m.opt.cone, m.opt.impratio = mujoco.mjtCone.mjCONE_ELLIPTIC, IMPRATIO
+            compensate_joint_friction(robot)
             robot.wrench = HandWrench(m, d)
             hand = np.flatnonzero(robot.wrench.is_hand & (m.geom_contype > 0))
             m.geom_friction[hand, 0] = FINGER_FRICTION * self.scene.object.friction
@@ -337,14 +371,17 @@ class RobotCell:
         """The robot.yaml that reaches this cell (a simulator: no real-time kernel, an FR3)."""
         from .formats.robot_config import PoseSourceConfig, RobotConfig
 
-        # A frame is a period plus the latency old when the next one arrives; on top, the cell's
-        # process stalls (robot and stream together) on a loaded 2-core machine (measured: frame
-        # gaps median 33 ms, max 89 ms idle at load 9.6; 0.3-0.9 s during Table I trials at load
-        # 13, robot and stream frozen together), which is not a tracker fault.
-        max_age = self.options.latency + 1.0 / self.options.perception_hz + STALL_MARGIN
+        # A frame is a period past its arrival, and a period plus the latency past its capture, when
+        # the next one arrives; on top, the cell's process stalls (robot and stream together) on a
+        # loaded 2-core machine (measured: frame gaps median 33 ms, max 89 ms idle at load 9.6;
+        # 0.3-0.9 s during Table I trials at load 13, robot and stream frozen together), which is
+        # not a tracker fault. A lab sets its own tracker's limits (robot_config).
+        period = 1.0 / self.options.perception_hz
         return RobotConfig(model="fr3", fci_host=self.hostname, realtime="ignore",
                            pose_source=PoseSourceConfig(address=self.publisher.endpoint,
-                                                        object=self.scene.object.name, max_age=max_age))
+                                                        object=self.scene.object.name,
+                                                        max_age=self.options.latency + period + STALL_MARGIN,
+                                                        max_gap=period + STALL_MARGIN))
 
     def truth(self, goal) -> dict:
         """TRUTH.json: `goal` (from `execute.task_goal`) judged on the true pose now."""
@@ -468,4 +505,4 @@ def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = N
     return result, cell.truth
 
 
-__all__ = ["CellOptions", "RobotCell", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]
+__all__ = ["CellOptions", "RobotCell", "cell_simulator", "compensate_joint_friction", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]
