@@ -1,7 +1,9 @@
 """Rigid transforms, pose interpolation and bounding boxes.
 
 Transforms are `pinocchio.SE3` (monogram notation: ``X_WO`` is the pose of frame O in W);
-rotations and quaternion conversions come from scipy. Quaternions are xyzw everywhere.
+single rotations and quaternion conversions go through Pinocchio (Eigen): SciPy's `Rotation`
+costs ~0.1-0.2 ms per call since its array-API layer (SciPy >= 1.15), far too slow for the
+planner and the control ticks; SciPy stays for slerp. Quaternions are xyzw everywhere.
 """
 
 from __future__ import annotations
@@ -16,18 +18,32 @@ _CORNER_SIGNS = np.array(
 )
 
 
+def quat_matrix(quat_xyzw) -> np.ndarray:
+    """Rotation matrix of an xyzw quaternion (normalised first, as SciPy does)."""
+    return pin.Quaternion(np.asarray(quat_xyzw, dtype=float)).normalized().matrix()
+
+
+def matrix_quat(R: np.ndarray) -> np.ndarray:
+    """xyzw quaternion of a rotation matrix, with SciPy's sign choice (the component Shepperd's
+    method solves for, picked by the largest of R00, R11, R22 and the trace, is positive), so
+    files written before and after the switch from SciPy agree."""
+    q = pin.Quaternion(R).coeffs()
+    d = (R[0, 0], R[1, 1], R[2, 2], R[0, 0] + R[1, 1] + R[2, 2])
+    return -q if q[d.index(max(d))] < 0 else q
+
+
 def se3(xyz, quat_xyzw) -> pin.SE3:
     """Pose from a position and an xyzw quaternion."""
-    return pin.SE3(Rotation.from_quat(quat_xyzw).as_matrix(), np.asarray(xyz, dtype=float))
+    return pin.SE3(quat_matrix(quat_xyzw), np.asarray(xyz, dtype=float))
 
 
 def xyz_quat(X: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
     """(position, xyzw quaternion) of a pose."""
-    return X.translation.copy(), Rotation.from_matrix(X.rotation).as_quat()
+    return X.translation.copy(), matrix_quat(X.rotation)
 
 
 def yaw_rotation(yaw: float) -> np.ndarray:
-    return Rotation.from_euler("z", yaw).as_matrix()
+    return pin.utils.rotate("z", yaw)
 
 
 def box_corners(extents) -> np.ndarray:
@@ -50,7 +66,7 @@ def perturb(X: pin.SE3, rng: np.random.Generator, sigma_p: float, sigma_r: float
     rotation vector applied in W (the perception model of both simulated trackers)."""
     if sigma_p <= 0 and sigma_r <= 0:
         return X
-    return pin.SE3(Rotation.from_rotvec(rng.normal(0.0, sigma_r, 3)).as_matrix() @ X.rotation,
+    return pin.SE3(pin.exp3(rng.normal(0.0, sigma_r, 3)) @ X.rotation,
                    X.translation + rng.normal(0.0, sigma_p, 3))
 
 

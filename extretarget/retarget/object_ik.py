@@ -22,7 +22,6 @@ from typing import Sequence
 import numpy as np
 import pinocchio as pin
 from scipy.optimize import minimize
-from scipy.spatial.transform import Rotation
 
 from .. import geometry
 from ..contacts.base import ANGLE_TOL, POS_TOL
@@ -58,7 +57,7 @@ def snap_to_ground(X_guess: pin.SE3, corners_O: np.ndarray) -> pin.SE3:
     down_components = X_guess.rotation[2, :]                  # world z of each object axis
     k = int(np.argmax(np.abs(down_components)))
     axis_W = X_guess.rotation[:, k] * -np.sign(down_components[k])   # the axis pointing down
-    R_align = Rotation.align_vectors([[0.0, 0.0, -1.0]], [axis_W])[0].as_matrix()
+    R_align = pin.Quaternion.FromTwoVectors(axis_W, np.array([0.0, 0.0, -1.0])).matrix()   # shortest arc
     R = R_align @ X_guess.rotation
     p = X_guess.translation.copy()
     p[2] = geometry.rest_height(R, corners_O)

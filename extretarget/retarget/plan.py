@@ -36,7 +36,14 @@ class Infeasible(RuntimeError):
 def _goal_ball(X: pin.SE3, primitive: str) -> GoalBall:
     p = REGISTRY[primitive]
     xyz, quat = geometry.xyz_quat(X)
-    return GoalBall(xyz=xyz.tolist(), quat_xyzw=quat.tolist(), pos_tol=p.pos_tol, rot_tol_deg=p.rot_tol_deg)
+    # built from a pose and the registry's tolerances, valid by construction: no validation per plan
+    return GoalBall.model_construct(xyz=xyz.tolist(), quat_xyzw=quat.tolist(), pos_tol=p.pos_tol,
+                                    rot_tol_deg=p.rot_tol_deg)
+
+
+def _pose(X: pin.SE3) -> Pose:
+    xyz, quat = geometry.xyz_quat(X)
+    return Pose.model_construct(xyz=xyz.tolist(), quat_xyzw=quat.tolist())
 
 
 def task_goal(scene: Scene, last_primitive: str, X_last: pin.SE3, X_guess: pin.SE3) -> GoalBall:
@@ -88,6 +95,15 @@ class Retargeter:
         self.scene = scene
         self.object_ik = ObjectIK(scene)
         self._robot_ik = None
+        self._motions: dict[int, tuple[Demo, list]] = {}
+
+    def _demo_motions(self, demo: Demo) -> list:
+        """The demo's motions in this scene's wall frame, computed once per demo (they do not
+        depend on the initial pose); the demo is kept with them so its id stays its own."""
+        hit = self._motions.get(id(demo))
+        if hit is None or hit[0] is not demo:
+            hit = self._motions[id(demo)] = (demo, demo_motions(demo, self.scene))
+        return hit[1]
 
     @property
     def robot_ik(self):
@@ -100,9 +116,8 @@ class Retargeter:
              demo_path=None, scene_path=None, plan_path=None) -> Plan:
         prims = demo.primitives
         N = len(prims)
-        scene = self.scene if x0 is None else self.scene.model_copy(
-            update={"initial_pose": Pose.from_se3(x0)})
-        motions = demo_motions(demo, scene)
+        scene = self.scene if x0 is None else self.scene.model_copy(update={"initial_pose": _pose(x0)})
+        motions = self._demo_motions(demo)
         starts = [scene.initial_pose.X]
         goals: list[GoalBall] = []
         residuals: list[dict] = []
@@ -166,10 +181,12 @@ class Retargeter:
                     err.X_WO, err.robot_requirement = starts[i], req
                     raise err
                 # the ablation keeps going: execute re-solves from the observed pose and fails there
-            steps.append(PlanStep(primitive=prim, start=Pose.from_se3(starts[i]), goal=goals[i],
-                                  contacts=Contacts(object_env=contacts[i], robot_object=req or "none"),
-                                  robot_q=q, residuals={k: round(float(v), 4) for k, v in res.items()},
-                                  solve_ms=round(ms, 3)))
+            # valid by construction (known primitive, unit quaternions): no validation per step
+            steps.append(PlanStep.model_construct(
+                primitive=prim, start=_pose(starts[i]), goal=goals[i],
+                contacts=Contacts.model_construct(object_env=contacts[i], robot_object=req or "none"),
+                robot_q=q, residuals={k: round(float(v), 4) for k, v in res.items()},
+                solve_ms=round(ms, 3)))
         plan_path = Path(plan_path) if plan_path is not None else None
         return Plan(demo=_rel(demo_path, plan_path) or demo.name, scene=_rel(scene_path, plan_path) or scene.name,
                     retarget_x=retarget_x, robot_model=scene.robot.model, steps=steps,
