@@ -77,13 +77,22 @@ def read_text(path: str | Path) -> str:
         raise FormatError(path, "", None, f"cannot read: {e.__class__.__name__}") from None
 
 
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def read_yaml(path: str | Path) -> tuple[Any, yaml.Node | None]:
     """Parse a YAML file safely: (data, node tree for line lookup)."""
     path = Path(path)
     text = read_text(path)
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        # one parse (the node tree, then the data from it) with libyaml where PyYAML has it: a
+        # demo's trajectory took ~0.2 s per load in pure Python, twice (issue 19)
+        loader = _SafeLoader(text)
+        try:
+            node = loader.get_single_node()
+            data = loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         problem = getattr(e, "problem", None) or str(e).splitlines()[0]
