@@ -51,6 +51,30 @@ class _Failed(Exception):
         self.primitive, self.reason = primitive, reason
 
 
+_DEMOS: dict[Path, tuple] = {}
+
+
+def _stat(path: Path) -> tuple[int, int]:
+    st = path.stat()
+    return st.st_mtime_ns, st.st_size
+
+
+def _load_demo_once(path: Path):
+    """`load_demo`, kept per process while the demo file and its demo scene are unchanged: a
+    worker runs many trials of one demo, and parsing its trajectory cost ~0.1 s per trial."""
+    key = Path(path).resolve()
+    hit = _DEMOS.get(key)
+    try:
+        if hit is not None and hit[0] == _stat(key) and hit[1] == _stat(hit[2]):
+            return hit[3]
+    except OSError:
+        pass                       # gone or unreadable: load_demo names the problem
+    demo = load_demo(path)
+    scene_path = key.parent / demo.scene
+    _DEMOS[key] = (_stat(key), _stat(scene_path), scene_path, demo)
+    return demo
+
+
 def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int = 0,
               retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
@@ -80,7 +104,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     if push not in PUSH_KINDS:
         raise ValueError(f"push controller {push!r} is not available (available: {', '.join(PUSH_KINDS)})")
     t_wall = time.perf_counter()
-    demo_m = load_demo(demo)
+    demo_m = _load_demo_once(demo)
     scene_m = load_scene(scene)
     if object is not None:
         scene_m = scene_m.with_object(object)

@@ -83,10 +83,10 @@ class Outcome:
 
 def hand_down(x_axis_W) -> np.ndarray:
     """Rotation of a TCP pointing straight down whose x axis is the horizontal direction given."""
-    x = np.array([x_axis_W[0], x_axis_W[1], 0.0])
-    x /= np.linalg.norm(x)
-    z = np.array([0.0, 0.0, -1.0])
-    return np.column_stack((x, np.cross(z, x), z))
+    # y = z × x with z = -e_z, written out: np.cross and np.column_stack cost ~40 us per call here
+    n = math.sqrt(x_axis_W[0] * x_axis_W[0] + x_axis_W[1] * x_axis_W[1])
+    c, s = x_axis_W[0] / n, x_axis_W[1] / n
+    return np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]])
 
 
 def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray) -> np.ndarray:
