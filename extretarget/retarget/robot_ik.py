@@ -47,6 +47,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg import lapack
 from scipy.optimize import minimize
 
 from ..contacts.antipodal import Antipodal
@@ -83,6 +84,15 @@ class QResult:
     message: str = ""
     requirement: str = ""
     attempts: list[str] = field(default_factory=list, repr=False)
+
+
+def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """np.linalg.solve for the small systems of the solver loops, through the same LAPACK routine
+    (dgesv) called directly: numpy's wrapper costs ~10 us per 6x6 solve, dgesv ~2 us."""
+    _, _, x, info = lapack.dgesv(A, b)
+    if info:
+        raise np.linalg.LinAlgError("Singular matrix")
+    return x
 
 
 def _violation(residuals: dict[str, float]) -> tuple[float, str | None]:
@@ -265,7 +275,7 @@ class RobotIK:
                 break
             J = -pin.Jlog6(iMd.inverse()) @ pin.getFrameJacobian(model, data, tcp,
                                                                  pin.LOCAL)[:, :ARM_DOF]
-            v = -J.T @ np.linalg.solve(J @ J.T + damp, err)
+            v = -J.T @ _solve(J @ J.T + damp, err)
             nv = np.linalg.norm(v)
             if nv > 0.5:
                 v *= 0.5 / nv
@@ -303,7 +313,7 @@ class RobotIK:
                 return x, "warm start" if it == 0 else f"newton {it}"
             if it == NEWTON_STEPS or e.size == 0 or np.abs(e).max() <= FEAS_TOL:
                 break
-            x = np.clip(x - Je.T @ np.linalg.solve(Je @ Je.T + 1e-12 * np.eye(len(e)), e),
+            x = np.clip(x - Je.T @ _solve(Je @ Je.T + 1e-12 * np.eye(len(e)), e),
                         world.lower, world.upper)
 
         def objective(x):
