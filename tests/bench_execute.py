@@ -2,19 +2,21 @@
 
     python -m pytest tests/bench_execute.py -m benchmark -s
 
-Splits the trial's wall time into world building (SimBackend construction: URDF and mesh loading),
-physics stepping (time inside PyBullet's stepSimulation), the low-level controllers (torque laws:
-dynamics, Jacobians, state reads and torque commands), online retargeting (RobotIK solves: plan +
-retarget_q per step) and the rest (primitive logic at the control rate, perception, bookkeeping).
-Acceptance (issue 3): >= 20x real time for the whole trial and the controllers <= 30% of the
-physics stepping time. The primitive logic is reported beside it. The breakdown is in CPU time
-(time.process_time: robust to other processes on a shared machine); the real-time factor is sim
-time over wall time.
+Splits each trial's CPU time (time.process_time: robust to other processes on a shared machine)
+into world building (SimBackend construction: URDF and mesh loading), physics stepping (time inside
+PyBullet's stepSimulation), the low-level controllers (torque laws: dynamics, Jacobians, state reads
+and torque commands), online retargeting (RobotIK solves), the primitives' own logic (the rest of
+`run_plan`: setpoints at the control rate, perception, bookkeeping) and the rest (loading the
+files, the plan, the result). Three seeds in one process; medians and spreads are printed.
+Acceptance (issue 19): >= 45x real time in CPU time on one core, controllers and primitive logic
+together <= 35% of the physics stepping (issue 3: controllers alone <= 30%). The physics-only
+factor (sim time / stepping time) is the limit PyBullet itself sets.
 """
 
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -26,20 +28,21 @@ def test_push_pivot_grasp_speed(monkeypatch):
     from extretarget.backends import sim
     from extretarget.retarget import robot_ik
 
-    spent = {"ik": 0.0, "physics": 0.0, "setup": 0.0, "control": 0.0}
-    solve, approach = robot_ik.RobotIK.solve, robot_ik.RobotIK.approach
+    spent = {"ik": 0.0, "physics": 0.0, "setup": 0.0, "control": 0.0, "run_plan": 0.0}
 
-    def timed(fn):
+    def timed(fn, key):
         def wrapper(*a, **kw):
             t = time.process_time()
             try:
                 return fn(*a, **kw)
             finally:
-                spent["ik"] += time.process_time() - t
+                spent[key] += time.process_time() - t
         return wrapper
 
-    monkeypatch.setattr(robot_ik.RobotIK, "solve", timed(solve))
-    monkeypatch.setattr(robot_ik.RobotIK, "approach", timed(approach))
+    monkeypatch.setattr(robot_ik.RobotIK, "solve", timed(robot_ik.RobotIK.solve, "ik"))
+    monkeypatch.setattr(robot_ik.RobotIK, "approach", timed(robot_ik.RobotIK.approach, "ik"))
+    monkeypatch.setattr(execute, "run_plan", timed(execute.run_plan, "run_plan"))
+    monkeypatch.setattr(sim.SimBackend, "__init__", timed(sim.SimBackend.__init__, "setup"))
     close = sim.SimBackend.close
 
     def close_and_count(self):
@@ -48,36 +51,45 @@ def test_push_pivot_grasp_speed(monkeypatch):
         close(self)
 
     monkeypatch.setattr(sim.SimBackend, "close", close_and_count)
-    init = sim.SimBackend.__init__
-
-    def timed_init(self, *a, **kw):
-        t = time.process_time()
-        init(self, *a, **kw)
-        spent["setup"] += time.process_time() - t
-
-    monkeypatch.setattr(sim.SimBackend, "__init__", timed_init)
     rows = []
     for seed in range(3):
-        spent.update(ik=0.0, physics=0.0, setup=0.0, control=0.0)
+        for k in spent:
+            spent[k] = 0.0
         cpu0 = time.process_time()
         r = execute.run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml",
                               seed=seed)
         cpu = time.process_time() - cpu0
-        control = spent["control"]
-        logic = cpu - spent["physics"] - spent["ik"] - spent["setup"] - control
-        rows.append((r.success, r.sim_time, r.wall_time, spent["physics"], spent["ik"], control,
-                     spent["setup"], logic))
-    print("\nseed ok    sim_s wall_s   RTF setup_s physics_s  ik_s control_s logic_s control/physics")
-    for k, (ok, st, wt, ph, ik, ct, su, lg) in enumerate(rows):
-        print(f"{k:4d} {ok!s:5s} {st:6.1f} {wt:6.2f} {st / wt:5.1f} {su:7.2f} {ph:9.2f} {ik:5.2f} "
-              f"{ct:9.2f} {lg:7.2f} {ct / ph:8.2f}")
-    assert all(r[0] for r in rows)
-    sim_t = sum(r[1] for r in rows)
-    cpu_t = sum(r[3] + r[4] + r[5] + r[6] + r[7] for r in rows)
-    physics = sum(r[3] for r in rows)
-    control = sum(r[5] for r in rows)
-    print(f"real-time factor: {sim_t / sum(r[2] for r in rows):.1f}x wall, {sim_t / cpu_t:.1f}x CPU "
-          f"(one core); controllers / physics {control / physics:.2f}")
-    # On one core: CPU time (the wall clock also counts other processes on a shared machine).
-    assert sim_t / cpu_t >= 20.0
-    assert control / physics <= 0.30
+        ph, ct, ik, su = spent["physics"], spent["control"], spent["ik"], spent["setup"]
+        logic = spent["run_plan"] - ph - ct - ik
+        rest = cpu - spent["run_plan"] - su
+        rows.append(dict(ok=r.success, sim=r.sim_time, wall=r.wall_time, cpu=cpu, setup=su, physics=ph,
+                         ik=ik, control=ct, logic=logic, rest=rest))
+    print("\nseed ok    sim_s  cpu_s RTF_cpu setup_s physics_s control_s  ik_s logic_s rest_s "
+          "(control+logic)/physics")
+    for k, w in enumerate(rows):
+        print(f"{k:4d} {w['ok']!s:5s} {w['sim']:6.1f} {w['cpu']:6.2f} {w['sim'] / w['cpu']:7.1f} "
+              f"{w['setup']:7.2f} {w['physics']:9.2f} {w['control']:9.2f} {w['ik']:5.2f} {w['logic']:7.2f} "
+              f"{w['rest']:6.2f} {(w['control'] + w['logic']) / w['physics']:8.2f}")
+
+    def spread(key):
+        v = np.array([w[key] for w in rows])
+        return f"median {np.median(v):.2f} (min {v.min():.2f}, max {v.max():.2f})"
+
+    rtf = np.array([w["sim"] / w["cpu"] for w in rows])
+    limit = np.array([w["sim"] / w["physics"] for w in rows])
+    share = np.array([(w["control"] + w["logic"]) / w["physics"] for w in rows])
+    print(f"real-time factor (CPU, one core): median {np.median(rtf):.1f}x (min {rtf.min():.1f}, "
+          f"max {rtf.max():.1f}); PyBullet stepping alone: median {np.median(limit):.1f}x "
+          f"(min {limit.min():.1f}, max {limit.max():.1f})")
+    print(f"(controllers + primitive logic) / physics: median {np.median(share):.2f} "
+          f"(min {share.min():.2f}, max {share.max():.2f}); per trial s: physics {spread('physics')}, "
+          f"controllers {spread('control')}, primitive logic {spread('logic')}, rest {spread('rest')}, "
+          f"setup {spread('setup')}")
+    assert all(w["ok"] for w in rows)
+    sim_t = sum(w["sim"] for w in rows)
+    physics = sum(w["physics"] for w in rows)
+    control = sum(w["control"] for w in rows)
+    logic = sum(w["logic"] for w in rows)
+    assert control / physics <= 0.30                           # issue 3
+    assert sim_t / sum(w["cpu"] for w in rows) >= 45.0          # issue 19 (issue 3: 20x)
+    assert (control + logic) / physics <= 0.35                  # issue 19
