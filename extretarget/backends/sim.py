@@ -289,7 +289,8 @@ class SimBackend:
             law = self._law = CartesianImpedance(X_WE_target)
             self._prepared = False
         law.X_target = X_WE_target
-        if stiffness is not None and not np.array_equal(stiffness, law.stiffness):
+        if (stiffness is not None and stiffness is not law.stiffness
+                and not np.array_equal(stiffness, law.stiffness)):
             law.stiffness = np.asarray(stiffness, dtype=float)
             law.restiffen()
             self._prepared = False
@@ -317,7 +318,7 @@ class SimBackend:
             if k:
                 self._read_state()
             tau = law.torque(self.dyn, self._q9[:ARM_DOF], self._dq9[:ARM_DOF])
-            np.clip(tau, _TAU_LO, TORQUE_LIMIT, out=tau)
+            np.minimum(np.maximum(tau, _TAU_LO, out=tau), TORQUE_LIMIT, out=tau)   # np.clip's wrapper: ~5 us
             pb.setJointMotorControlArray(self.robot, ARM_JOINTS, pb.TORQUE_CONTROL,
                                          forces=tau.tolist(), physicsClientId=c)
             t = perf_counter()
@@ -332,5 +333,5 @@ class SimBackend:
         for observer in self.observers:
             observer(self)
         p = self._tracks[-1][1].translation
-        if p[2] < -0.05 or np.linalg.norm(p[:2]) > 1.6:
+        if p[2] < -0.05 or math.hypot(p[0], p[1]) > 1.6:
             raise ObjectKnockedOff(f"object left the workspace at {np.round(p, 3).tolist()}")
