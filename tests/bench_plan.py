@@ -31,17 +31,20 @@ def _initial_poses(scene, rng):
         yield pin.SE3(R, X.translation + np.r_[rng.uniform(-0.1, 0.1, 2), 0.0])
 
 
-def _time_plans(cases):
+def _time_plans(cases, clock=time.perf_counter):
     times, ok = [], 0
     for retargeter, demo, x0 in cases:
-        t0 = time.perf_counter()
+        t0 = clock()
         try:
             retargeter.plan(demo, x0=x0)
             ok += 1
         except Infeasible:
             pass
-        times.append((time.perf_counter() - t0) * 1e3)
+        times.append((clock() - t0) * 1e3)
     return np.array(times), ok
+
+
+REPEATS = 5     # passes over the 20 poses in one process: the spread of the median across passes
 
 
 @pytest.mark.benchmark
@@ -54,9 +57,16 @@ def test_bench_push_pivot_grasp_plan(robot):
     retargeter = Retargeter(scene)
     retargeter.plan(demo)                                    # warm up: imports, first allocation
     rng = np.random.default_rng(0)
-    times, ok = _time_plans([(retargeter, demo, x0) for x0 in _initial_poses(scene, rng)])
+    cases = [(retargeter, demo, x0) for x0 in _initial_poses(scene, rng)]
+    times, ok = _time_plans(cases)
     print(f"\n{robot}: push-pivot-grasp plan, {N} perturbed initial poses: median {np.median(times):.2f} ms, "
           f"p95 {np.percentile(times, 95):.2f} ms, max {times.max():.2f} ms, feasible {ok}/{N}")
+    # CPU time (time.process_time: what a shared machine's other processes do not inflate)
+    cpu = [_time_plans(cases, time.process_time)[0] for _ in range(REPEATS)]
+    med, p95 = np.array([np.median(c) for c in cpu]), np.array([np.percentile(c, 95) for c in cpu])
+    print(f"{robot}: CPU time over {REPEATS} passes of the {N} poses: median of the medians {np.median(med):.2f} ms "
+          f"(range {med.min():.2f}-{med.max():.2f}), p95 {np.median(p95):.2f} ms "
+          f"(range {p95.min():.2f}-{p95.max():.2f})")
 
     rng = np.random.default_rng(1)
     cases, build = [], []
@@ -70,3 +80,5 @@ def test_bench_push_pivot_grasp_plan(robot):
           f"p95 {np.percentile(times2, 95):.2f} ms, feasible {ok2}/{N}; "
           f"retargeter construction median {np.median(build):.2f} ms")
     assert ok == N
+    # issue 19's acceptance (on an idle machine): median <= 4 ms, p95 <= 6 ms per plan
+    assert np.median(med) <= 4.0 and np.median(p95) <= 6.0
