@@ -185,6 +185,12 @@ def pre_contact(ik, q, X_WO: pin.SE3, seed: int = 0):
     return None
 
 
+#: Finger-object force at which a guarded approach has met the object, N (the pull's touch force).
+TOUCH_FORCE = 2.0
+#: How much wider than planned an open hand comes down again after a finger landed on the object, m.
+REOPEN = 0.02
+
+
 def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> str | None:
     """Collision-free relocation to a contact configuration (the paper's move_robot_to).
 
@@ -192,17 +198,19 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> str 
     the pre-contact waypoint `q_pre` (retarget_q's configuration backed off along the approach
     normal, collision-free: `pre_contact`); then in to `q_goal` (7 arm joints + gripper
     width) along the straight Cartesian line of the approach normal with the posture held at
-    q_goal, slowly, so the fingers never sweep sideways into the object.
+    q_goal, slowly, so the fingers never sweep sideways into the object: a guarded approach
+    (`approach_contact`), which ends on the contact where the true object is not the planned one.
     Without a pre-contact waypoint (none collision-free along the approach normal, e.g. an
     obstacle right behind the contact) the hand comes down vertically instead: Cartesian moves
     from home to `drop` m above the contact and straight down to it, posture held at q_goal.
-    Returns None if every waypoint was reached, else which one was missed and by how much (it
-    goes on to the next waypoint either way, as before, so the caller decides).
+    Returns None if every waypoint was reached (the contact: made), else which one was missed and
+    by how much (it goes on to the next waypoint either way, as before, so the caller decides).
     """
     from ..backends.control import tcp_pose
 
     q_goal = np.asarray(q_goal, dtype=float)
-    backend.command_gripper(float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH)
+    width = float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH
+    backend.command_gripper(width)
     missed = []
 
     def joints(name, q):
@@ -210,20 +218,53 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> str 
             err = float(np.max(np.abs(backend.robot_state().q - np.asarray(q)[:7])))
             missed.append(f"{name} not reached ({np.degrees(err):.1f} deg off)")
 
-    def cartesian(name, X, **kw):
-        if not servo(backend, X, q_null=q_goal[:7], **kw):
-            err = float(np.linalg.norm(backend.robot_state().X_WE.translation - X.translation))
-            missed.append(f"{name} not reached ({err * 1e3:.1f} mm off)")
-
     joints("home", home_q)
     X_goal = tcp_pose(q_goal[:7])
     if q_pre is not None:
         joints("pre-contact waypoint", q_pre)
+        X_from = tcp_pose(np.asarray(q_pre, dtype=float)[:7])
     else:
-        above = pin.SE3(X_goal.rotation, X_goal.translation + np.array([0.0, 0.0, drop]))
-        cartesian("point above the contact", above, tol=0.01, speed=0.3)
-    cartesian("contact", X_goal, tol=0.004, speed=0.08, max_time=1.0)
+        X_from = pin.SE3(X_goal.rotation, X_goal.translation + np.array([0.0, 0.0, drop]))
+        if not servo(backend, X_from, q_null=q_goal[:7], tol=0.01, speed=0.3):
+            err = float(np.linalg.norm(backend.robot_state().X_WE.translation - X_from.translation))
+            missed.append(f"point above the contact not reached ({err * 1e3:.1f} mm off)")
+    miss = approach_contact(backend, X_from, X_goal, q_goal[:7], width)
+    if miss is not None:
+        missed.append(miss)
     return "; ".join(missed) or None
+
+
+def approach_contact(backend, X_from: pin.SE3, X_goal: pin.SE3, q_null, width: float, *,
+                     tol: float = 0.004, speed: float = 0.08) -> str | None:
+    """The last, guarded stretch of move_robot_to: from X_from in to the contact pose X_goal along
+    the straight line, stopping where the fingers feel the object (`contact_force("object")`).
+
+    A closed hand (`width` ~ 0: the 'top' and 'antipodal' contacts) that meets the object before
+    X_goal has made its contact there: the true object is bigger than the catalogue's, or stands
+    nearer than the tracker saw it; it stops on it. One that reaches X_goal without a touch stops
+    there, as planned (those primitives close the last gap themselves, guarded).
+    An open hand (the 'grasp' contact) must come down around the object: a finger that meets it on
+    the way (a wider true object, a pose estimate off by millimetres) backs off to X_from, opens
+    REOPEN wider and comes down again, once (the grasp then re-centres on the observed object).
+    Returns None when the contact is made, else why not."""
+    touching = lambda s: backend.contact_force("object") > TOUCH_FORCE
+    for attempt in range(2):
+        servo(backend, X_goal, tol=tol, speed=speed, max_time=1.0, q_null=q_null, until=touching)
+        X = backend.robot_state().X_WE
+        err = float(np.linalg.norm(X.translation - X_goal.translation))
+        touched = touching(None)
+        if err < tol or (touched and width < 0.005):
+            if touched:
+                backend.command_cartesian(X, stiffness=FREE_STIFFNESS, q_null=q_null)   # stop on it
+            return None
+        if not touched or attempt or width >= MAX_WIDTH:
+            break
+        servo(backend, X_from, tol=0.01, speed=speed, max_time=1.0, q_null=q_null)
+        width = min(MAX_WIDTH, width + REOPEN)
+        gripper_to(backend, width)
+        servo(backend, X_from, tol=0.01, speed=speed, max_time=1.0, q_null=q_null)
+    what = "a finger on the object" if touched else "no touch"
+    return f"contact not reached ({err * 1e3:.1f} mm off, {what})"
 
 
 @dataclass

@@ -2,10 +2,17 @@
 
 Designed controller (Cartesian impedance). From the top contact σ^q (closed fingertips over the top
 face centre) it descends until the fingers feel the object, then drags the object toward G_i while
-pressing down: the target sits `press` below the contact height, so the impedance presses with
-about K * press newtons and finger-object friction (0.5 here) beats ground friction (0.25). The
-drag is re-aimed every tick from the observed object pose, and the hand turns about the vertical
-by the remaining yaw error (the pressed patch carries the object's yaw). Then it releases upward.
+pressing down with `press_force` newtons, regulated on the measured normal force
+(`contact_force("object")`): the target's depth below the contact height is integrated from the
+force error, because the force an impedance offset gives is not K * offset at the fingers (in the
+simulator a 15 mm offset of the 1500 N/m impedance pressed with 5.5 N, and a heavier box or more
+ground friction then slid out from under the fingers until they lost the top face). Finger-object
+friction (0.5 here) beats ground friction (0.25) times the press plus the weight once the press is
+large enough: F > mu_g m g / (mu_f - mu_g). Where the fingers still slide over the top face (the
+hand moves in the object's frame: the object lags), the drag waits for the object while the press
+builds. The drag is re-aimed every tick from the observed object pose, and the hand turns about
+the vertical by the remaining yaw error (the pressed patch carries the object's yaw). Then it
+releases upward.
 """
 
 from __future__ import annotations
@@ -17,12 +24,17 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import Outcome, Primitive, Task, confirmed_in, hold, observe_mean, retreat, servo
+from .base import (Outcome, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
+                   servo)
 
 
 @dataclass
 class PullController:
-    press: float = 0.015            # m below the contact height (force ~ stiffness * press)
+    press: float = 0.015            # m below the contact height at first (then regulated)
+    press_force: float = 20.0       # N of normal force on the top face while dragging
+    press_gain: float = 0.008       # m/(N s): how fast the depth follows the force error
+    max_press: float = 0.05         # m: the deepest target below the contact height
+    slip: float = 0.01              # m the hand may move over the top face before the drag waits
     speed: float = 0.05             # m/s drag speed
     touch_force: float = 2.0        # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
@@ -44,6 +56,9 @@ class PullController:
         z_contact = backend.robot_state().X_WE.translation[2]
         t0 = backend.time()
         target = backend.robot_state().X_WE.copy()
+        depth = self.press
+        X_f = PoseFilter()
+        p_OE = None                         # where on the top face the hand presses (object frame)
         lost = 0
         while True:
             X = backend.observe_object()
@@ -58,18 +73,25 @@ class PullController:
                 return Outcome(False, f"pull did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)")
             # Contact points flicker for a tick or two; a lost contact is one that stays lost.
-            lost = lost + 1 if backend.contact_force("object") < 0.5 else 0
+            force = backend.contact_force("object")
+            lost = lost + 1 if force < 0.5 else 0
             if lost * backend.control_dt > 0.3:
                 return Outcome(False, "pull: lost the top contact while dragging")
-            step = min(self.speed * backend.control_dt, dist)
+            if not lost:                    # off the face a deeper target would only drop the hand
+                depth = float(np.clip(depth + self.press_gain * (self.press_force - force) * backend.control_dt,
+                                      0.0, self.max_press))
             tcp = backend.robot_state().X_WE
+            p_now = X_f(backend).actInv(tcp.translation)
+            p_OE = p_now if p_OE is None else p_OE
+            sliding = float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip
+            step = 0.0 if sliding else min(self.speed * backend.control_dt, dist)
             p = target.translation.copy()
             p[:2] += step * e / max(dist, 1e-6)
             # Keep the target close to the hand so a stalled object does not wind up a big force.
             lag = p[:2] - tcp.translation[:2]
             if np.linalg.norm(lag) > 0.02:
                 p[:2] = tcp.translation[:2] + 0.02 * lag / np.linalg.norm(lag)
-            p[2] = z_contact - self.press
+            p[2] = z_contact - depth
             dyaw = float(np.clip(yaw_err, -0.5 * backend.control_dt, 0.5 * backend.control_dt))
             R = geometry.yaw_rotation(dyaw) @ target.rotation
             target = pin.SE3(R, p)
