@@ -1,0 +1,62 @@
+"""The primitives under model error (issue 17 scope 5): the true box is not the catalogue's, the
+frictions and the mass are off. Each case failed before its fix (noted per test)."""
+
+import numpy as np
+
+from extretarget import geometry
+from extretarget.backends.control import tcp_pose
+from extretarget.backends.perturb import Perturbation
+from extretarget.backends.sim import SimBackend
+from extretarget.primitives import evaluate as ev
+from extretarget.primitives.base import (TOUCH_FORCE, Task, ik_posture, move_robot_to, observe_mean,
+                                         pre_contact)
+from extretarget.primitives.pull import PullController
+from extretarget.retarget.robot_ik import RobotIK
+
+
+def _relocate(b, scene, requirement, seed):
+    ik = RobotIK(scene)
+    X = observe_mean(b)
+    r = ik.solve(requirement, X, seed=seed)
+    assert r.success
+    return r.q, move_robot_to(b, r.q, q_pre=pre_contact(ik, r.q, X, seed=seed), home_q=scene.robot.home_q)
+
+
+def test_move_robot_to_a_grasp_around_a_box_5mm_wider_than_planned():
+    # Before: the open hand came down on the top face of the true (wider) box and reported
+    # "contact not reached (30.1 mm off)".
+    sc = ev.grasp_scenario("flapjack", np.random.default_rng(0))
+    with SimBackend(sc.scene, perturb=Perturbation.parse("size=0.005")) as b:
+        q, missed = _relocate(b, sc.scene, "grasp", 0)
+        assert missed is None
+        top = float(geometry.transform_points(b.object_pose(), b.true_scene.object.corners_O)[:, 2].max())
+        z = b.robot_state().X_WE.translation[2]
+        assert abs(z - tcp_pose(q[:7]).translation[2]) < 0.004        # at grasp depth,
+        assert z < top - 0.01                                           # around the object
+
+
+def test_move_robot_to_ends_on_a_top_contact_that_is_higher_than_planned():
+    # The true box 2 cm taller than the catalogue's: the closed fingers meet its top 1 cm above
+    # retarget_q's contact pose (before: "contact not reached (5.9 mm off)" while pressing on it).
+    sc = ev.pull_scenario("wafer", np.random.default_rng(0))
+    with SimBackend(sc.scene, perturb=Perturbation.parse("size=0:0:0.02")) as b:
+        q, missed = _relocate(b, sc.scene, "top", 0)
+        assert missed is None
+        assert b.contact_force("object") > TOUCH_FORCE
+        assert b.robot_state().X_WE.translation[2] > tcp_pose(q[:7]).translation[2] + 0.005
+
+
+def test_pull_keeps_its_contact_on_a_heavier_box_with_slippery_fingers():
+    # Mass x1.3, ground friction x1.3, finger friction x0.7: the fixed 15 mm press gave 5.5 N, the
+    # box stayed put and the fingers slid off its top ("pull: lost the top contact while dragging").
+    sc = ev.pull_scenario("cereal", np.random.default_rng(1))
+    pert = Perturbation.parse("friction_fingers=0.7,friction_ground=1.3,mass=1.3")
+    with SimBackend(sc.scene, seed=1, perturb=pert) as b:
+        q = ev.relocate(b, sc.scene, "top", 1)
+        forces = []
+        b.observers.append(lambda bk: forces.append(bk.contact_force("object")))
+        out = PullController()(b, Task(goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
+                                       posture_at=ik_posture(sc.scene, 1)))
+        assert out.success, out.reason
+        assert sc.goal.contains(b.object_pose())
+        assert max(forces) > 15.0                       # the press was raised to its set force
