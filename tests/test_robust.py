@@ -47,16 +47,14 @@ def test_move_robot_to_ends_on_a_top_contact_that_is_higher_than_planned():
 
 
 def test_pull_keeps_its_contact_on_a_heavier_box_with_slippery_fingers():
-    # Mass x1.3, ground friction x1.3, finger friction x0.7: the fixed 15 mm press gave 5.5 N, the
-    # box stayed put and the fingers slid off its top ("pull: lost the top contact while dragging").
+    # Mass x1.3, ground friction x1.3, finger friction x0.7: the fixed 15 mm (22 N) press is too
+    # little, the box stayed put and the fingers slid off its top ("pull: lost the top contact
+    # while dragging"); pressing deeper each time the hand slides over the top face holds it.
     sc = ev.pull_scenario("cereal", np.random.default_rng(1))
     pert = Perturbation.parse("friction_fingers=0.7,friction_ground=1.3,mass=1.3")
     with SimBackend(sc.scene, seed=1, perturb=pert) as b:
         q = ev.relocate(b, sc.scene, "top", 1)
-        forces = []
-        b.observers.append(lambda bk: forces.append(bk.contact_force("object")))
         out = PullController()(b, Task(goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
                                        posture_at=ik_posture(sc.scene, 1)))
         assert out.success, out.reason
         assert sc.goal.contains(b.object_pose())
-        assert max(forces) > 15.0                       # the press was raised to its set force

@@ -2,17 +2,18 @@
 
 Designed controller (Cartesian impedance). From the top contact σ^q (closed fingertips over the top
 face centre) it descends until the fingers feel the object, then drags the object toward G_i while
-pressing down with `press_force` newtons, regulated on the measured normal force
-(`contact_force("object")`): the target's depth below the contact height is integrated from the
-force error, because the force an impedance offset gives is not K * offset at the fingers (in the
-simulator a 15 mm offset of the 1500 N/m impedance pressed with 5.5 N, and a heavier box or more
-ground friction then slid out from under the fingers until they lost the top face). Finger-object
-friction (0.5 here) beats ground friction (0.25) times the press plus the weight once the press is
-large enough: F > mu_g m g / (mu_f - mu_g). Where the fingers still slide over the top face (the
-hand moves in the object's frame: the object lags), the drag waits for the object while the press
-builds. The drag is re-aimed every tick from the observed object pose, and the hand turns about
-the vertical by the remaining yaw error (the pressed patch carries the object's yaw). Then it
-releases upward.
+pressing down: the target sits `press` below the contact height, so the impedance presses with
+about K * press newtons (22 N) and finger-object friction (0.5 here) beats ground friction (0.25)
+times the press plus the weight: mu_f F > mu_g (F + m g). Under model error that may not hold: a
+heavier box, more ground friction, slipperier fingers need F > mu_g m g / (mu_f - mu_g), and the
+box stayed put while the fingers slid over its top until they lost it. So the pull watches where
+the hand presses in the object's frame (hand pose and filtered observed object pose): each time
+the hand has slid `slip` over the top face, it presses `press_step` deeper (up to `max_press`)
+and goes on from there. The press is set by the impedance offset, not by `contact_force`, whose
+scale differs between backends (a Franka's wrench estimate in N; PyBullet's summed contact
+normals, which at the backend's 4 physics substeps per step read a quarter of the force). The drag
+is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
+remaining yaw error (the pressed patch carries the object's yaw). Then it releases upward.
 """
 
 from __future__ import annotations
@@ -30,11 +31,10 @@ from .base import (Outcome, PoseFilter, Primitive, Task, confirmed_in, hold, obs
 
 @dataclass
 class PullController:
-    press: float = 0.015            # m below the contact height at first (then regulated)
-    press_force: float = 20.0       # N of normal force on the top face while dragging
-    press_gain: float = 0.008       # m/(N s): how fast the depth follows the force error
-    max_press: float = 0.05         # m: the deepest target below the contact height
-    slip: float = 0.01              # m the hand may move over the top face before the drag waits
+    press: float = 0.015            # m below the contact height (force ~ stiffness * press)
+    press_step: float = 0.01        # m deeper each time the hand has slid `slip` over the top face
+    max_press: float = 0.04         # m: the deepest press (60 N)
+    slip: float = 0.01              # m
     speed: float = 0.05             # m/s drag speed
     touch_force: float = 2.0        # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
@@ -73,18 +73,15 @@ class PullController:
                 return Outcome(False, f"pull did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)")
             # Contact points flicker for a tick or two; a lost contact is one that stays lost.
-            force = backend.contact_force("object")
-            lost = lost + 1 if force < 0.5 else 0
+            lost = lost + 1 if backend.contact_force("object") < 0.5 else 0
             if lost * backend.control_dt > 0.3:
                 return Outcome(False, "pull: lost the top contact while dragging")
-            if not lost:                    # off the face a deeper target would only drop the hand
-                depth = float(np.clip(depth + self.press_gain * (self.press_force - force) * backend.control_dt,
-                                      0.0, self.max_press))
             tcp = backend.robot_state().X_WE
             p_now = X_f(backend).actInv(tcp.translation)
             p_OE = p_now if p_OE is None else p_OE
-            sliding = float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip
-            step = 0.0 if sliding else min(self.speed * backend.control_dt, dist)
+            if not lost and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
+                p_OE, depth = p_now, min(depth + self.press_step, self.max_press)
+            step = min(self.speed * backend.control_dt, dist)
             p = target.translation.copy()
             p[:2] += step * e / max(dist, 1e-6)
             # Keep the target close to the hand so a stalled object does not wind up a big force.
