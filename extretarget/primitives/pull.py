@@ -36,6 +36,9 @@ class PullController:
     max_press: float = 0.04         # m: the deepest press (60 N)
     slip: float = 0.01              # m
     speed: float = 0.05             # m/s drag speed
+    tip_deg: float = 4.0            # the object tipping this far off its face: the drag lets go
+    regrip_back: float = 0.035      # m toward the trailing edge the hand presses anew after a tip
+    regrips: int = 2
     touch_force: float = 2.0        # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
     stiffness: float = 1500.0
@@ -59,6 +62,7 @@ class PullController:
         depth = self.press
         X_f = PoseFilter()
         p_OE = None                         # where on the top face the hand presses (object frame)
+        tipping, speed, regrips = False, self.speed, 0
         lost = 0
         while True:
             X = backend.observe_object()
@@ -77,12 +81,32 @@ class PullController:
             if lost * backend.control_dt > 0.3:
                 return Outcome(False, "pull: lost the top contact while dragging")
             tcp = backend.robot_state().X_WE
-            p_now = X_f(backend).actInv(tcp.translation)
+            X_smooth = X_f(backend)
+            p_now = X_smooth.actInv(tcp.translation)
             p_OE = p_now if p_OE is None else p_OE
-            if not lost and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
+            # A tall box dragged by its top tips over its leading bottom edge where ground friction
+            # times its height outweighs the lever of the press and the weight: stop pulling (the
+            # target back at the hand) until it rocks back onto its face, then press again nearer
+            # the trailing edge (a longer lever), `regrips` times.
+            tilt = tilt_deg(X_smooth)
+            if tilt > self.tip_deg:
+                tipping = True
+            elif tipping and tilt < 0.5 * self.tip_deg:
+                tipping = False
+                if regrips < self.regrips:      # press again nearer the trailing edge
+                    regrips += 1
+                    z = self.regrip(backend, task, observe_mean(backend, 0.2), e / max(dist, 1e-6), K)
+                    if z is None:
+                        return Outcome(False, "pull: lost the top contact while dragging")
+                    z_contact, target, p_OE, X_f = z, backend.robot_state().X_WE.copy(), None, PoseFilter()
+                    continue
+                p_OE = p_now
+            if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
                 p_OE, depth = p_now, min(depth + self.press_step, self.max_press)
-            step = min(self.speed * backend.control_dt, dist)
+            step = 0.0 if tipping else min(speed * backend.control_dt, dist)
             p = target.translation.copy()
+            if tipping:
+                p[:2] = tcp.translation[:2]
             p[:2] += step * e / max(dist, 1e-6)
             # Keep the target close to the hand so a stalled object does not wind up a big force.
             lag = p[:2] - tcp.translation[:2]
@@ -105,6 +129,33 @@ class PullController:
             return Outcome(False, f"pull ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i",
                            {"pos_err": pos, "rot_err_deg": rot})
         return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot})
+
+    def regrip(self, backend, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K) -> float | None:
+        """Lift the fingers off the top face, move them `regrip_back` against the drag direction
+        (kept 1.5 cm inside the catalogue's top face) and press again; the new contact height, or
+        None if the fingers found no top face."""
+        obj = task.scene.object
+        tcp = backend.robot_state().X_WE
+        p_O = X_WO.actInv(tcp.translation) - self.regrip_back * (X_WO.rotation.T @ np.append(drag_W, 0.0))
+        half = 0.5 * np.asarray(obj.extents, dtype=float) - 0.015
+        c_O = np.asarray(obj.center_O, dtype=float)
+        p_O = np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0))
+        p_W = X_WO.act(p_O)
+        lift = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], tcp.translation[2] + 0.01))
+        servo(backend, lift, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
+        over = pin.SE3(tcp.rotation, np.append(p_W[:2], lift.translation[2]))
+        servo(backend, over, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
+        down = pin.SE3(tcp.rotation, np.append(p_W[:2], tcp.translation[2] - 0.03))
+        touched = servo(backend, down, tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
+                        until=lambda s: backend.contact_force("object") > self.touch_force)
+        if not touched or backend.contact_force("object") <= self.touch_force:
+            return None
+        return float(backend.robot_state().X_WE.translation[2])
+
+
+def tilt_deg(X_WO: pin.SE3) -> float:
+    """How far the object is tipped off the face it rests on: its most vertical axis from vertical."""
+    return math.degrees(math.acos(min(1.0, float(np.max(np.abs(X_WO.rotation[2, :]))))))
 
 
 PULL = Primitive(
