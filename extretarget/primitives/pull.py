@@ -69,7 +69,8 @@ class PullController:
             e = X_G.translation[:2] - X.translation[:2]
             dist = float(np.linalg.norm(e))
             yaw_err = float(pin.log3(X_G.rotation @ X.rotation.T)[2])
-            if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
+            if (dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg
+                    and not (tipping or lost)):     # a tipping or let-go object is not at rest there
                 if confirmed_in(backend, goal, target, K, task.posture):
                     break
                 continue
