@@ -262,7 +262,6 @@ def approach_contact(backend, X_from: pin.SE3, X_goal: pin.SE3, q_null, width: f
         servo(backend, X_from, tol=0.01, speed=speed, max_time=1.0, q_null=q_null)
         width = min(MAX_WIDTH, width + REOPEN)
         gripper_to(backend, width)
-        servo(backend, X_from, tol=0.01, speed=speed, max_time=1.0, q_null=q_null)
     what = "a finger on the object" if touched else "no touch"
     return f"contact not reached ({err * 1e3:.1f} mm off, {what})"
 
