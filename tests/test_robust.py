@@ -58,3 +58,32 @@ def test_pull_keeps_its_contact_on_a_heavier_box_with_slippery_fingers():
                                        posture_at=ik_posture(sc.scene, 1)))
         assert out.success, out.reason
         assert sc.goal.contains(b.object_pose())
+
+
+def _standing_pull(obj: str, heading_O: int):
+    """A box standing on its small face (its long axis up), to be pulled 15 cm along one of its
+    horizontal axes (object-frame axis `heading_O`)."""
+    import pinocchio as pin
+
+    from extretarget.formats import GoalBall, Pose, catalogue_entry
+
+    spec = catalogue_entry(obj)
+    R = pin.utils.rotate("x", np.pi / 2)                    # object y up
+    X = pin.SE3(R, np.array([0.5, 0.05, geometry.rest_height(R, spec.corners_O)]))
+    p = X.translation - 0.15 * R[:, heading_O]
+    goal = GoalBall(**Pose.from_se3(pin.SE3(R, p)).model_dump())
+    return ev._scene("standing-pull", obj, X, None), goal
+
+
+def test_pull_of_a_tall_box_that_tips_presses_again_nearer_its_trailing_edge():
+    # The cracker standing 21 cm tall, dragged along its 15.8 cm axis with ground friction x1.3 and
+    # finger friction x0.75:
+    # pressed at the top-face centre it tipped over its leading bottom edge until the fingers lost
+    # the top ("pull: lost the top contact while dragging").
+    scene, goal = _standing_pull("cracker", 0)
+    with SimBackend(scene, seed=0, perturb=Perturbation.parse("friction_ground=1.3,friction_fingers=0.75")) as b:
+        q = ev.relocate(b, scene, "top", 0)
+        out = PullController()(b, Task(goal=goal, scene=scene, robot_q=q, time_limit=20.0,
+                                       posture_at=ik_posture(scene, 0)))
+        assert out.success, out.reason
+        assert goal.contains(b.object_pose())
