@@ -34,7 +34,7 @@ class PullController:
     press: float = 0.015            # m below the contact height (force ~ stiffness * press)
     press_step: float = 0.01        # m deeper each time the hand has slid `slip` over the top face
     max_press: float = 0.04         # m: the deepest press (60 N)
-    slip: float = 0.01              # m
+    slip: float = 0.02              # m (more than tracker latency and filter lag make it seem)
     speed: float = 0.05             # m/s drag speed
     tip_deg: float = 4.0            # the object tipping this far off its face: the drag lets go
     regrip_back: float = 0.035      # m toward the trailing edge the hand presses anew after a tip
