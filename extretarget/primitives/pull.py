@@ -9,7 +9,10 @@ heavier box, more ground friction, slipperier fingers need F > mu_g m g / (mu_f 
 box stayed put while the fingers slid over its top until they lost it. So the pull watches where
 the hand presses in the object's frame (hand pose and filtered observed object pose): each time
 the hand has slid `slip` over the top face, it presses `press_step` deeper (up to `max_press`)
-and goes on from there. The press is set by the impedance offset, not by `contact_force`, whose
+and goes on from there. A tall standing box dragged by its top tips over its leading bottom edge
+where ground friction times its height outweighs the lever of press and weight: when the observed
+box tips `tip_deg`, the drag lets go until it rocks back, then the fingers press again
+`regrip_back` nearer the trailing edge (`regrip`). The press is set by the impedance offset, not by `contact_force`, whose
 scale differs between backends (a Franka's wrench estimate in N; PyBullet's summed contact
 normals, which at the backend's 4 physics substeps per step read a quarter of the force). The drag
 is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
