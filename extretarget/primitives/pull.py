@@ -3,9 +3,20 @@
 Designed controller (Cartesian impedance). From the top contact σ^q (closed fingertips over the top
 face centre) it descends until the fingers feel the object, then drags the object toward G_i while
 pressing down: the target sits `press` below the contact height, so the impedance presses with
-about K * press newtons and finger-object friction (0.5 here) beats ground friction (0.25). The
-drag is re-aimed every tick from the observed object pose, and the hand turns about the vertical
-by the remaining yaw error (the pressed patch carries the object's yaw). Then it releases upward.
+about K * press newtons (22 N) and finger-object friction (0.5 here) beats ground friction (0.25)
+times the press plus the weight: mu_f F > mu_g (F + m g). Under model error that may not hold: a
+heavier box, more ground friction, slipperier fingers need F > mu_g m g / (mu_f - mu_g), and the
+box stayed put while the fingers slid over its top until they lost it. So the pull watches where
+the hand presses in the object's frame (hand pose and filtered observed object pose): each time
+the hand has slid `slip` over the top face, it presses `press_step` deeper (up to `max_press`)
+and goes on from there. A tall standing box dragged by its top tips over its leading bottom edge
+where ground friction times its height outweighs the lever of press and weight: when the observed
+box tips `tip_deg`, the drag lets go until it rocks back, then the fingers press again
+`regrip_back` nearer the trailing edge (`regrip`). The press is set by the impedance offset, not
+by `contact_force`, whose scale differs between backends (a Franka's wrench estimate in N; PyBullet's summed contact
+normals, which at the backend's 4 physics substeps per step read a quarter of the force). The drag
+is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
+remaining yaw error (the pressed patch carries the object's yaw). Then it releases upward.
 """
 
 from __future__ import annotations
@@ -18,13 +29,20 @@ import pinocchio as pin
 
 from .. import geometry
 from ..hardware import CARTESIAN_STIFFNESS
-from .base import Outcome, Primitive, Task, confirmed_in, hold, observe_mean, retreat, servo
+from .base import (Outcome, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
+                   servo)
 
 
 @dataclass
 class PullController:
     press: float = 0.015            # m below the contact height (force ~ stiffness * press)
+    press_step: float = 0.01        # m deeper each time the hand has slid `slip` over the top face
+    max_press: float = 0.04         # m: the deepest press (60 N)
+    slip: float = 0.02              # m (more than tracker latency and filter lag make it seem)
     speed: float = 0.05             # m/s drag speed
+    tip_deg: float = 4.0            # the object tipping this far off its face: the drag lets go
+    regrip_back: float = 0.035      # m toward the trailing edge the hand presses anew after a tip
+    regrips: int = 2
     touch_force: float = 2.0        # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
@@ -45,13 +63,18 @@ class PullController:
         z_contact = backend.robot_state().X_WE.translation[2]
         t0 = backend.time()
         target = backend.robot_state().X_WE.copy()
+        depth = self.press
+        X_f = PoseFilter()
+        p_OE = None                         # where on the top face the hand presses (object frame)
+        tipping, speed, regrips = False, self.speed, 0
         lost = 0
         while True:
             X = backend.observe_object()
             e = X_G.translation[:2] - X.translation[:2]
             dist = float(np.linalg.norm(e))
             yaw_err = float(pin.log3(X_G.rotation @ X.rotation.T)[2])
-            if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
+            if (dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg
+                    and not (tipping or lost)):     # a tipping or let-go object is not at rest there
                 if confirmed_in(backend, goal, target, K, task.posture):
                     break
                 continue
@@ -62,15 +85,39 @@ class PullController:
             lost = lost + 1 if backend.contact_force("object") < 0.5 else 0
             if lost * backend.control_dt > 0.3:
                 return Outcome(False, "pull: lost the top contact while dragging")
-            step = min(self.speed * backend.control_dt, dist)
             tcp = backend.robot_state().X_WE
+            X_smooth = X_f(backend)
+            p_now = X_smooth.actInv(tcp.translation)
+            p_OE = p_now if p_OE is None else p_OE
+            # A tall box dragged by its top tips over its leading bottom edge where ground friction
+            # times its height outweighs the lever of the press and the weight: stop pulling (the
+            # target back at the hand) until it rocks back onto its face, then press again nearer
+            # the trailing edge (a longer lever), `regrips` times.
+            tilt = tilt_deg(X_smooth)
+            if tilt > self.tip_deg:
+                tipping = True
+            elif tipping and tilt < 0.5 * self.tip_deg:
+                tipping = False
+                if regrips < self.regrips:      # press again nearer the trailing edge
+                    regrips += 1
+                    z = self.regrip(backend, task, observe_mean(backend, 0.2), e / max(dist, 1e-6), K)
+                    if z is None:
+                        return Outcome(False, "pull: lost the top contact while dragging")
+                    z_contact, target, p_OE, X_f = z, backend.robot_state().X_WE.copy(), None, PoseFilter()
+                    continue
+                p_OE = p_now
+            if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
+                p_OE, depth = p_now, min(depth + self.press_step, self.max_press)
+            step = 0.0 if tipping else min(speed * backend.control_dt, dist)
             p = target.translation.copy()
+            if tipping:
+                p[:2] = tcp.translation[:2]
             p[:2] += step * e / max(dist, 1e-6)
             # Keep the target close to the hand so a stalled object does not wind up a big force.
             lag = p[:2] - tcp.translation[:2]
             if np.linalg.norm(lag) > 0.02:
                 p[:2] = tcp.translation[:2] + 0.02 * lag / np.linalg.norm(lag)
-            p[2] = z_contact - self.press
+            p[2] = z_contact - depth
             dyaw = float(np.clip(yaw_err, -0.5 * backend.control_dt, 0.5 * backend.control_dt))
             R = geometry.yaw_rotation(dyaw) @ target.rotation
             target = pin.SE3(R, p)
@@ -87,6 +134,33 @@ class PullController:
             return Outcome(False, f"pull ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i",
                            {"pos_err": pos, "rot_err_deg": rot})
         return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot})
+
+    def regrip(self, backend, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K) -> float | None:
+        """Lift the fingers off the top face, move them `regrip_back` against the drag direction
+        (kept 1.5 cm inside the catalogue's top face) and press again; the new contact height, or
+        None if the fingers found no top face."""
+        obj = task.scene.object
+        tcp = backend.robot_state().X_WE
+        p_O = X_WO.actInv(tcp.translation) - self.regrip_back * (X_WO.rotation.T @ np.append(drag_W, 0.0))
+        half = 0.5 * np.asarray(obj.extents, dtype=float) - 0.015
+        c_O = np.asarray(obj.center_O, dtype=float)
+        p_O = np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0))
+        p_W = X_WO.act(p_O)
+        lift = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], tcp.translation[2] + 0.01))
+        servo(backend, lift, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
+        over = pin.SE3(tcp.rotation, np.append(p_W[:2], lift.translation[2]))
+        servo(backend, over, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
+        down = pin.SE3(tcp.rotation, np.append(p_W[:2], tcp.translation[2] - 0.03))
+        touched = servo(backend, down, tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
+                        until=lambda s: backend.contact_force("object") > self.touch_force)
+        if not touched or backend.contact_force("object") <= self.touch_force:
+            return None
+        return float(backend.robot_state().X_WE.translation[2])
+
+
+def tilt_deg(X_WO: pin.SE3) -> float:
+    """How far the object is tipped off the face it rests on: its most vertical axis from vertical."""
+    return math.degrees(math.acos(min(1.0, float(np.max(np.abs(X_WO.rotation[2, :]))))))
 
 
 PULL = Primitive(
