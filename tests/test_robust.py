@@ -7,7 +7,7 @@ from extretarget import geometry
 from extretarget.backends.control import tcp_pose
 from extretarget.backends.perturb import Perturbation
 from extretarget.backends.sim import SimBackend
-from extretarget.primitives import evaluate as ev
+from extretarget.evaluate import primitives as ev
 from extretarget.primitives.base import (TOUCH_FORCE, Task, ik_posture, move_robot_to, observe_mean,
                                          pre_contact)
 from extretarget.primitives.pull import PullController
@@ -53,9 +53,10 @@ def test_pull_keeps_its_contact_on_a_heavier_box_with_slippery_fingers():
     sc = ev.pull_scenario("cereal", np.random.default_rng(1))
     pert = Perturbation.parse("friction_fingers=0.7,friction_ground=1.3,mass=1.3")
     with SimBackend(sc.scene, seed=1, perturb=pert) as b:
-        q = ev.relocate(b, sc.scene, "top", 1)
+        ik = RobotIK(sc.scene)
+        q = ev.relocate(b, ik, sc.scene, "top", 1)
         out = PullController()(b, Task(goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
-                                       posture_at=ik_posture(sc.scene, 1)))
+                                       posture_at=ik_posture(ik, 1)))
         assert out.success, out.reason
         assert sc.goal.contains(b.object_pose())
 
@@ -82,8 +83,9 @@ def test_pull_of_a_tall_box_that_tips_presses_again_nearer_its_trailing_edge():
     # the top ("pull: lost the top contact while dragging").
     scene, goal = _standing_pull("cracker", 0)
     with SimBackend(scene, seed=0, perturb=Perturbation.parse("friction_ground=1.3,friction_fingers=0.75")) as b:
-        q = ev.relocate(b, scene, "top", 0)
+        ik = RobotIK(scene)
+        q = ev.relocate(b, ik, scene, "top", 0)
         out = PullController()(b, Task(goal=goal, scene=scene, robot_q=q, time_limit=20.0,
-                                       posture_at=ik_posture(scene, 0)))
+                                       posture_at=ik_posture(ik, 0)))
         assert out.success, out.reason
         assert goal.contains(b.object_pose())

@@ -41,10 +41,11 @@ class PairStat:
 
 class ContactMonitor:
     def __init__(self, client: int, robot: int, obj: int, env: dict[int, str], obstacles: set[int],
-                 dt: float, limit: float | None = COLLISION_FORCE):
+                 dt: float, limit: float | None = COLLISION_FORCE, force_scale: float = 1.0):
         """env: environment body id -> name (ground, wall, obstacles); obstacles: the ids of the
-        obstacles among them (object contacts with these are recorded); limit None: record only."""
-        self.client, self.robot, self.object = client, robot, obj
+        obstacles among them (object contacts with these are recorded); limit None: record only;
+        force_scale: getContactPoints' normal force to N (`World.force_scale`)."""
+        self.client, self.robot, self.object, self.force_scale = client, robot, obj, force_scale
         self.env, self.obstacles, self.dt, self.limit = env, obstacles, dt, limit
         self.links = {-1: pb.getBodyInfo(robot, physicsClientId=client)[0].decode()}
         for j in range(pb.getNumJoints(robot, physicsClientId=client)):
@@ -58,7 +59,7 @@ class ContactMonitor:
     def tick(self, t: float) -> None:
         forces: dict[tuple[str, int, int], float] = {}
         for cp in pb.getContactPoints(physicsClientId=self.client):
-            a, b, f = cp[1], cp[2], cp[9]
+            a, b, f = cp[1], cp[2], cp[9] * self.force_scale
             if f <= 0.0:
                 continue
             if b == self.robot or b == self.object:      # order the pair (robot/object, other)

@@ -153,7 +153,7 @@ class SimBackend:
             env[fixtures.pop(0)] = "wall"
         env.update({b: ob.name for b, ob in zip(fixtures, self.true_scene.obstacles)})
         self.contacts = ContactMonitor(c, self.robot, self.object, env, set(fixtures), self.control_dt,
-                                       limit=self.collision_force)
+                                       limit=self.collision_force, force_scale=self.world.force_scale)
 
     # Body ids, as the world holds them (the object's changes when the world replaces it).
     @property
@@ -264,7 +264,7 @@ class SimBackend:
             for link in FINGER_LINKS:
                 for cp in pb.getContactPoints(self.robot, body, link, -1, physicsClientId=self.client):
                     total += cp[9]
-        return total
+        return total * self.world.force_scale
 
     def robot_touches(self, body: int, links=None) -> bool:
         """Any robot link (or one of `links`) in contact with `body`."""

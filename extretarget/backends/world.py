@@ -29,6 +29,10 @@ class World:
     object: int
     p_OI: np.ndarray
     spec: ObjectSpec                 # the object the body was built from
+    #: getContactPoints' normal force times this is the contact force in N: with numSubSteps > 1
+    #: PyBullet divides a substep's impulse by the whole step, so it reads 1/numSubSteps of the
+    #: force (a resting 0.37 kg box: 0.907 N of its 3.63 N weight at 4 substeps).
+    force_scale: float = 1.0
 
     def object_pose(self) -> pin.SE3:
         p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
@@ -68,7 +72,7 @@ def build_world(client: int, scene: Scene, *, dt: float, substeps: int = 1,
     for ob in scene.obstacles:
         fixtures.append(make_box(client, ob.size, ob.X_WB, 0.0, ob.friction, OBSTACLE_RGBA))
     body, p_OI = make_object(client, scene.object)
-    world = World(client, ground, fixtures, body, p_OI, scene.object)
+    world = World(client, ground, fixtures, body, p_OI, scene.object, force_scale=float(substeps))
     world.set_object_pose(scene.initial_pose.X)
     return world
 

@@ -250,7 +250,7 @@ def approach_contact(backend, X_from: pin.SE3, X_goal: pin.SE3, q_null, width: f
         touched = touching(None)
         if err < tol or (touched and width < 0.005):
             if touched:
-                backend.command_cartesian(X, stiffness=FREE_STIFFNESS, q_null=q_null)   # stop on it
+                backend.command_cartesian(X, stiffness=CARTESIAN_STIFFNESS, q_null=q_null)   # stop on it
             return None
         if not touched or attempt or width >= MAX_WIDTH:
             break

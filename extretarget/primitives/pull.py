@@ -13,8 +13,7 @@ and goes on from there. A tall standing box dragged by its top tips over its lea
 where ground friction times its height outweighs the lever of press and weight: when the observed
 box tips `tip_deg`, the drag lets go until it rocks back, then the fingers press again
 `regrip_back` nearer the trailing edge (`regrip`). The press is set by the impedance offset, not
-by `contact_force`, whose scale differs between backends (a Franka's wrench estimate in N; PyBullet's summed contact
-normals, which at the backend's 4 physics substeps per step read a quarter of the force). The drag
+by `contact_force`: a Franka's wrench estimate is biased and noisy at these forces. The drag
 is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
 remaining yaw error (the pressed patch carries the object's yaw). Then it releases upward.
 """

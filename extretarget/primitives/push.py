@@ -46,7 +46,7 @@ def _cross2(a, b) -> float:
 
 #: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
 #: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis). The
-#: learned push's quick 2-D check (learn/push_controller.py); the designed push uses coal distances
+#: learned push's quick 2-D check (primitives/push_learned.py); the designed push uses coal distances
 #: of the real hand geometry (push_clearance.HandClearance).
 FINGERS = (np.array([0.011, 0.022]), -0.012)
 HAND_BODY = (np.array([0.03, 0.105]), 0.045)
