@@ -91,7 +91,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     from .backends.contact_monitor import COLLISION_FORCE, RobotCollision
     from .backends.perturb import Perturbation
     from .backends.sim import ObjectKnockedOff, SimBackend
-    from .retarget.plan import Infeasible, build_plan
+    from .retarget.plan import Infeasible, Retargeter
 
     if isinstance(perturb, str):
         perturb = Perturbation.parse(perturb)
@@ -122,9 +122,12 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
                          success=False, perturb=None if perturb.nominal else perturb.as_dict(),
                          variant=variant or None,
                          scene_drawn=scene_m.model_dump(mode="json", by_alias=True) if variant else None)
+    # one retargeter per trial: its RobotIK (robot model, collision world) serves the plan and
+    # the online retargeting in _execute
+    retargeter = Retargeter(scene_m) if plan is None else None
     try:
-        plan_m = load_plan(plan) if plan is not None else build_plan(
-            demo_m, scene_m, retarget_x=retarget_x, seed=seed)
+        plan_m = load_plan(plan) if plan is not None else retargeter.plan(
+            demo_m, retarget_x=retarget_x, seed=seed)
         if plan_m.robot_model != scene_m.robot.model:
             raise ValueError(f"{plan}: the plan was made for the {plan_m.robot_model}, the scene's robot is "
                              f"the {scene_m.robot.model} (re-plan with `extretarget retarget`)")
@@ -134,14 +137,15 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         return result
 
     with SimBackend(scene_m, seed=seed, pose_noise=pose_noise, gui=gui, perturb=perturb,
-                    collision_force=COLLISION_FORCE) as backend:
+                    collision_force=COLLISION_FORCE, visuals=video is not None) as backend:
         recorder = None
         if video is not None:
             from .render import Recorder
             recorder = Recorder(backend)
         current = ["task_goal"]          # what runs: a step's primitive, or the task goal's check
         try:
-            run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, current=current)
+            run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, current=current,
+                     ik=None if retargeter is None else retargeter.robot_ik)
         except ObjectKnockedOff as e:
             result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current[0]
         except RobotCollision as e:
@@ -158,15 +162,16 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
 
 
 def run_plan(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
-             push_policy: Path | None = None, before_step=None, current: list | None = None) -> None:
+             push_policy: Path | None = None, before_step=None, current: list | None = None,
+             ik=None) -> None:
     """Algorithm 1 on any `Backend`, then the task goal; fills `result` (success, or what failed and
     why: a step's primitive, or "task_goal" when every step succeeded but the task goal did not
     hold). `before_step(i, step)` runs before each primitive (--confirm); `current[0]` is kept
     naming what runs, for failures the backend raises from inside a step (a collision, the object
-    knocked off)."""
+    knocked off). ik: the scene's `RobotIK` if the caller has one (built here otherwise)."""
     current = ["task_goal"] if current is None else current
     try:
-        _execute(backend, scene, plan, seed, result, push, push_policy, before_step, current)
+        _execute(backend, scene, plan, seed, result, push, push_policy, before_step, current, ik)
         current[0] = "task_goal"
         result.success, reason = _task_success(backend, scene, plan)
         if not result.success:
@@ -188,11 +193,12 @@ def _record_contacts(result: TrialResult, summary: dict) -> None:
 
 
 def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
-             push_policy: Path | None = None, before_step=None, current: list | None = None) -> None:
+             push_policy: Path | None = None, before_step=None, current: list | None = None,
+             ik=None) -> None:
     """The plan's steps; `current[0]` names the running step's primitive."""
-    from .retarget.robot_ik import RobotIK
-
-    ik = RobotIK(scene)
+    if ik is None:
+        from .retarget.robot_ik import RobotIK
+        ik = RobotIK(scene)
     home = scene.robot.home_q
     for i, step in enumerate(plan.steps):
         prim = REGISTRY[step.primitive]

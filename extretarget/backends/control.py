@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 import pybullet_data
+from scipy.linalg import lapack
 
 from ..hardware import CARTESIAN_STIFFNESS, JOINT_STIFFNESS, POSTURE_STIFFNESS
 
@@ -26,6 +27,7 @@ TCP_FRAME = "panda_grasptarget"
 #: Franka joint torque limits (Nm), as in the URDF.
 TORQUE_LIMIT = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
 _EYE7 = np.eye(ARM_DOF)
+_EYE6 = np.eye(6)
 _LOWER = np.tril_indices(ARM_DOF, -1)
 
 
@@ -46,10 +48,15 @@ class ArmDynamics:
         self.q_hi = self.model.upperPositionLimit[:ARM_DOF].copy()
 
     def update(self, q9: np.ndarray, dq9: np.ndarray) -> None:
-        """Per physics step: kinematics, TCP placement and nle (gravity + Coriolis) at (q, dq)."""
-        pin.forwardKinematics(self.model, self.data, q9)
+        """Per torque update: kinematics and velocities, TCP placement and nle (gravity + Coriolis)
+        at (q, dq). (Pinocchio's nle does not update the placements oMi, so both passes run.)"""
+        pin.forwardKinematics(self.model, self.data, q9, dq9)
         pin.updateFramePlacement(self.model, self.data, self.tcp)
         self.nle = pin.nonLinearEffects(self.model, self.data, q9, dq9)[:ARM_DOF]
+
+    def tcp_velocity(self) -> np.ndarray:
+        """(6,) TCP twist in W at the last `update` (linear, angular: J dq without forming J)."""
+        return pin.getFrameVelocity(self.model, self.data, self.tcp, pin.LOCAL_WORLD_ALIGNED).vector
 
     def update_inertia(self, q9: np.ndarray) -> None:
         """Per control tick (configuration-dependent terms change slowly): M and the TCP Jacobian."""
@@ -124,8 +131,10 @@ class CartesianImpedance(_Law):
     def prepare(self, dyn: ArmDynamics) -> None:
         J = dyn.J
         Jt = J.T
-        Minv_Jt = np.linalg.solve(dyn.M, Jt)
-        Lam = np.linalg.inv(J @ Minv_Jt)
+        # M and J M^-1 J^T are SPD: LAPACK's Cholesky solve directly (numpy.linalg's wrappers
+        # cost more than the 7x7 solve itself)
+        Minv_Jt = _spd_solve(dyn.M, Jt)
+        Lam = _spd_solve(J @ Minv_Jt, _EYE6)
         damping = 2.0 * np.sqrt(self.stiffness * np.maximum(np.diag(Lam), 1e-3))
         # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
         Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
@@ -158,6 +167,14 @@ class CartesianImpedance(_Law):
         self._p_t, self._R_t = X.translation.copy(), X.rotation.copy()
 
 
+def _spd_solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """A^-1 B for a symmetric positive definite A (LAPACK dposv)."""
+    _, x, info = lapack.dposv(A, B)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dposv: matrix not positive definite (info {info})")
+    return x
+
+
 def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
     """Factor (<= 1) keeping a damping matrix B stable under an explicit torque update every dt.
 
@@ -166,7 +183,7 @@ def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
     makes the joints chatter at the update rate. Scaling B so that eigenvalue stays below `limit`
     keeps every mode damped monotonically.
     """
-    lam = float(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(dyn.M, B))))) * dyn.dt
+    lam = float(np.max(np.abs(np.linalg.eigvals(_spd_solve(dyn.M, B))))) * dyn.dt
     return min(1.0, limit / lam) if lam > 0 else 1.0
 
 

@@ -93,10 +93,13 @@ class SimBackend:
     def __init__(self, scene: Scene, *, gui: bool = False, seed: int = 0,
                  pose_noise: tuple[float, float] = (0.0, 0.0), latency: float | None = None,
                  perception_hz: float = 30.0, physics: Physics = Physics(),
-                 perturb: Perturbation | None = None, collision_force: float | None = None) -> None:
+                 perturb: Perturbation | None = None, collision_force: float | None = None,
+                 visuals: bool = True) -> None:
         """pose_noise, latency: the tracker's (default: the perturbation's, else none).
         collision_force: raise `RobotCollision` when a robot link presses on the environment
-        harder than this (N; `execute` uses contact_monitor.COLLISION_FORCE); None only records."""
+        harder than this (N; `execute` uses contact_monitor.COLLISION_FORCE); None only records.
+        visuals: load the Panda's visual meshes (for rendering: gui, video); without them the
+        physics is the same (inertias come from the file) and the URDF loads ~6x faster."""
         if scene.robot.model != "panda":
             raise ValueError(f"the sim backend simulates the Panda only; scene {scene.name!r} has robot "
                              f"model {scene.robot.model!r} (run it on --backend franka, or set robot.model: panda)")
@@ -105,6 +108,7 @@ class SimBackend:
         self.perturb = perturb or Perturbation()
         self.true_scene = self.perturb.true_scene(scene)   # what the world is
         self.physics = physics
+        self.visuals = visuals or gui
         self.control_dt = physics.substeps * physics.dt
         self._hold = physics.torque_hold                  # physics steps per torque update
         self._updates = physics.substeps // self._hold    # torque updates per control tick
@@ -132,9 +136,10 @@ class SimBackend:
                                  solver_iterations=self.physics.solver_iterations)
         # Inertias from the file, so the simulated arm is the Pinocchio model the laws compensate
         # (PyBullet otherwise recomputes them from the collision meshes).
-        self.robot = pb.loadURDF(panda_urdf(), useFixedBase=True,
-                                 flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
-                                 physicsClientId=c)
+        flags = pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        if not self.visuals:
+            flags |= pb.URDF_IGNORE_VISUAL_SHAPES
+        self.robot = pb.loadURDF(panda_urdf(), useFixedBase=True, flags=flags, physicsClientId=c)
         # Torque control needs PyBullet's default velocity motors off (they act as brakes).
         pb.setJointMotorControlArray(self.robot, ARM_JOINTS, pb.VELOCITY_CONTROL,
                                      forces=[0.0] * ARM_DOF, physicsClientId=c)
@@ -246,16 +251,15 @@ class SimBackend:
 
     def _read_state(self) -> None:
         states = pb.getJointStates(self.robot, ALL_JOINTS, physicsClientId=self.client)
-        self._q9 = np.array([s[0] for s in states])
-        self._dq9 = np.array([s[1] for s in states])
+        self._q9 = np.fromiter((s[0] for s in states), float, len(ALL_JOINTS))
+        self._dq9 = np.fromiter((s[1] for s in states), float, len(ALL_JOINTS))
         self.dyn.update(self._q9, self._dq9)
 
     def robot_state(self) -> RobotState:
-        self._inertia()
-        J = self.dyn.J
+        # from the kinematics of the last state read: no M or J needed here
         return RobotState(q=self._q9[:ARM_DOF].copy(), dq=self._dq9[:ARM_DOF].copy(),
                           width=float(self._q9[7] + self._q9[8]), X_WE=self.dyn.tcp_pose().copy(),
-                          v_WE=J @ self._dq9[:ARM_DOF])
+                          v_WE=self.dyn.tcp_velocity().copy())
 
     def contact_force(self, what: str) -> float:
         others = [self.object] if what == "object" else [self.ground, *self.fixtures]

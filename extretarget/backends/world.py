@@ -34,11 +34,18 @@ class World:
     #: force (a resting 0.37 kg box: 0.907 N of its 3.63 N weight at 4 substeps).
     force_scale: float = 1.0
 
+    def __post_init__(self) -> None:
+        self._offset()
+
+    def _offset(self) -> None:
+        # X_IO, built once per object (object_pose runs every control tick); None: O is the COM frame
+        self._X_IO = pin.SE3(np.eye(3), -self.p_OI) if self.p_OI.any() else None
+
     def object_pose(self) -> pin.SE3:
         p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
         # pin.XYZQUATToSE3 takes xyz + quaternion in xyzw order, and is ~50x cheaper than scipy.
         X = pin.XYZQUATToSE3(np.array(p + q))
-        return X * pin.SE3(np.eye(3), -self.p_OI) if self.p_OI.any() else X
+        return X if self._X_IO is None else X * self._X_IO
 
     def set_object_pose(self, X_WO: pin.SE3) -> None:
         p, q = geometry.xyz_quat(X_WO * pin.SE3(np.eye(3), self.p_OI))
@@ -53,6 +60,7 @@ class World:
         pb.removeBody(self.object, physicsClientId=self.client)
         self.object, self.p_OI = make_object(self.client, obj)
         self.spec = obj
+        self._offset()
 
 
 def build_world(client: int, scene: Scene, *, dt: float, substeps: int = 1,
