@@ -12,6 +12,7 @@ treat them as a fixed load: only the 7x7 arm block of M and the first 7 Jacobian
 
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field
 
@@ -36,12 +37,19 @@ def panda_urdf() -> str:
     return os.path.join(pybullet_data.getDataPath(), "franka_panda", "panda.urdf")
 
 
+@functools.cache
+def _panda_model() -> pin.Model:
+    """The Panda's Pinocchio model, parsed once per process (the algorithms only read it; each
+    `ArmDynamics` has its own data)."""
+    return pin.buildModelFromUrdf(panda_urdf())
+
+
 class ArmDynamics:
     """Pinocchio dynamics of the Panda (9 q: 7 arm + 2 fingers), built once per backend."""
 
     def __init__(self, dt: float = 1.0 / 240.0) -> None:
         self.dt = dt                # period of the torque updates (the discrete-time law's step)
-        self.model = pin.buildModelFromUrdf(panda_urdf())
+        self.model = _panda_model()
         self.data = self.model.createData()
         self.tcp = self.model.getFrameId(TCP_FRAME)
         self.q_lo = self.model.lowerPositionLimit[:ARM_DOF].copy()

@@ -83,6 +83,11 @@ class Physics:
         return hold
 
 
+#: Idle DIRECT clients of closed backends, reused by the next backend (connecting costs ~15 ms).
+_IDLE: list[int] = []
+_MAX_IDLE = 2
+
+
 class ObjectKnockedOff(RuntimeError):
     """The object left the workspace (fell off the world or was flung away)."""
 
@@ -118,7 +123,8 @@ class SimBackend:
         self.latency = float(self.perturb.latency if latency is None else latency)
         self.drop = self.perturb.drop
         self.perception_dt = 1.0 / perception_hz
-        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        self._gui, self._closed = gui, False
+        self.client = _IDLE.pop() if _IDLE and not gui else pb.connect(pb.GUI if gui else pb.DIRECT)
         self.observers: list = []           # called after every control step (video recording)
         self.dyn = ArmDynamics(dt=physics.dt * physics.torque_hold)
         self._build()
@@ -205,8 +211,15 @@ class SimBackend:
         self.world.set_object_pose(X_WO)
 
     def close(self) -> None:
-        if pb.isConnected(self.client):
+        """Done with the world. A DIRECT client is kept for the next backend of this process (a
+        suite worker runs trial after trial): `_build` resets it, so every world starts fresh."""
+        if self._closed or not pb.isConnected(self.client):
+            return
+        self._closed = True
+        if self._gui or len(_IDLE) >= _MAX_IDLE:
             pb.disconnect(self.client)
+        else:
+            _IDLE.append(self.client)
 
     def __enter__(self):
         return self
@@ -251,8 +264,8 @@ class SimBackend:
 
     def _read_state(self) -> None:
         states = pb.getJointStates(self.robot, ALL_JOINTS, physicsClientId=self.client)
-        self._q9 = np.fromiter((s[0] for s in states), float, len(ALL_JOINTS))
-        self._dq9 = np.fromiter((s[1] for s in states), float, len(ALL_JOINTS))
+        self._q9 = np.array([s[0] for s in states])
+        self._dq9 = np.array([s[1] for s in states])
         self.dyn.update(self._q9, self._dq9)
 
     def robot_state(self) -> RobotState:

@@ -100,18 +100,20 @@ def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3
     ang = float(np.linalg.norm(pin.log3(X0.rotation.T @ X_target.rotation)))
     duration = max(dist / speed, ang / 1.5, backend.control_dt)
     t0 = backend.time()
+    # per tick: loop invariants hoisted, math.dist (numpy's norm wrapper costs ~3 us here)
+    K = CARTESIAN_STIFFNESS if stiffness is None else stiffness
+    p_target = X_target.translation
     while True:
         t = backend.time() - t0
         s = min(t / duration, 1.0)
         s = s * s * (3.0 - 2.0 * s)                 # smooth start and stop
         X = pin.SE3.Interpolate(X0, X_target, s)
-        backend.command_cartesian(X, stiffness=CARTESIAN_STIFFNESS if stiffness is None else stiffness,
-                                  q_null=q_null)
+        backend.command_cartesian(X, stiffness=K, q_null=q_null)
         backend.step()
         state = backend.robot_state()
         if until is not None and until(state):
             return True
-        if s >= 1.0 and np.linalg.norm(state.X_WE.translation - X_target.translation) < tol:
+        if s >= 1.0 and math.dist(state.X_WE.translation, p_target) < tol:
             return True
         if t > duration + max_time:
             return False
