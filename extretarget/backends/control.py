@@ -150,20 +150,25 @@ class CartesianImpedance(_Law):
         B_task = Jt @ (damping[:, None] * J)
         B_null = Nt * null_damping
         scale = self._scaled(dyn, B_task + B_null)
-        # Per-step law folded into three matrices: tau = A e - B dq + N (q_null - q) + nle.
-        self._A = Jt * self.stiffness
-        self._B = scale * (B_task + (B_null if self.q_null is not None else 0.0))
-        self._N = Nt * self.null_stiffness
-        self._e = np.empty(6)
+        # Per-step law folded into one matrix: tau = A e - B dq - N (q - q_null) + nle
+        # = W [e; dq; q - q_null] + nle, the vector filled in place (one product per torque update).
+        A = Jt * self.stiffness
+        if self.q_null is None:
+            self._W = np.hstack([A, -scale * B_task])
+        else:
+            self._W = np.hstack([A, -scale * (B_task + B_null), -(Nt * self.null_stiffness)])
+        v = self._v = np.empty(self._W.shape[1])
+        self._v_p, self._v_r, self._v_dq, self._v_q = v[:3], v[3:6], v[6:13], v[13:]
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         X = dyn.data.oMf[dyn.tcp]
-        e = self._e
-        e[:3] = self._p_t - X.translation
-        e[3:] = pin.log3(self._R_t @ X.rotation.T)
-        tau = self._A @ e - self._B @ dq + dyn.nle
+        np.subtract(self._p_t, X.translation, out=self._v_p)
+        self._v_r[:] = pin.log3(self._R_t @ X.rotation.T)
+        self._v_dq[:] = dq
         if self.q_null is not None:
-            tau += self._N @ (self.q_null - q)
+            np.subtract(q, self.q_null, out=self._v_q)
+        tau = self._W @ self._v
+        tau += dyn.nle
         return tau
 
     @property
