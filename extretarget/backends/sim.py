@@ -240,8 +240,9 @@ class SimBackend:
         return np.asarray(v), np.asarray(w)
 
     def _record_object(self) -> None:
-        # Tracker frames: keep the true poses of the last `latency` seconds.
-        self._tracks.append((self.time(), self.object_pose()))
+        # Tracker frames: keep the true poses of the last `latency` seconds, raw (made SE3 only
+        # when the tracker reports one: at perception_hz, not every tick).
+        self._tracks.append((self.time(), self.world.object_xyzquat()))
         while len(self._tracks) > 1 and self._tracks[1][0] <= self.time() - self.latency:
             self._tracks.popleft()
 
@@ -252,7 +253,7 @@ class SimBackend:
         if self.drop and self._last_obs is not None and self.rng.random() < self.drop:
             self._last_obs = (t, self._last_obs[1])    # a dropped frame: the tracker repeats its last
             return self._last_obs[1]
-        X = geometry.perturb(self._tracks[0][1], self.rng, *self.pose_noise)
+        X = geometry.perturb(self.world.pose_of(self._tracks[0][1]), self.rng, *self.pose_noise)
         self._last_obs = (t, X)
         return X
 
@@ -349,6 +350,6 @@ class SimBackend:
         self.contacts.tick(self.time())
         for observer in self.observers:
             observer(self)
-        p = self._tracks[-1][1].translation
+        p = self.world.origin_of(self._tracks[-1][1])
         if p[2] < -0.05 or math.hypot(p[0], p[1]) > 1.6:
             raise ObjectKnockedOff(f"object left the workspace at {np.round(p, 3).tolist()}")

@@ -42,9 +42,21 @@ class World:
         self._X_IO = pin.SE3(np.eye(3), -self.p_OI) if self.p_OI.any() else None
 
     def object_pose(self) -> pin.SE3:
+        return self.pose_of(self.object_xyzquat())
+
+    def object_xyzquat(self) -> tuple[float, ...]:
+        """The object body's raw pose: COM position and quaternion xyzw, as PyBullet gives it."""
         p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
+        return p + q
+
+    def origin_of(self, xyzquat):
+        """p_WO of a raw body pose (the body's own position when O is its COM frame)."""
+        return xyzquat[:3] if self._X_IO is None else self.pose_of(xyzquat).translation
+
+    def pose_of(self, xyzquat) -> pin.SE3:
+        """X_WO of a raw body pose (`object_xyzquat`)."""
         # pin.XYZQUATToSE3 takes xyz + quaternion in xyzw order, and is ~50x cheaper than scipy.
-        X = pin.XYZQUATToSE3(np.array(p + q))
+        X = pin.XYZQUATToSE3(np.array(xyzquat))
         return X if self._X_IO is None else X * self._X_IO
 
     def set_object_pose(self, X_WO: pin.SE3) -> None:
