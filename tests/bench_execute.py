@@ -6,8 +6,9 @@ Splits each trial's CPU time (time.process_time: robust to other processes on a 
 into world building (SimBackend construction: URDF and mesh loading), physics stepping (time inside
 PyBullet's stepSimulation), the low-level controllers (torque laws: dynamics, Jacobians, state reads
 and torque commands), online retargeting (RobotIK solves), the primitives' own logic (the rest of
-`run_plan`: setpoints at the control rate, perception, bookkeeping) and the rest (loading the
-files, the plan, the result). Three seeds in one process; medians and spreads are printed.
+`run_plan`: setpoints at the control rate, perception, bookkeeping; this includes the backend's
+per-tick work outside its control timer: tracker frames, the contact monitor, the workspace check,
+and the designed push's own loop, most of it) and the rest (loading the files, the plan, the result). Three seeds in one process; medians and spreads are printed.
 Acceptance (issue 19): >= 45x real time in CPU time on one core, controllers and primitive logic
 together <= 35% of the physics stepping (issue 3: controllers alone <= 30%). The physics-only
 factor (sim time / stepping time) is the limit PyBullet itself sets.
