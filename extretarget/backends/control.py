@@ -12,12 +12,14 @@ treat them as a fixed load: only the 7x7 arm block of M and the first 7 Jacobian
 
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
 import pybullet_data
+from scipy.linalg import lapack
 
 from ..hardware import CARTESIAN_STIFFNESS, JOINT_STIFFNESS, POSTURE_STIFFNESS
 
@@ -26,6 +28,7 @@ TCP_FRAME = "panda_grasptarget"
 #: Franka joint torque limits (Nm), as in the URDF.
 TORQUE_LIMIT = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
 _EYE7 = np.eye(ARM_DOF)
+_EYE6 = np.eye(6)
 _LOWER = np.tril_indices(ARM_DOF, -1)
 
 
@@ -34,22 +37,34 @@ def panda_urdf() -> str:
     return os.path.join(pybullet_data.getDataPath(), "franka_panda", "panda.urdf")
 
 
+@functools.cache
+def _panda_model() -> pin.Model:
+    """The Panda's Pinocchio model, parsed once per process (the algorithms only read it; each
+    `ArmDynamics` has its own data)."""
+    return pin.buildModelFromUrdf(panda_urdf())
+
+
 class ArmDynamics:
     """Pinocchio dynamics of the Panda (9 q: 7 arm + 2 fingers), built once per backend."""
 
     def __init__(self, dt: float = 1.0 / 240.0) -> None:
         self.dt = dt                # period of the torque updates (the discrete-time law's step)
-        self.model = pin.buildModelFromUrdf(panda_urdf())
+        self.model = _panda_model()
         self.data = self.model.createData()
         self.tcp = self.model.getFrameId(TCP_FRAME)
         self.q_lo = self.model.lowerPositionLimit[:ARM_DOF].copy()
         self.q_hi = self.model.upperPositionLimit[:ARM_DOF].copy()
 
     def update(self, q9: np.ndarray, dq9: np.ndarray) -> None:
-        """Per physics step: kinematics, TCP placement and nle (gravity + Coriolis) at (q, dq)."""
-        pin.forwardKinematics(self.model, self.data, q9)
+        """Per torque update: kinematics and velocities, TCP placement and nle (gravity + Coriolis)
+        at (q, dq). (Pinocchio's nle does not update the placements oMi, so both passes run.)"""
+        pin.forwardKinematics(self.model, self.data, q9, dq9)
         pin.updateFramePlacement(self.model, self.data, self.tcp)
         self.nle = pin.nonLinearEffects(self.model, self.data, q9, dq9)[:ARM_DOF]
+
+    def tcp_velocity(self) -> np.ndarray:
+        """(6,) TCP twist in W at the last `update` (linear, angular: J dq without forming J)."""
+        return pin.getFrameVelocity(self.model, self.data, self.tcp, pin.LOCAL_WORLD_ALIGNED).vector
 
     def update_inertia(self, q9: np.ndarray) -> None:
         """Per control tick (configuration-dependent terms change slowly): M and the TCP Jacobian."""
@@ -124,8 +139,10 @@ class CartesianImpedance(_Law):
     def prepare(self, dyn: ArmDynamics) -> None:
         J = dyn.J
         Jt = J.T
-        Minv_Jt = np.linalg.solve(dyn.M, Jt)
-        Lam = np.linalg.inv(J @ Minv_Jt)
+        # M and J M^-1 J^T are SPD: LAPACK's Cholesky solve directly (numpy.linalg's wrappers
+        # cost more than the 7x7 solve itself)
+        Minv_Jt = _spd_solve(dyn.M, Jt)
+        Lam = _spd_solve(J @ Minv_Jt, _EYE6)
         damping = 2.0 * np.sqrt(self.stiffness * np.maximum(np.diag(Lam), 1e-3))
         # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
         Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
@@ -133,20 +150,25 @@ class CartesianImpedance(_Law):
         B_task = Jt @ (damping[:, None] * J)
         B_null = Nt * null_damping
         scale = self._scaled(dyn, B_task + B_null)
-        # Per-step law folded into three matrices: tau = A e - B dq + N (q_null - q) + nle.
-        self._A = Jt * self.stiffness
-        self._B = scale * (B_task + (B_null if self.q_null is not None else 0.0))
-        self._N = Nt * self.null_stiffness
-        self._e = np.empty(6)
+        # Per-step law folded into one matrix: tau = A e - B dq - N (q - q_null) + nle
+        # = W [e; dq; q - q_null] + nle, the vector filled in place (one product per torque update).
+        A = Jt * self.stiffness
+        if self.q_null is None:
+            self._W = np.hstack([A, -scale * B_task])
+        else:
+            self._W = np.hstack([A, -scale * (B_task + B_null), -(Nt * self.null_stiffness)])
+        v = self._v = np.empty(self._W.shape[1])
+        self._v_p, self._v_r, self._v_dq, self._v_q = v[:3], v[3:6], v[6:13], v[13:]
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         X = dyn.data.oMf[dyn.tcp]
-        e = self._e
-        e[:3] = self._p_t - X.translation
-        e[3:] = pin.log3(self._R_t @ X.rotation.T)
-        tau = self._A @ e - self._B @ dq + dyn.nle
+        np.subtract(self._p_t, X.translation, out=self._v_p)
+        self._v_r[:] = pin.log3(self._R_t @ X.rotation.T)
+        self._v_dq[:] = dq
         if self.q_null is not None:
-            tau += self._N @ (self.q_null - q)
+            np.subtract(q, self.q_null, out=self._v_q)
+        tau = self._W @ self._v
+        tau += dyn.nle
         return tau
 
     @property
@@ -158,6 +180,14 @@ class CartesianImpedance(_Law):
         self._p_t, self._R_t = X.translation.copy(), X.rotation.copy()
 
 
+def _spd_solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """A^-1 B for a symmetric positive definite A (LAPACK dposv)."""
+    _, x, info = lapack.dposv(A, B)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dposv: matrix not positive definite (info {info})")
+    return x
+
+
 def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
     """Factor (<= 1) keeping a damping matrix B stable under an explicit torque update every dt.
 
@@ -166,7 +196,7 @@ def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
     makes the joints chatter at the update rate. Scaling B so that eigenvalue stays below `limit`
     keeps every mode damped monotonically.
     """
-    lam = float(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(dyn.M, B))))) * dyn.dt
+    lam = float(np.max(np.abs(np.linalg.eigvals(_spd_solve(dyn.M, B))))) * dyn.dt
     return min(1.0, limit / lam) if lam > 0 else 1.0
 
 

@@ -83,6 +83,11 @@ class Physics:
         return hold
 
 
+#: Idle DIRECT clients of closed backends, reused by the next backend (connecting costs ~15 ms).
+_IDLE: list[int] = []
+_MAX_IDLE = 2
+
+
 class ObjectKnockedOff(RuntimeError):
     """The object left the workspace (fell off the world or was flung away)."""
 
@@ -93,10 +98,13 @@ class SimBackend:
     def __init__(self, scene: Scene, *, gui: bool = False, seed: int = 0,
                  pose_noise: tuple[float, float] = (0.0, 0.0), latency: float | None = None,
                  perception_hz: float = 30.0, physics: Physics = Physics(),
-                 perturb: Perturbation | None = None, collision_force: float | None = None) -> None:
+                 perturb: Perturbation | None = None, collision_force: float | None = None,
+                 visuals: bool = True) -> None:
         """pose_noise, latency: the tracker's (default: the perturbation's, else none).
         collision_force: raise `RobotCollision` when a robot link presses on the environment
-        harder than this (N; `execute` uses contact_monitor.COLLISION_FORCE); None only records."""
+        harder than this (N; `execute` uses contact_monitor.COLLISION_FORCE); None only records.
+        visuals: load the Panda's visual meshes (for rendering: gui, video); without them the
+        physics is the same (inertias come from the file) and the URDF loads ~6x faster."""
         if scene.robot.model != "panda":
             raise ValueError(f"the sim backend simulates the Panda only; scene {scene.name!r} has robot "
                              f"model {scene.robot.model!r} (run it on --backend franka, or set robot.model: panda)")
@@ -105,6 +113,7 @@ class SimBackend:
         self.perturb = perturb or Perturbation()
         self.true_scene = self.perturb.true_scene(scene)   # what the world is
         self.physics = physics
+        self.visuals = visuals or gui
         self.control_dt = physics.substeps * physics.dt
         self._hold = physics.torque_hold                  # physics steps per torque update
         self._updates = physics.substeps // self._hold    # torque updates per control tick
@@ -114,7 +123,8 @@ class SimBackend:
         self.latency = float(self.perturb.latency if latency is None else latency)
         self.drop = self.perturb.drop
         self.perception_dt = 1.0 / perception_hz
-        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        self._gui, self._closed = gui, False
+        self.client = _IDLE.pop() if _IDLE and not gui else pb.connect(pb.GUI if gui else pb.DIRECT)
         self.observers: list = []           # called after every control step (video recording)
         self.dyn = ArmDynamics(dt=physics.dt * physics.torque_hold)
         self._build()
@@ -132,9 +142,10 @@ class SimBackend:
                                  solver_iterations=self.physics.solver_iterations)
         # Inertias from the file, so the simulated arm is the Pinocchio model the laws compensate
         # (PyBullet otherwise recomputes them from the collision meshes).
-        self.robot = pb.loadURDF(panda_urdf(), useFixedBase=True,
-                                 flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
-                                 physicsClientId=c)
+        flags = pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        if not self.visuals:
+            flags |= pb.URDF_IGNORE_VISUAL_SHAPES
+        self.robot = pb.loadURDF(panda_urdf(), useFixedBase=True, flags=flags, physicsClientId=c)
         # Torque control needs PyBullet's default velocity motors off (they act as brakes).
         pb.setJointMotorControlArray(self.robot, ARM_JOINTS, pb.VELOCITY_CONTROL,
                                      forces=[0.0] * ARM_DOF, physicsClientId=c)
@@ -200,8 +211,15 @@ class SimBackend:
         self.world.set_object_pose(X_WO)
 
     def close(self) -> None:
-        if pb.isConnected(self.client):
+        """Done with the world. A DIRECT client is kept for the next backend of this process (a
+        suite worker runs trial after trial): `_build` resets it, so every world starts fresh."""
+        if self._closed or not pb.isConnected(self.client):
+            return
+        self._closed = True
+        if self._gui or len(_IDLE) >= _MAX_IDLE:
             pb.disconnect(self.client)
+        else:
+            _IDLE.append(self.client)
 
     def __enter__(self):
         return self
@@ -222,8 +240,9 @@ class SimBackend:
         return np.asarray(v), np.asarray(w)
 
     def _record_object(self) -> None:
-        # Tracker frames: keep the true poses of the last `latency` seconds.
-        self._tracks.append((self.time(), self.object_pose()))
+        # Tracker frames: keep the true poses of the last `latency` seconds, raw (made SE3 only
+        # when the tracker reports one: at perception_hz, not every tick).
+        self._tracks.append((self.time(), self.world.object_xyzquat()))
         while len(self._tracks) > 1 and self._tracks[1][0] <= self.time() - self.latency:
             self._tracks.popleft()
 
@@ -234,7 +253,7 @@ class SimBackend:
         if self.drop and self._last_obs is not None and self.rng.random() < self.drop:
             self._last_obs = (t, self._last_obs[1])    # a dropped frame: the tracker repeats its last
             return self._last_obs[1]
-        X = geometry.perturb(self._tracks[0][1], self.rng, *self.pose_noise)
+        X = geometry.perturb(self.world.pose_of(self._tracks[0][1]), self.rng, *self.pose_noise)
         self._last_obs = (t, X)
         return X
 
@@ -251,11 +270,10 @@ class SimBackend:
         self.dyn.update(self._q9, self._dq9)
 
     def robot_state(self) -> RobotState:
-        self._inertia()
-        J = self.dyn.J
+        # from the kinematics of the last state read: no M or J needed here
         return RobotState(q=self._q9[:ARM_DOF].copy(), dq=self._dq9[:ARM_DOF].copy(),
                           width=float(self._q9[7] + self._q9[8]), X_WE=self.dyn.tcp_pose().copy(),
-                          v_WE=J @ self._dq9[:ARM_DOF])
+                          v_WE=self.dyn.tcp_velocity().copy())
 
     def contact_force(self, what: str) -> float:
         others = [self.object] if what == "object" else [self.ground, *self.fixtures]
@@ -332,6 +350,6 @@ class SimBackend:
         self.contacts.tick(self.time())
         for observer in self.observers:
             observer(self)
-        p = self._tracks[-1][1].translation
+        p = self.world.origin_of(self._tracks[-1][1])
         if p[2] < -0.05 or math.hypot(p[0], p[1]) > 1.6:
             raise ObjectKnockedOff(f"object left the workspace at {np.round(p, 3).tolist()}")
