@@ -29,12 +29,13 @@ face. Done when the observed pose is well inside G_i and stays there.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from .pull import PullController
 from .push_clearance import HandClearance
 from .base import (Outcome, PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
                    nearest_hand_yaw, observe_mean, retreat, servo, within)
@@ -97,6 +98,10 @@ class PushController:
     push_clearance: float = 0.008   # m from a fixture at which a push stops short
     guard_s: float = 0.1            # s between two checks of the hand while pushing
     max_travel: float = 0.2         # m of a face's push checked when choosing the hand orientation
+    max_drags: int = 2              # top-contact drags when the face toward G_i has no room
+    drag_s: float = 15.0            # s a drag may take
+    drag_min_s: float = 6.0         # s left at least to start a drag
+    drag_align: float = 0.7         # cos of the angle between a face's push and the way to G_i for a drag
 
     def __call__(self, backend, task: Task) -> Outcome:
         obj, goal = task.scene.object, task.goal
@@ -118,6 +123,7 @@ class PushController:
         hand_k = 0                      # which of the face's two hand orientations is in use
         s_raw_held = None               # the unlimited offset the held contact was chosen for
         guard_at = -np.inf              # time of the last look-ahead check
+        self._drags = 0                 # top-contact drags so far
         while True:
             X = observe(backend)
             e = X_G.translation[:2] - X.translation[:2]
@@ -194,6 +200,13 @@ class PushController:
                     continue
                 if within(goal, observe_mean(backend, 0.2), 0.85):
                     break               # in G_i already, and no room to push any closer
+                drag = self._recover(backend, task, X, f, u, dist, t0)
+                if drag is not None:
+                    face, cmd, blocked = None, None, set()
+                    progress.since = backend.time()
+                    if drag:
+                        break
+                    continue
                 blocked.add(face)
                 blocked_at = X.translation[:2].copy()
                 face = None
@@ -222,6 +235,13 @@ class PushController:
                         break
                     retreat(backend, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
                             q_null=self._posture)
+                    drag = self._recover(backend, task, X, f, u, dist, t0)
+                    if drag is not None:
+                        face, blocked = None, set()
+                        progress.since = backend.time()
+                        if drag:
+                            break
+                        continue
                     blocked.add(face)
                     blocked_at = X.translation[:2].copy()
                     face = None
@@ -314,6 +334,60 @@ class PushController:
                     >= self.clearance), None)
         if pre is None:
             return False
+        self._traverse(backend, task, X, R, pre.translation[:2], high)
+        servo(backend, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
+        servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
+              max_time=0.2, q_null=self._posture)
+        # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
+        # instead of beside the face.
+        p_E = backend.robot_state().X_WE.translation
+        return p_E[2] < z + 0.015 and float(np.linalg.norm(p_E[:2] - p_c)) < 0.03
+
+    def _recover(self, backend, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float) -> bool | None:
+        """Face f has no room to be pushed (no hand fits beside it, or the push ran the hand up to a
+        fixture): if f is the face that pushes toward G_i, drag the object from the top instead
+        (`_drag`, at most `max_drags` times). Whether the drag ended in G_i; None if no drag."""
+        if u is None or float(-f["n"] @ u) < self.drag_align or dist < self.margin * task.goal.pos_tol \
+                or self._drags >= self.max_drags:
+            return None
+        self._drags += 1
+        out = self._drag(backend, task, X, t0)
+        return None if out is None else out.success
+
+    def _drag(self, backend, task: Task, X: pin.SE3, t0: float) -> Outcome | None:
+        """Recovery when the face that pushes toward G_i has no room beside it (the object within a
+        hand's width of the wall or an obstacle, G_i away from it): a top contact needs no room
+        beside a face, so press on the top face and drag the object toward G_i as the pull does
+        (`PullController`). The hand orientation is the one the clearance check finds free over the
+        top and along the drag. The pull's outcome, or None if no orientation is free (or too
+        little time is left)."""
+        left = task.time_limit - (backend.time() - t0)
+        if left < self.drag_min_s:
+            return None
+        obj = task.scene.object
+        top = float(geometry.transform_points(X, obj.corners_O)[:, 2].max())
+        c = X.act(np.asarray(obj.center_O, dtype=float))[:2]
+        shift = np.append(task.goal.X.translation[:2] - X.translation[:2], 0.0)
+        best, best_d = None, -np.inf
+        faces = self._faces(X, np.asarray(obj.extents, dtype=float), obj.center_O)
+        for f in (faces[0], faces[2]):
+            R = hand_down(f["n"])
+            start = pin.SE3(R, np.append(c, top))
+            d = min(self._clear.distance(pin.SE3(R, np.append(c, top + 0.02))),
+                    self._clear.path_distance(start, pin.SE3(R, start.translation + shift), step=0.02))
+            if d > best_d:
+                best, best_d = R, d
+        if best_d < self.clearance:
+            return None
+        self._traverse(backend, task, X, best, c, top + 0.04)
+        servo(backend, pin.SE3(best, np.append(c, top + 0.01)), tol=0.006, speed=0.2, max_time=0.5,
+              q_null=self._posture)
+        sub = replace(task, robot_q=np.append(self._posture, 0.0), time_limit=min(left, self.drag_s))
+        return PullController()(backend, sub)
+
+    def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> None:
+        """Up to `high` (or higher, until clear of every fixture), turned to R, and across to
+        hover over `xy`."""
         tcp = backend.robot_state().X_WE
         if tcp.translation[2] < high:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
@@ -321,7 +395,7 @@ class PushController:
         # From far away (the first contact, or the arm far from the new face), joint space to a
         # posture hovering over the object: long Cartesian moves can stretch the arm into its joint
         # limits.
-        far = np.linalg.norm(pre.translation[:2] - tcp.translation[:2]) > 0.15 or self._first
+        far = np.linalg.norm(xy - tcp.translation[:2]) > 0.15 or self._first
         self._first = False
         if far and task.posture_at is not None:
             q = task.posture_at(X)
@@ -336,22 +410,15 @@ class PushController:
                 pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)),
                 pin.SE3(R, np.append(tcp.translation[:2], high))), self._clear.path_distance(
                 pin.SE3(R, np.append(tcp.translation[:2], high)),
-                pin.SE3(R, np.append(pre.translation[:2], high)))) < self.traverse_clearance:
+                pin.SE3(R, np.append(xy, high)))) < self.traverse_clearance:
             high += 0.02
         if tcp.translation[2] < high - 0.01:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
                   speed=0.3, max_time=0.3, q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(tcp.translation[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
               q_null=self._posture)
-        servo(backend, pin.SE3(R, np.append(pre.translation[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
+        servo(backend, pin.SE3(R, np.append(xy, high)), tol=0.015, speed=0.4, max_time=0.3,
               q_null=self._posture)
-        servo(backend, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
-        servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
-              max_time=0.2, q_null=self._posture)
-        # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
-        # instead of beside the face.
-        p_E = backend.robot_state().X_WE.translation
-        return p_E[2] < z + 0.015 and float(np.linalg.norm(p_E[:2] - p_c)) < 0.03
 
 
 PUSH = Primitive(
