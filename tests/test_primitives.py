@@ -175,6 +175,25 @@ def test_push_to_the_wall_past_an_obstacle_corner():
         assert np.linalg.norm(X.translation[:2] - goal.X.translation[:2]) < 0.02
 
 
+def test_push_drags_an_object_off_the_wall_by_its_top():
+    # The object lies 2 cm from the wall, G_i 6 cm away from it: the face to push is the one
+    # toward the wall, and no hand fits in a 2 cm gap. The push times out (8 cm left, max_drags=0
+    # as before the recovery) unless it drags the object from its top face; no robot link may
+    # touch the wall either way.
+    from extretarget.primitives.push import PushController
+
+    half = 0.5 * 0.158                                   # the cracker lying flat, along x
+    sc = Scene.model_validate(dict(name="t", object="cracker", wall={"x": 0.70, "yaw_deg": 0},
+        initial_pose={"xyz": [0.70 - 0.02 - half, 0.0, 0.03], "rpy_deg": [0, 0, 0]}))
+    assert abs(sc.object.extents[0] - 2 * half) < 1e-9
+    goal = _goal([0.70 - 0.02 - half - 0.06, 0.0, 0.03])
+    with SimBackend(sc, collision_force=None) as b:
+        out = PushController()(b, Task(goal=goal, scene=sc, time_limit=30.0))
+        assert b.contacts.summary()["robot_env"] == []
+        assert out.success, out.reason
+        assert goal.contains(b.object_pose())
+
+
 def test_surely_within_asks_the_mean_to_be_inside_by_two_standard_errors():
     """How the learned push decides it is done: on the frames of a short hold. A noise-free tracker
     (one frame repeated) gives `goal.contains`; 5 mm noise around a mean 1.9 cm off does not pass

@@ -21,7 +21,10 @@ and path of a re-contact is checked against the real hand and finger geometry (c
 `push_clearance.HandClearance`): the hand orientation and the standoff are the ones the check finds
 free, the traverse rises until it is clear, and a face the hand cannot get down beside (or push
 without running into a fixture) is given up. While pushing, the pose ahead of the hand is checked
-every centimetre of travel, and the push stops short of a fixture. Goals flush
+every centimetre of travel, and the push stops short of a fixture. When the face that pushes toward
+G_i has no room (the object within a hand's width of the wall or an obstacle, G_i away from it: the
+fingers would have to press on the fixture), the push drags the object from its top face instead, as
+the pull does (a top contact needs no room beside a face), then goes on pushing. Goals flush
 against a wall need nothing special: pushing into the wall uses it as a fence that squares the
 face. Done when the observed pose is well inside G_i and stays there.
 """
