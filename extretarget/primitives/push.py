@@ -337,7 +337,9 @@ class PushController:
                     >= self.clearance), None)
         if pre is None:
             return False
-        self._traverse(backend, task, X, R, pre.translation[:2], high)
+        high = self._traverse(backend, task, X, R, pre.translation[:2], high)
+        if not self._clear_descent(backend, pin.SE3(R, np.append(pre.translation[:2], high)), pre):
+            return False
         servo(backend, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
               max_time=0.2, q_null=self._posture)
@@ -382,15 +384,25 @@ class PushController:
                 best, best_d = R, d
         if best_d < self.clearance:
             return None
-        self._traverse(backend, task, X, best, c, top + 0.04)
-        servo(backend, pin.SE3(best, np.append(c, top + 0.01)), tol=0.006, speed=0.2, max_time=0.5,
+        high = self._traverse(backend, task, X, best, c, top + 0.04)
+        down = pin.SE3(best, np.append(c, top + 0.01))
+        if not self._clear_descent(backend, pin.SE3(best, np.append(c, high)), down):
+            return None
+        servo(backend, down, tol=0.006, speed=0.2, max_time=0.5,
               q_null=self._posture)
         sub = replace(task, robot_q=np.append(self._posture, 0.0), time_limit=min(left, self.drag_s))
         return PullController()(backend, sub)
 
-    def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> None:
+    def _clear_descent(self, backend, hover: pin.SE3, X_to: pin.SE3) -> bool:
+        """Settle at `hover` (the traverse's servos may end 1.5 cm off it, lagging their turn: a
+        hand body came down on an obstacle so, 1.8 cm of clearance checked at the hover pose),
+        then: is the straight path from where the hand really is down to X_to clear?"""
+        servo(backend, hover, tol=0.003, speed=0.2, max_time=1.0, q_null=self._posture)
+        return self._clear.path_distance(backend.robot_state().X_WE, X_to) >= self.clearance
+
+    def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> float:
         """Up to `high` (or higher, until clear of every fixture), turned to R, and across to
-        hover over `xy`."""
+        hover over `xy`; the hover height."""
         tcp = backend.robot_state().X_WE
         if tcp.translation[2] < high:
             servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
@@ -422,6 +434,7 @@ class PushController:
               q_null=self._posture)
         servo(backend, pin.SE3(R, np.append(xy, high)), tol=0.015, speed=0.4, max_time=0.3,
               q_null=self._posture)
+        return high
 
 
 PUSH = Primitive(
