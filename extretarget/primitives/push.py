@@ -396,11 +396,14 @@ class PushController:
     def _clear_descent(self, backend, hover: pin.SE3, X_to: pin.SE3) -> bool:
         """Settle at `hover` (the traverse's servos may end 1.5 cm off it, lagging their turn: a
         hand body came down on an obstacle so, 1.8 cm of clearance checked at the hover pose),
-        then: is the straight path from where the hand really is down to X_to clear? Not if the
-        hand cannot settle there (an arm at its limits stayed 3.7 cm off and, going down, did not
-        follow the line either: hand on the wall at 107 N)."""
-        return servo(backend, hover, tol=0.005, speed=0.2, max_time=1.0, q_null=self._posture) and \
-            self._clear.path_distance(backend.robot_state().X_WE, X_to) >= self.clearance
+        then: is the straight path from where the hand really is down to X_to clear, by
+        `clearance` plus how far the hand stayed off `hover`? A hand that cannot get to its target
+        does not follow the line down either (an arm at its limits stayed 3.7 cm off and came down
+        on the wall at 107 N)."""
+        servo(backend, hover, tol=0.003, speed=0.2, max_time=1.0, q_null=self._posture)
+        X = backend.robot_state().X_WE
+        off = float(np.linalg.norm(X.translation - hover.translation))
+        return self._clear.path_distance(X, X_to) >= self.clearance + off
 
     def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> float:
         """Up to `high` (or higher, until clear of every fixture), turned to R, and across to
