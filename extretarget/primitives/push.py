@@ -203,16 +203,10 @@ class PushController:
                     continue
                 if within(goal, observe_mean(backend, 0.2), 0.85):
                     break               # in G_i already, and no room to push any closer
-                drag = self._recover(backend, task, X, f, u, dist, t0)
-                if drag is not None:
-                    face, cmd, blocked = None, None, set()
-                    progress.since = backend.time()
-                    if drag:
-                        break
-                    continue
-                blocked.add(face)
-                blocked_at = X.translation[:2].copy()
-                face = None
+                drag, face, cmd, blocked, blocked_at = self._give_up_face(backend, task, X, f, u, dist, t0, face,
+                                                                          blocked, progress)
+                if drag:
+                    break
                 continue
             R = nearest_hand_yaw(self._hands(f)[hand_k], tcp.rotation)
             # Near the goal, small steps (the object coasts); the turning term only while far.
@@ -238,16 +232,10 @@ class PushController:
                         break
                     retreat(backend, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
                             q_null=self._posture)
-                    drag = self._recover(backend, task, X, f, u, dist, t0)
-                    if drag is not None:
-                        face, blocked = None, set()
-                        progress.since = backend.time()
-                        if drag:
-                            break
-                        continue
-                    blocked.add(face)
-                    blocked_at = X.translation[:2].copy()
-                    face = None
+                    drag, face, cmd, blocked, blocked_at = self._give_up_face(backend, task, X, f, u, dist, t0, face,
+                                                                              blocked, progress)
+                    if drag:
+                        break
                     continue
             backend.command_cartesian(pin.SE3(R, cmd), stiffness=K, q_null=self._posture)
             backend.step()
@@ -347,6 +335,17 @@ class PushController:
         # instead of beside the face.
         p_E = backend.robot_state().X_WE.translation
         return p_E[2] < z + 0.015 and float(np.linalg.norm(p_E[:2] - p_c)) < 0.03
+
+    def _give_up_face(self, backend, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float, face: int,
+                      blocked: set, progress: Progress):
+        """Face `face` cannot be pushed on: drag the object off by its top where that helps
+        (`_recover`). Returns (drag, face, cmd, blocked, blocked_at): a drag clears the blocked faces
+        and restarts the stall clock; without one the face stays blocked until the object has moved."""
+        drag = self._recover(backend, task, X, f, u, dist, t0)
+        if drag is not None:
+            progress.since = backend.time()
+            return drag, None, None, set(), X.translation[:2].copy()
+        return drag, None, None, blocked | {face}, X.translation[:2].copy()
 
     def _recover(self, backend, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float) -> bool | None:
         """Face f has no room to be pushed (no hand fits beside it, or the push ran the hand up to a
