@@ -268,7 +268,7 @@ def on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
     R = X.rotation
     i = int(np.argmax(np.abs(R[2, :])))
     axis = R[:, i] * np.sign(R[2, i])
-    if math.degrees(math.acos(min(1.0, axis[2]))) > max_tilt_deg:
+    if geometry.resting_tilt_deg(R) > max_tilt_deg:
         return X
     R_fix, _ = Rotation.align_vectors([[0.0, 0.0, 1.0]], [axis])
     R_new = R_fix.as_matrix() @ R

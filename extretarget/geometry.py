@@ -8,6 +8,8 @@ planner and the control ticks; SciPy stays for slerp. Quaternions are xyzw every
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 from scipy.spatial.transform import Rotation, Slerp
@@ -54,6 +56,12 @@ def box_corners(extents) -> np.ndarray:
 def transform_points(X_AB: pin.SE3, p_B: np.ndarray) -> np.ndarray:
     """Points (n, 3) given in B, expressed in A."""
     return p_B @ X_AB.rotation.T + X_AB.translation
+
+
+def resting_tilt_deg(R_WO: np.ndarray) -> float:
+    """How far a box with rotation R_WO is tipped off the face it rests on: its most vertical axis
+    from vertical, deg."""
+    return math.degrees(math.acos(min(1.0, float(np.max(np.abs(R_WO[2, :]))))))
 
 
 def rest_height(R_WO: np.ndarray, corners_O: np.ndarray) -> float:

@@ -131,9 +131,6 @@ class SimBackend:
         self.reset(seed=seed)
 
     # ------------------------------------------------------------------------------ world
-    def _call(self, fn, *args, **kw):
-        return fn(*args, physicsClientId=self.client, **kw)
-
     def _build(self) -> None:
         c = self.client
         # One stepSimulation call per torque update, split internally into `torque_hold` physics

@@ -28,8 +28,8 @@ import pinocchio as pin
 
 from .. import geometry
 from ..hardware import CARTESIAN_STIFFNESS
-from .base import (Outcome, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
-                   servo)
+from .base import (TOUCH_FORCE, Outcome, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean,
+                   retreat, servo)
 
 
 @dataclass
@@ -42,7 +42,7 @@ class PullController:
     tip_deg: float = 4.0            # the object tipping this far off its face: the drag lets go
     regrip_back: float = 0.035      # m toward the trailing edge the hand presses anew after a tip
     regrips: int = 2
-    touch_force: float = 2.0        # N: contact detected
+    touch_force: float = TOUCH_FORCE  # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
 
@@ -54,12 +54,10 @@ class PullController:
         X = backend.observe_object()
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = backend.robot_state().X_WE
-        touched = servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)),
-                        tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
-                        until=lambda s: backend.contact_force("object") > self.touch_force)
-        if not touched or backend.contact_force("object") <= self.touch_force:
+        z_contact = self._press_down(backend, task,
+                                     pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)), K)
+        if z_contact is None:
             return Outcome(False, "pull: no contact with the top face (contact requirement 'top')")
-        z_contact = backend.robot_state().X_WE.translation[2]
         t0 = backend.time()
         target = backend.robot_state().X_WE.copy()
         depth = self.press
@@ -92,7 +90,7 @@ class PullController:
             # times its height outweighs the lever of the press and the weight: stop pulling (the
             # target back at the hand) until it rocks back onto its face, then press again nearer
             # the trailing edge (a longer lever), `regrips` times.
-            tilt = tilt_deg(X_smooth)
+            tilt = geometry.resting_tilt_deg(X_smooth.rotation)
             if tilt > self.tip_deg:
                 tipping = True
             elif tipping and tilt < 0.5 * self.tip_deg:
@@ -150,16 +148,16 @@ class PullController:
         over = pin.SE3(tcp.rotation, np.append(p_W[:2], lift.translation[2]))
         servo(backend, over, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
         down = pin.SE3(tcp.rotation, np.append(p_W[:2], tcp.translation[2] - 0.03))
-        touched = servo(backend, down, tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
+        return self._press_down(backend, task, down, K)
+
+    def _press_down(self, backend, task: Task, X_down: pin.SE3, K) -> float | None:
+        """Down toward X_down until the fingers feel the object: the TCP height of the contact, or
+        None if they found none."""
+        touched = servo(backend, X_down, tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
                         until=lambda s: backend.contact_force("object") > self.touch_force)
         if not touched or backend.contact_force("object") <= self.touch_force:
             return None
         return float(backend.robot_state().X_WE.translation[2])
-
-
-def tilt_deg(X_WO: pin.SE3) -> float:
-    """How far the object is tipped off the face it rests on: its most vertical axis from vertical."""
-    return math.degrees(math.acos(min(1.0, float(np.max(np.abs(X_WO.rotation[2, :]))))))
 
 
 PULL = Primitive(
