@@ -9,6 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
+#: rad, how far inside each arm joint's URDF limits retarget_q keeps its configurations: robot.yaml's
+#: fence refuses a joint target within `safety.joint_margin` (default 0.05 rad) of a limit, and a
+#: tracked joint passes its target by a little; an FR3 posture at 0.032 rad from joint 7's limit was
+#: refused on robot-sim (avoidance, cereal, 07a0c94).
+PLAN_JOINT_MARGIN = 0.07
+
 #: m, the hand's full opening: the datasheet's 80 mm stroke (each URDF finger joint 0..0.04 m; the
 #: authors' gripper action is the total gap in [0, 0.08] m).
 MAX_WIDTH = 0.08

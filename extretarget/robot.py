@@ -52,7 +52,7 @@ import pinocchio as pin
 import pybullet_data
 
 from .geometry import box_corners, transform_points
-from .hardware import MAX_WIDTH
+from .hardware import MAX_WIDTH, PLAN_JOINT_MARGIN
 
 PANDA_DIR = Path(pybullet_data.getDataPath()) / "franka_panda"
 
@@ -186,6 +186,15 @@ def robot_model(name: str = "panda") -> RobotModel:
                       X_FT=data.oMf[flange].actInv(data.oMf[tcp]))
 
 
+@functools.cache
+def operating_limits(name: str = "panda") -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) of x (7 arm joints, width) that retarget_q and the primitives keep to: the
+    URDF limits, the arm joints PLAN_JOINT_MARGIN inside them."""
+    p = robot_model(name)
+    margin = np.r_[np.full(ARM_DOF, PLAN_JOINT_MARGIN), 0.0]
+    return p.lower + margin, p.upper - margin
+
+
 def pin_q(x: np.ndarray) -> np.ndarray:
     """Pinocchio configuration (9) of a user configuration x (7 arm joints + width)."""
     q = np.empty(9)
@@ -226,7 +235,7 @@ class RobotWorld:
         self.robot = p
         self.model = p.model
         self.data = p.model.createData()
-        self.lower, self.upper = p.lower, p.upper
+        self.lower, self.upper = operating_limits(model)
         self.activation = activation
         geom = p.geom.copy()
         gid = {link: p.link_geoms(link) for link in _ENV_LINKS + ("link0",)}

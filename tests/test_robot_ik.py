@@ -8,6 +8,8 @@ import numpy as np
 import pinocchio as pin
 import pybullet as pb
 import pytest
+
+from extretarget.hardware import PLAN_JOINT_MARGIN
 from scipy.spatial.transform import Rotation
 
 from extretarget.geometry import transform_points
@@ -284,9 +286,10 @@ def test_joint_limit_violation_is_reported(scene, ik):
     X = wall_pose(scene, [0.45, 0.0], 0.0)
     r = ik.solve("antipodal", X)
     q = r.q.copy()
-    q[3] = 0.2                       # joint 4 upper limit is 0
+    q[3] = 0.2                       # joint 4: above its URDF limit (0) and the operating range's
     res = ik.check("antipodal", q, X)
-    assert res["joint_limits_deg"] == pytest.approx(np.degrees(0.2), abs=1e-6)
+    assert ik.world.upper[3] == pytest.approx(-PLAN_JOINT_MARGIN)
+    assert res["joint_limits_deg"] == pytest.approx(np.degrees(0.2 + PLAN_JOINT_MARGIN), abs=1e-6)
     q = r.q.copy()
     q[7] = 0.09                      # wider than the hand opens
     assert ik.check("antipodal", q, X)["joint_limits_mm"] == pytest.approx(10.0, abs=1e-6)

@@ -17,7 +17,8 @@ from extretarget.formats.models import HOME_Q
 from extretarget.evaluate.retarget import PyBulletChecker, check_plan
 from extretarget.retarget.plan import build_plan
 from extretarget.retarget.robot_ik import RobotIK
-from extretarget.robot import (FINGERTIP_Z_F, TCP_Z_H, RobotModelUnavailable,
+from extretarget.hardware import PLAN_JOINT_MARGIN
+from extretarget.robot import (operating_limits, FINGERTIP_Z_F, TCP_Z_H, RobotModelUnavailable,
                                description, pin_q, robot_model)
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -191,25 +192,27 @@ def test_push_pivot_grasp_plan_solves_for_the_fr3_within_its_limits(fr3):
             assert np.all(q >= fr3.lower) and np.all(q <= fr3.upper)
 
 
-def test_retarget_q_respects_fr3_limits_where_the_panda_would_not(fr3):
-    """Close to the base the Panda's `top` solution bends joint 4 to -3.14 rad, past the FR3's
-    -3.077: the FR3 solve finds another posture inside its own limits; a configuration outside only
-    the FR3's joint-6 range is flagged by the FR3's check alone."""
+def test_retarget_q_keeps_each_models_own_limits(fr3):
+    """Close to the base a `top` solution bends joint 4 far (the Panda's reached -3.14 rad before
+    the operating margin, past the FR3's -3.077): each model's solve stays inside its own operating
+    range; a configuration outside only the FR3's joint-6 range is flagged by the FR3's check alone."""
     from test_robot import make_scene
     base = make_scene(wall_x=1.2)
     ik = {m: RobotIK(base.with_robot_model(m)) for m in ("panda", "fr3")}
     assert ik["fr3"].world.robot is fr3
     for x in (0.20, 0.25):
         X = pin.SE3(np.eye(3), np.array([x, 0.0, 0.03]))
-        rp, rf = ik["panda"].solve("top", X, seed=0), ik["fr3"].solve("top", X, seed=0)
-        assert rp.success and rf.success
-        assert np.max(np.maximum(fr3.lower - rp.q, rp.q - fr3.upper)) > 0.05
-        assert np.all(rf.q >= fr3.lower) and np.all(rf.q <= fr3.upper)
-        assert rf.residuals["joint_limits_deg"] == 0.0 and max(rf.residuals.values()) <= 1.0
+        for m in ("panda", "fr3"):
+            r = ik[m].solve("top", X, seed=0)
+            lo, hi = operating_limits(m)
+            assert r.success
+            assert np.all(r.q >= lo - 1e-9) and np.all(r.q <= hi + 1e-9)
+            assert r.residuals["joint_limits_deg"] == 0.0 and max(r.residuals.values()) <= 1.0
     q_bad = np.r_[HOME_Q, 0.04]
     q_bad[5] = 0.2                     # inside the Panda's joint 6 (>= -0.0873), below the FR3's 0.4398
     X = pin.SE3(np.eye(3), np.array([0.45, 0.0, 0.03]))
-    assert ik["fr3"].check("top", q_bad, X)["joint_limits_deg"] == pytest.approx(np.degrees(0.4398 - 0.2))
+    assert ik["fr3"].check("top", q_bad, X)["joint_limits_deg"] == pytest.approx(
+        np.degrees(0.4398 + PLAN_JOINT_MARGIN - 0.2))
     assert ik["panda"].check("top", q_bad, X)["joint_limits_deg"] == 0.0
 
 

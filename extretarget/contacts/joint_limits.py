@@ -1,4 +1,5 @@
-"""Joint limits: the 7 arm joints within the URDF limits, the gripper width within 0..0.08 m."""
+"""Joint limits: the 7 arm joints within their operating range (`robot.operating_limits`: inside
+the URDF limits by a margin), the gripper width within 0..0.08 m."""
 
 from __future__ import annotations
 

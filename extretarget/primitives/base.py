@@ -84,11 +84,22 @@ def hand_down(x_axis_W) -> np.ndarray:
     return np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]])
 
 
-def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray) -> np.ndarray:
+def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray, q7: float | None = None,
+                     q7_range: tuple[float, float] | None = None) -> np.ndarray:
     """The target, or the target turned 180 deg about its z (the hand is symmetric), whichever is
-    closer to the current hand orientation (so the wrist never spins half a turn)."""
+    closer to the current hand orientation (so the wrist never spins half a turn). Given the wrist
+    joint's angle q7 and its range, the closer one that keeps joint 7 in range: a turn of the hand
+    about its z turns joint 7 by as much, and nearest turns alone wound an FR3's joint 7 into its
+    limit over a long push."""
     flipped = R_target @ np.diag([-1.0, -1.0, 1.0])
-    return min((R_target, flipped), key=lambda R: np.linalg.norm(pin.log3(R_now.T @ R)))
+    turns = sorted(((pin.log3(R_now.T @ R), k) for k, R in enumerate((R_target, flipped))),
+                   key=lambda t: float(t[0] @ t[0]))
+    if q7 is not None:
+        lo, hi = q7_range
+        for w, k in turns:
+            if lo <= q7 + w[2] <= hi:
+                return (R_target, flipped)[k]
+    return (R_target, flipped)[turns[0][1]]
 
 
 def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,

@@ -38,6 +38,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..robot import operating_limits
 from .pull import PullController
 from .push_clearance import HandClearance
 from .base import (Outcome, PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
@@ -123,6 +124,8 @@ class PushController:
         observe = PoseFilter(self.filter_tau)
         # the hand geometry against this scene's fixtures, built once per push
         self._clear = HandClearance(task.scene)
+        lo, hi = operating_limits(task.scene.robot.model)
+        q7_range = (float(lo[6]), float(hi[6]))
         hand_k = 0                      # which of the face's two hand orientations is in use
         s_raw_held = None               # the unlimited offset the held contact was chosen for
         guard_at = -np.inf              # time of the last look-ahead check
@@ -190,7 +193,8 @@ class PushController:
                 tilt = float(np.clip(heading, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
-            tcp = backend.robot_state().X_WE
+            state = backend.robot_state()
+            tcp, q7 = state.X_WE, float(state.q[6])
             off = p_c - tcp.translation[:2]
             far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
@@ -198,7 +202,7 @@ class PushController:
                 cmd, guard_at = None, -np.inf
                 k = self._free_hand(f, p_c, z, travel=float(np.clip(e @ -f["n"], 0.0, self.max_travel)))
                 if k is not None and self._recontact(backend, task, X, f, p_c, z,
-                                                     nearest_hand_yaw(self._hands(f)[k], tcp.rotation)):
+                                                     nearest_hand_yaw(self._hands(f)[k], tcp.rotation, q7, q7_range)):
                     hand_k = k
                     continue
                 if within(goal, observe_mean(backend, 0.2), 0.85):
@@ -208,7 +212,7 @@ class PushController:
                 if drag:
                     break
                 continue
-            R = nearest_hand_yaw(self._hands(f)[hand_k], tcp.rotation)
+            R = nearest_hand_yaw(self._hands(f)[hand_k], tcp.rotation, q7, q7_range)
             # Near the goal, small steps (the object coasts); the turning term only while far.
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
             turn_need = f["b"] * abs(turn_by) if not near or turning else 0.0
