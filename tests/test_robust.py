@@ -89,3 +89,27 @@ def test_pull_of_a_tall_box_that_tips_presses_again_nearer_its_trailing_edge():
                                        posture_at=ik_posture(ik, 0)))
         assert out.success, out.reason
         assert goal.contains(b.object_pose())
+
+
+def test_storage_pull_slides_along_a_wall_that_stands_nearer_than_believed():
+    # A tuning-split trial of the storage family under the realistic model error: the true wall
+    # 7.8 mm nearer and turned 1 deg. Before: the drag, still aimed into the wall, pressed the box
+    # on it, wall friction held it 1.5 cm short along the wall at 53 N ("pull ended 2.6 cm, 2 deg
+    # from G_i"); the pull now slides it along the wall once it stops moving toward it.
+    from pathlib import Path
+
+    from extretarget.execute import run_trial
+
+    root = Path(__file__).resolve().parents[1]
+    perturb = {"friction": {"ground": 1.0358650340262199, "wall": 1.0665630400326536,
+                            "obstacles": 1.2838380220914622, "fingers": 0.979016085674113},
+               "mass": 0.7343672703849308, "noise": [0.005, 2.0], "latency": 0.05, "drop": 0.0,
+               "size": [-0.00024278934774264477, 0.0025355383907497055, -0.00034042642023559416],
+               "wall": [-0.00779855692716872, 1.0220877734971503]}
+    variant = {"wall": [0.01656375967559878, 1.275137214332247],
+               "obstacles": [[0.0032314258612203845, -0.002779243286215689]],
+               "start": [-0.013835520920153853, 0.004148522768178758, -8.625381070395788], "goal_with": "wall"}
+    r = run_trial(root / "demos" / "storage.yaml", root / "scenes" / "storage_test.yaml", object="cracker",
+                  seed=1055031803, pose_noise=(0.005, 2.0), perturb=perturb, variant=variant)
+    assert r.success, r.failure_reason
+    assert r.steps[-1].primitive == "pull" and r.steps[-1].final_pos_err < 0.02

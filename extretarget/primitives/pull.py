@@ -15,7 +15,13 @@ box tips `tip_deg`, the drag lets go until it rocks back, then the fingers press
 `regrip_back` nearer the trailing edge (`regrip`). The press is set by the impedance offset, not
 by `contact_force`: a Franka's wrench estimate is biased and noisy at these forces. The drag
 is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
-remaining yaw error (the pressed patch carries the object's yaw). Then it releases upward.
+remaining yaw error (the pressed patch carries the object's yaw). A G_i against the wall is where
+the robot believes the wall is: where the true wall stands nearer, the object stops short against
+it, and a drag still aimed into it presses the object on the wall, whose friction then held it
+from sliding along (storage under wall error: stuck 1.5 cm short along the wall at 53 N). So an
+object near the wall that stops moving toward it for `wall_stall_s` is taken to be against it:
+from then on the drag slides it along the wall only, and the wall's normal leaves the stopping
+test (the final check is still the whole G_i ball). Then it releases upward.
 """
 
 from __future__ import annotations
@@ -44,6 +50,9 @@ class PullController:
     regrips: int = 2
     touch_force: float = TOUCH_FORCE  # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
+    wall_near: float = 0.02         # m from the believed wall an object may be against the true one
+    wall_stall_s: float = 0.5       # s without `wall_stall` of motion toward the wall: against it
+    wall_stall: float = 0.002       # m
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
 
     def __call__(self, backend, task: Task) -> Outcome:
@@ -65,9 +74,18 @@ class PullController:
         p_OE = None                         # where on the top face the hand presses (object frame)
         tipping, speed, regrips = False, self.speed, 0
         lost = 0
+        wall = task.scene.wall
+        n_W = None if wall is None else wall.normal_W[:2]     # from the wall toward the robot
+        against_wall, window = False, _Window(t0)
         while True:
             X = backend.observe_object()
             e = X_G.translation[:2] - X.translation[:2]
+            if n_W is not None:
+                moved = window.add(backend.time(), X.translation[:2], self.wall_stall_s)
+                if moved is not None and not against_wall:
+                    against_wall = self._stopped_at_wall(task, X, e, n_W, moved)
+                if against_wall and e @ n_W < 0.0:
+                    e = e - (e @ n_W) * n_W               # along the wall only
             dist = float(np.linalg.norm(e))
             yaw_err = float(pin.log3(X_G.rotation @ X.rotation.T)[2])
             if (dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg
@@ -132,6 +150,13 @@ class PullController:
                            {"pos_err": pos, "rot_err_deg": rot})
         return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot})
 
+    def _stopped_at_wall(self, task: Task, X: pin.SE3, e, n_W, moved) -> bool:
+        """The drag aims into the wall, the object is near where the wall is believed to be, and it
+        moved less than `wall_stall` toward the wall from one window of tracker poses to the next."""
+        if -float(e @ n_W) <= 0.3 * float(np.linalg.norm(e)) or task.scene.wall_clearance(X) > self.wall_near:
+            return False
+        return -float(moved @ n_W) < self.wall_stall
+
     def regrip(self, backend, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K) -> float | None:
         """Lift the fingers off the top face, move them `regrip_back` against the drag direction
         (kept 1.5 cm inside the catalogue's top face) and press again; the new contact height, or
@@ -158,6 +183,25 @@ class PullController:
         if not touched or backend.contact_force("object") <= self.touch_force:
             return None
         return float(backend.robot_state().X_WE.translation[2])
+
+
+class _Window:
+    """Means of the tracked position over consecutive windows of a given length: how far the object
+    moved between the last two (tracker noise averaged down: 5 mm per frame, ~1.3 mm over 0.5 s)."""
+
+    def __init__(self, t0: float):
+        self.t0, self.sum, self.n, self.last = t0, np.zeros(2), 0, None
+
+    def add(self, t: float, p, length: float):
+        """Add a sample; at the end of a window, the displacement of its mean from the previous
+        window's (None before two windows have ended)."""
+        self.sum += p
+        self.n += 1
+        if t - self.t0 < length:
+            return None
+        mean, last = self.sum / self.n, self.last
+        self.t0, self.sum, self.n, self.last = t, np.zeros(2), 0, mean
+        return None if last is None else mean - last
 
 
 PULL = Primitive(

@@ -212,7 +212,8 @@ class PushController:
                 if drag:
                     break
                 continue
-            R = nearest_hand_yaw(self._hands(f)[hand_k], tcp.rotation, q7, q7_range)
+            # in contact: the orientation nearest the hand's (a half turn is made only in the air)
+            R = nearest_hand_yaw(self._hands(f)[hand_k], tcp.rotation)
             # Near the goal, small steps (the object coasts); the turning term only while far.
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
             turn_need = f["b"] * abs(turn_by) if not near or turning else 0.0
