@@ -113,3 +113,18 @@ def test_storage_pull_slides_along_a_wall_that_stands_nearer_than_believed():
                   seed=1055031803, pose_noise=(0.005, 2.0), perturb=perturb, variant=variant)
     assert r.success, r.failure_reason
     assert r.steps[-1].primitive == "pull" and r.steps[-1].final_pos_err < 0.02
+
+
+def test_pull_never_targets_the_tcp_below_the_ground():
+    # A press is a target below the contact height; robot-sim refused one at z = 0 (the robot's
+    # workspace fence ends at the ground) when a flung box was dragged.
+    sc = ev.pull_scenario("wafer", np.random.default_rng(0))
+    with SimBackend(sc.scene) as b:
+        zs = []
+        command = b.command_cartesian
+        b.command_cartesian = lambda X, **kw: (zs.append(float(X.translation[2])), command(X, **kw))[1]
+        X = b.robot_state().X_WE
+        down = type(X)(X.rotation, np.append(X.translation[:2] + 0.3, -0.05))   # away from the box
+        ctl = PullController()
+        assert ctl._press_down(b, Task(goal=sc.goal, scene=sc.scene), down, np.full(6, 1500.0)) is None
+        assert zs and min(zs) >= ctl.min_target_z - 1e-12

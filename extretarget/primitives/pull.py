@@ -50,6 +50,7 @@ class PullController:
     regrips: int = 2
     touch_force: float = TOUCH_FORCE  # N: contact detected
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
+    min_target_z: float = 0.005     # m, the lowest TCP target of a press
     wall_near: float = 0.02         # m from the believed wall an object may be against the true one
     wall_stall_s: float = 0.5       # s without `wall_stall` of motion toward the wall: against it
     wall_stall: float = 0.002       # m
@@ -132,7 +133,9 @@ class PullController:
             lag = p[:2] - tcp.translation[:2]
             if np.linalg.norm(lag) > 0.02:
                 p[:2] = tcp.translation[:2] + 0.02 * lag / np.linalg.norm(lag)
-            p[2] = z_contact - depth
+            # A press target, not a place: yet never below the ground, where a robot's workspace
+            # fence ends (robot-sim refused a drag of a flung box at z = 0).
+            p[2] = max(z_contact - depth, self.min_target_z)
             dyaw = float(np.clip(yaw_err, -0.5 * backend.control_dt, 0.5 * backend.control_dt))
             R = geometry.yaw_rotation(dyaw) @ target.rotation
             target = pin.SE3(R, p)
@@ -178,6 +181,8 @@ class PullController:
     def _press_down(self, backend, task: Task, X_down: pin.SE3, K) -> float | None:
         """Down toward X_down until the fingers feel the object: the TCP height of the contact, or
         None if they found none."""
+        X_down = pin.SE3(X_down.rotation, np.append(X_down.translation[:2],
+                                                    max(float(X_down.translation[2]), self.min_target_z)))
         touched = servo(backend, X_down, tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
                         until=lambda s: backend.contact_force("object") > self.touch_force)
         if not touched or backend.contact_force("object") <= self.touch_force:
