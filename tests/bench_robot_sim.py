@@ -63,6 +63,15 @@ def pybullet_trial(task: str, scene: str, obj: str, seed: int = 0) -> dict:
     return json.loads(run_trial(demo, scene_path, object=obj, seed=seed).model_dump_json())
 
 
+def _timing(truth: dict | None) -> str:
+    """robot-sim's own record of the command stream: a loaded machine starves the 1 kHz loop, the
+    simulated arm then runs on stale torques (a real FCI would stop with a communication reflex),
+    so a trial with gaps is not a test of the primitives."""
+    if not truth:
+        return ""
+    return f"stale torque ticks max {truth.get('max_stale_torque_ticks')}, command gaps {truth.get('command_gaps')}"
+
+
 def _summary(trial: dict | None) -> str:
     if trial is None:
         return "no trial (crashed)"
@@ -102,7 +111,8 @@ def test_table1_on_robot_sim():
             console.print(f"{task:15s} {obj:10s} robot-sim {'ok' if ok else 'FAIL'} "
                           f"({_summary(row['trial']) if row['trial'] else row['error']}; "
                           f"truth: {row['truth'] and row['truth']['reason']}) "
-                          f"pybullet {_summary(row['pybullet'])}  [{time.time() - t:.0f} s wall]", highlight=False)
+                          f"pybullet {_summary(row['pybullet'])}  [{time.time() - t:.0f} s wall; "
+                          f"{_timing(row['truth'])}]", highlight=False)
     rows = [json.loads(line) for line in log.read_text().splitlines()]
     table = Table(title="Table I on robot-sim (MuJoCo) vs PyBullet, 1 trial per object, seed 0 "
                         "(loaded 2-core machine)")
@@ -119,8 +129,8 @@ def test_table1_on_robot_sim():
     for r in rows:
         if not (r["truth"] and r["truth"]["success"]):
             console.print(f"  {r['task']}/{r['object']}: {_summary(r['trial'])} | truth: "
-                          f"{r['truth'] and r['truth']['reason']} | PyBullet: {_summary(r['pybullet'])}",
-                          highlight=False)
+                          f"{r['truth'] and r['truth']['reason']} | PyBullet: {_summary(r['pybullet'])} | "
+                          f"{_timing(r['truth'])}", highlight=False)
 
 
 # ------------------------------------------------------------------------------------ the pivot
