@@ -38,6 +38,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..backends.control import tcp_pose
 from ..robot import operating_limits
 from .pull import PullController
 from .push_clearance import HandClearance
@@ -409,6 +410,11 @@ class PushController:
         off = float(np.linalg.norm(X.translation - hover.translation))
         return self._clear.path_distance(X, X_to) >= self.clearance + off
 
+    def _joint_path_clear(self, q_from, q_to, samples: int = 12) -> bool:
+        """The hand clears every fixture by `traverse_clearance` along the joint-space line."""
+        return all(self._clear.distance(tcp_pose(q_from + s * (np.asarray(q_to) - q_from))) >= self.traverse_clearance
+                   for s in np.linspace(0.0, 1.0, samples))
+
     def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> float:
         """Up to `high` (or higher, until clear of every fixture), turned to R, and across to
         hover over `xy`; the hover height."""
@@ -425,7 +431,11 @@ class PushController:
             q = task.posture_at(X)
             if q is not None:
                 self._posture = q
-                move_joints(backend, q, speed=2.0)
+                # A joint-space line is not a straight TCP path: from a hand just lifted off the
+                # ground beside the object it swept the hand into an obstacle (retrieval, 50 N).
+                # Only along a line the hand clears the fixtures on.
+                if self._joint_path_clear(backend.robot_state().q, q):
+                    move_joints(backend, q, speed=2.0)
         tcp = backend.robot_state().X_WE
         high = max(high, tcp.translation[2])
         # The traverse: the hand turns first, where it is, then crosses (a turn while crossing
