@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 import pinocchio as pin
@@ -54,6 +55,10 @@ class PullController:
     wall_near: float = 0.02         # m from the believed wall an object may be against the true one
     wall_stall_s: float = 0.5       # s without `wall_stall` of motion toward the wall: against it
     wall_stall: float = 0.002       # m
+    # Optional: whether the hand at a pose is too close to a fixture (the push's drag passes its
+    # clearance check); checked every `guard_s` while dragging, a hand too close ends the drag.
+    guard: Callable[[pin.SE3], bool] | None = None
+    guard_s: float = 0.1
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
 
     def __call__(self, backend, task: Task) -> Outcome:
@@ -78,6 +83,7 @@ class PullController:
         wall = task.scene.wall
         n_W = None if wall is None else wall.normal_W[:2]     # from the wall toward the robot
         against_wall, window = False, _Window(t0)
+        guard_at = -np.inf
         while True:
             X = backend.observe_object()
             e = X_G.translation[:2] - X.translation[:2]
@@ -102,6 +108,10 @@ class PullController:
             if lost * backend.control_dt > 0.3:
                 return Outcome(False, "pull: lost the top contact while dragging")
             tcp = backend.robot_state().X_WE
+            if self.guard is not None and backend.time() - guard_at >= self.guard_s:
+                guard_at = backend.time()
+                if self.guard(tcp):
+                    return Outcome(False, f"pull: the hand came close to a fixture ({dist * 100:.1f} cm from G_i)")
             X_smooth = X_f(backend)
             p_now = X_smooth.actInv(tcp.translation)
             p_OE = p_now if p_OE is None else p_OE
@@ -123,6 +133,11 @@ class PullController:
                     continue
                 p_OE = p_now
             if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
+                if depth >= self.max_press:
+                    # sliding on under the deepest press: the object is stuck, and the hand would
+                    # slide on over its top into whatever holds it (a wall at 76 N in retrieval)
+                    return Outcome(False, f"pull: the object stays put under the deepest press "
+                                          f"({dist * 100:.1f} cm from G_i)")
                 p_OE, depth = p_now, min(depth + self.press_step, self.max_press)
             step = 0.0 if tipping else min(speed * backend.control_dt, dist)
             p = target.translation.copy()
@@ -154,9 +169,14 @@ class PullController:
         return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot})
 
     def _stopped_at_wall(self, task: Task, X: pin.SE3, e, n_W, moved) -> bool:
-        """The drag aims into the wall, the object is near where the wall is believed to be, and it
-        moved less than `wall_stall` toward the wall from one window of tracker poses to the next."""
-        if -float(e @ n_W) <= 0.3 * float(np.linalg.norm(e)) or task.scene.wall_clearance(X) > self.wall_near:
+        """The drag aims into the wall by no more than G_i's tolerance, the object is near where the
+        wall is believed to be, and it moved less than `wall_stall` toward the wall from one window
+        of tracker poses to the next. (An object stuck farther off is not slid along: on a stuck
+        retrieval box the fingers slid over its top into an obstacle.)"""
+        into = -float(e @ n_W)
+        # the shortfall toward the wall within G_i's tolerance: a wall error, not a stuck object
+        if into <= 0.3 * float(np.linalg.norm(e)) or into > task.goal.pos_tol or \
+                task.scene.wall_clearance(X) > self.wall_near:
             return False
         return -float(moved @ n_W) < self.wall_stall
 

@@ -396,7 +396,9 @@ class PushController:
         servo(backend, down, tol=0.006, speed=0.2, max_time=0.5,
               q_null=self._posture)
         sub = replace(task, robot_q=np.append(self._posture, 0.0), time_limit=min(left, self.drag_s))
-        return PullController()(backend, sub)
+        # the drag watches the hand as the push does: the object may stop short of G_i (against
+        # an obstacle or the wall) while the hand slides on toward it (the wall at 90 N)
+        return PullController(guard=lambda X_WE: self._clear.distance(X_WE) < self.push_clearance)(backend, sub)
 
     def _clear_descent(self, backend, hover: pin.SE3, X_to: pin.SE3) -> bool:
         """Settle at `hover` (the traverse's servos may end 1.5 cm off it, lagging their turn: a
