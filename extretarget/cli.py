@@ -188,6 +188,12 @@ def execute(
             fail(str(e))
     if push_policy is not None and not push_policy.is_file():
         fail(f"--push-policy: policy not found: {push_policy}")
+    if video is not None:
+        from .render import check_video_path
+        try:
+            check_video_path(video)
+        except ValueError as e:
+            fail(str(e))
     for path in (output, video):
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)

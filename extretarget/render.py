@@ -46,6 +46,20 @@ def robot_and_object(world, height: float = 0.3, distance: float = 1.6) -> dict:
             "yaw": 60.0, "pitch": -25.0}
 
 
+def check_video_path(path: str | Path) -> None:
+    """ValueError (a one-line message) unless a rollout can be written to `path`: checked before the
+    trial runs, not after a minute of rendering."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ValueError(f"--video {path}: a rollout is written as .gif or .mp4, not {suffix or 'no suffix'!r}")
+    if suffix == ".mp4":
+        try:
+            import imageio_ffmpeg  # noqa: F401
+        except ImportError:
+            raise ValueError(f"--video {path}: an MP4 needs imageio's ffmpeg plugin "
+                             f"(pip install 'imageio[ffmpeg]'); a .gif needs nothing more") from None
+
+
 class Recorder:
     """Collects frames at `fps` of simulated time while attached to a SimBackend; `save` writes a
     GIF (or MP4 if the name ends in .mp4 and imageio's ffmpeg plugin is installed). The camera is

@@ -36,3 +36,21 @@ def test_writing_a_plan_to_a_device_writes_through_it(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "steps:" in out and not fifo.with_name("plan.fifo.tmp").exists()
     assert not fifo.is_file()               # still the fifo, not replaced by a file
+
+
+def test_a_video_that_cannot_be_written_fails_before_the_trial(tmp_path):
+    # before: an .mp4 without imageio's ffmpeg plugin failed with a traceback after the whole
+    # rollout had been rendered (a minute); an .avi likewise
+    for name in ("rollout.avi", "rollout"):
+        out = tmp_path / "sub" / name
+        r = _run("execute", "demos/grasping_pivot.yaml", "scenes/grasping_pivot_test.yaml", "--video", str(out))
+        assert r.returncode == 2, r.stderr
+        lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+        assert len(lines) == 1 and "--video" in lines[0] and ".gif" in lines[0], r.stderr
+        assert "Traceback" not in r.stderr and not out.exists() and not out.parent.exists()
+    try:
+        import imageio_ffmpeg  # noqa: F401
+    except ImportError:
+        r = _run("execute", "demos/grasping_pivot.yaml", "scenes/grasping_pivot_test.yaml", "--video",
+                 str(tmp_path / "rollout.mp4"))
+        assert r.returncode == 2 and "imageio[ffmpeg]" in r.stderr and "Traceback" not in r.stderr, r.stderr

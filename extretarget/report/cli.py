@@ -132,7 +132,11 @@ def rerun(
     """Run one recorded trial again alone: its drawn scene, model error, seed and options."""
     from .rerun import find_record, rerun as rerun_record
 
+    from ..render import check_video_path
+
     try:
+        if video is not None:
+            check_video_path(video)
         record = find_record(results, key)
         result = rerun_record(record, video=video)
     except (FormatError, ValueError) as e:
