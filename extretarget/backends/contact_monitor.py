@@ -6,8 +6,9 @@ the wall or an obstacle above `limit` N (20 N) ends the trial as a collision (`R
 below that, the peak force and the time in contact are recorded per (link, body) pair. The object
 striking an obstacle is recorded the same way (not a failure: the task goal judges its result).
 
-One `getContactPoints()` call per control tick returns every contact of the last physics step; its
-few points are summed per pair in Python (no Python per physics step).
+One `getContactPoints()` call per control tick returns the robot's contacts of the last physics
+step (one more the object's, if the scene has obstacles); their few points are summed per pair in
+Python (no Python per physics step).
 """
 
 from __future__ import annotations
@@ -57,31 +58,37 @@ class ContactMonitor:
         self.object_obstacle: dict[int, PairStat] = {}
 
     def tick(self, t: float) -> None:
-        forces: dict[tuple[str, int, int], float] = {}
-        for cp in pb.getContactPoints(physicsClientId=self.client):
-            a, b, f = cp[1], cp[2], cp[9] * self.force_scale
-            if f <= 0.0:
-                continue
-            if b == self.robot or b == self.object:      # order the pair (robot/object, other)
-                a, b, la = b, a, cp[4]
-            else:
-                la = cp[3]
-            if a == self.robot and b in self.env:
-                k = ("r", la, b)
-            elif a == self.object and b in self.obstacles:
-                k = ("o", -1, b)
-            else:
-                continue
-            forces[k] = forces.get(k, 0.0) + f
-        for (kind, link, body), f in forces.items():
-            if kind == "r":
-                s = self.robot_env.setdefault((link, body), PairStat(self.links[link], self.env[body]))
-            else:
-                s = self.object_obstacle.setdefault(body, PairStat("object", self.env[body]))
-            s.peak_force = max(s.peak_force, f)
-            s.time += self.dt
-            if kind == "r" and self.limit is not None and f > self.limit:
+        c, scale = self.client, self.force_scale
+        # The robot's own contacts (PyBullet puts the queried body first: A = robot, cp[3] its link)
+        # and, with obstacles about, the object's: the same points as in the full contact list, in
+        # its order, without the object-ground and object-wall points nothing here reads.
+        robot: dict[tuple[int, int], float] = {}
+        for cp in pb.getContactPoints(self.robot, physicsClientId=c):
+            f = cp[9] * scale
+            if f > 0.0 and cp[2] in self.env:
+                k = (cp[3], cp[2])
+                robot[k] = robot.get(k, 0.0) + f
+        if self.obstacles:
+            obj: dict[int, float] = {}
+            for cp in pb.getContactPoints(self.object, physicsClientId=c):
+                f = cp[9] * scale
+                if f > 0.0 and cp[2] in self.obstacles:
+                    obj[cp[2]] = obj.get(cp[2], 0.0) + f
+            for body, f in obj.items():
+                self._add(self.object_obstacle, body, "object", body, f)
+        for (link, body), f in robot.items():
+            s = self._add(self.robot_env, (link, body), self.links[link], body, f)
+            if self.limit is not None and f > self.limit:
                 raise RobotCollision(s.a, s.b, f, t)
+
+    def _add(self, stats: dict, key, a: str, body: int, f: float) -> PairStat:
+        """One tick's summed force f of a pair into its record."""
+        s = stats.get(key)
+        if s is None:
+            s = stats[key] = PairStat(a, self.env[body])
+        s.peak_force = max(s.peak_force, f)
+        s.time += self.dt
+        return s
 
     def summary(self) -> dict:
         return {"robot_env": [s.as_dict() for s in self.robot_env.values()],

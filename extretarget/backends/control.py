@@ -54,13 +54,18 @@ class ArmDynamics:
         self.tcp = self.model.getFrameId(TCP_FRAME)
         self.q_lo = self.model.lowerPositionLimit[:ARM_DOF].copy()
         self.q_hi = self.model.upperPositionLimit[:ARM_DOF].copy()
+        # Live views of the TCP placement in `data` (updated in place by every `update`): the laws
+        # read them each torque update without Pinocchio's per-access wrapper objects (~2 us each).
+        X = self.data.oMf[self.tcp]
+        self.p_WE, self.R_WE = X.translation, X.rotation
 
     def update(self, q9: np.ndarray, dq9: np.ndarray) -> None:
         """Per torque update: kinematics and velocities, TCP placement and nle (gravity + Coriolis)
         at (q, dq). (Pinocchio's nle does not update the placements oMi, so both passes run.)"""
-        pin.forwardKinematics(self.model, self.data, q9, dq9)
-        pin.updateFramePlacement(self.model, self.data, self.tcp)
-        self.nle = pin.nonLinearEffects(self.model, self.data, q9, dq9)[:ARM_DOF]
+        model, data = self.model, self.data
+        pin.forwardKinematics(model, data, q9, dq9)
+        pin.updateFramePlacement(model, data, self.tcp)
+        self.nle = pin.nonLinearEffects(model, data, q9, dq9)[:ARM_DOF]
 
     def tcp_velocity(self) -> np.ndarray:
         """(6,) TCP twist in W at the last `update` (linear, angular: J dq without forming J)."""
@@ -94,12 +99,11 @@ class _Law:
 
     SCALE_EVERY = 4
 
-    def _scaled(self, dyn: ArmDynamics, B: np.ndarray) -> float:
+    def _scale_due(self) -> bool:
+        """Whether this prepare re-checks the damping's stability (`damping_scale` into _scale)."""
         n = getattr(self, "_prepares", 0)
-        if n % self.SCALE_EVERY == 0:
-            self._scale = damping_scale(dyn, B)
         self._prepares = n + 1
-        return self._scale
+        return n % self.SCALE_EVERY == 0
 
     def restiffen(self) -> None:
         """Stiffness changed: recompute the damping scale at the next prepare."""
@@ -114,8 +118,10 @@ class JointImpedance(_Law):
     stiffness: np.ndarray = field(default_factory=JOINT_STIFFNESS.copy)
 
     def prepare(self, dyn: ArmDynamics) -> None:
-        d = 2.0 * np.sqrt(self.stiffness * np.diag(dyn.M))
-        self._damping = d * self._scaled(dyn, np.diag(d))
+        d = 2.0 * np.sqrt(self.stiffness * dyn.M.diagonal())
+        if self._scale_due():
+            self._scale = damping_scale(dyn, np.diag(d))
+        self._damping = d * self._scale
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         return self.stiffness * (self.q_target - q) - self._damping * dq + dyn.nle
@@ -143,27 +149,32 @@ class CartesianImpedance(_Law):
         # cost more than the 7x7 solve itself)
         Minv_Jt = _spd_solve(dyn.M, Jt)
         Lam = _spd_solve(J @ Minv_Jt, _EYE6)
-        damping = 2.0 * np.sqrt(self.stiffness * np.maximum(np.diag(Lam), 1e-3))
-        # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
-        Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
-        null_damping = 2.0 * np.sqrt(self.null_stiffness * np.diag(dyn.M))
+        damping = 2.0 * np.sqrt(self.stiffness * np.maximum(Lam.diagonal(), 1e-3))
         B_task = Jt @ (damping[:, None] * J)
-        B_null = Nt * null_damping
-        scale = self._scaled(dyn, B_task + B_null)
+        # The null-space terms: for the posture term, and for the stability check (which includes
+        # the posture's damping either way); skipped when neither needs them.
+        due = self._scale_due()
+        if self.q_null is not None or due:
+            # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
+            Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
+            null_damping = 2.0 * np.sqrt(self.null_stiffness * dyn.M.diagonal())
+            B = B_task + Nt * null_damping
+        if due:
+            self._scale = damping_scale(dyn, B)
+        scale = self._scale
         # Per-step law folded into one matrix: tau = A e - B dq - N (q - q_null) + nle
         # = W [e; dq; q - q_null] + nle, the vector filled in place (one product per torque update).
         A = Jt * self.stiffness
         if self.q_null is None:
-            self._W = np.hstack([A, -scale * B_task])
+            self._W = np.concatenate((A, -scale * B_task), axis=1)
         else:
-            self._W = np.hstack([A, -scale * (B_task + B_null), -(Nt * self.null_stiffness)])
+            self._W = np.concatenate((A, -scale * B, -(Nt * self.null_stiffness)), axis=1)
         v = self._v = np.empty(self._W.shape[1])
         self._v_p, self._v_r, self._v_dq, self._v_q = v[:3], v[3:6], v[6:13], v[13:]
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        X = dyn.data.oMf[dyn.tcp]
-        np.subtract(self._p_t, X.translation, out=self._v_p)
-        self._v_r[:] = pin.log3(self._R_t @ X.rotation.T)
+        np.subtract(self._p_t, dyn.p_WE, out=self._v_p)
+        self._v_r[:] = pin.log3(self._R_t @ dyn.R_WE.T)
         self._v_dq[:] = dq
         if self.q_null is not None:
             np.subtract(q, self.q_null, out=self._v_q)
@@ -196,7 +207,11 @@ def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
     makes the joints chatter at the update rate. Scaling B so that eigenvalue stays below `limit`
     keeps every mode damped monotonically.
     """
-    lam = float(np.max(np.abs(np.linalg.eigvals(_spd_solve(dyn.M, B))))) * dyn.dt
+    # LAPACK's dgeev directly, as numpy.linalg.eigvals does (its wrapper costs more than the 7x7)
+    wr, wi, _, _, info = lapack.dgeev(_spd_solve(dyn.M, B), compute_vl=0, compute_vr=0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeev: eigenvalues did not converge (info {info})")
+    lam = float(np.max(np.hypot(wr, wi))) * dyn.dt
     return min(1.0, limit / lam) if lam > 0 else 1.0
 
 

@@ -239,9 +239,10 @@ class SimBackend:
     def _record_object(self) -> None:
         # Tracker frames: keep the true poses of the last `latency` seconds, raw (made SE3 only
         # when the tracker reports one: at perception_hz, not every tick).
-        self._tracks.append((self.time(), self.world.object_xyzquat()))
-        while len(self._tracks) > 1 and self._tracks[1][0] <= self.time() - self.latency:
-            self._tracks.popleft()
+        t, tracks = self.time(), self._tracks
+        tracks.append((t, self.world.object_xyzquat()))
+        while len(tracks) > 1 and tracks[1][0] <= t - self.latency:
+            tracks.popleft()
 
     def observe_object(self) -> pin.SE3:
         t = self.time()
@@ -261,16 +262,22 @@ class SimBackend:
             self._inertia_at = self.steps
 
     def _read_state(self) -> None:
-        states = pb.getJointStates(self.robot, ALL_JOINTS, physicsClientId=self.client)
-        self._q9 = np.array([s[0] for s in states])
-        self._dq9 = np.array([s[1] for s in states])
+        # one pass over the joint states (position, velocity, reaction, torque) into two arrays
+        q, dq, _, _ = zip(*pb.getJointStates(self.robot, ALL_JOINTS, physicsClientId=self.client))
+        self._q9 = np.fromiter(q, float, len(ALL_JOINTS))
+        self._dq9 = np.fromiter(dq, float, len(ALL_JOINTS))
         self.dyn.update(self._q9, self._dq9)
+        self._state = None
 
     def robot_state(self) -> RobotState:
-        # from the kinematics of the last state read: no M or J needed here
-        return RobotState(q=self._q9[:ARM_DOF].copy(), dq=self._dq9[:ARM_DOF].copy(),
-                          width=float(self._q9[7] + self._q9[8]), X_WE=self.dyn.tcp_pose().copy(),
-                          v_WE=self.dyn.tcp_velocity().copy())
+        """The state of the last read, built once per read however often it is asked for (from the
+        kinematics of that read: no M or J needed here)."""
+        if self._state is None:
+            q9, dyn = self._q9, self.dyn
+            self._state = RobotState(q=q9[:ARM_DOF].copy(), dq=self._dq9[:ARM_DOF].copy(),
+                                     width=float(q9[7] + q9[8]), X_WE=pin.SE3(dyn.R_WE, dyn.p_WE),
+                                     v_WE=dyn.tcp_velocity().copy())
+        return self._state
 
     def contact_force(self, what: str) -> float:
         others = [self.object] if what == "object" else [self.ground, *self.fixtures]
@@ -304,11 +311,13 @@ class SimBackend:
             law = self._law = CartesianImpedance(X_WE_target)
             self._prepared = False
         law.X_target = X_WE_target
-        if (stiffness is not None and stiffness is not law.stiffness
-                and not np.array_equal(stiffness, law.stiffness)):
-            law.stiffness = np.asarray(stiffness, dtype=float)
-            law.restiffen()
-            self._prepared = False
+        if stiffness is not None and stiffness is not law.stiffness:
+            stiffness = np.asarray(stiffness, dtype=float)
+            changed = not np.array_equal(stiffness, law.stiffness)
+            law.stiffness = stiffness       # kept even when equal: the next call's check is `is`
+            if changed:
+                law.restiffen()
+                self._prepared = False
         if (q_null is None) != (law.q_null is None):
             self._prepared = False              # the damping includes the posture term's
         law.q_null = None if q_null is None else np.asarray(q_null, dtype=float)
