@@ -29,7 +29,6 @@ TCP_FRAME = "panda_grasptarget"
 TORQUE_LIMIT = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
 _EYE7 = np.eye(ARM_DOF)
 _EYE6 = np.eye(6)
-_LOWER = np.tril_indices(ARM_DOF, -1)
 
 
 def panda_urdf() -> str:
@@ -73,10 +72,8 @@ class ArmDynamics:
 
     def update_inertia(self, q9: np.ndarray) -> None:
         """Per control tick (configuration-dependent terms change slowly): M and the TCP Jacobian."""
-        pin.crba(self.model, self.data, q9)
-        M = self.data.M[:ARM_DOF, :ARM_DOF].copy()
-        M[_LOWER] = M.T[_LOWER]                   # CRBA fills only the upper triangle
-        self.M = M
+        # Pinocchio's Python crba returns M whole (its binding mirrors the upper triangle CRBA fills)
+        self.M = pin.crba(self.model, self.data, q9)[:ARM_DOF, :ARM_DOF].copy()
         pin.computeJointJacobians(self.model, self.data, q9)
         self.J = pin.getFrameJacobian(self.model, self.data, self.tcp,
                                       pin.LOCAL_WORLD_ALIGNED)[:, :ARM_DOF].copy()
@@ -143,34 +140,34 @@ class CartesianImpedance(_Law):
         self.null_stiffness = null_stiffness
 
     def prepare(self, dyn: ArmDynamics) -> None:
-        J = dyn.J
+        J, M = dyn.J, dyn.M
         Jt = J.T
         # M and J M^-1 J^T are SPD: LAPACK's Cholesky solve directly (numpy.linalg's wrappers
         # cost more than the 7x7 solve itself)
-        Minv_Jt = _spd_solve(dyn.M, Jt)
+        Minv_Jt = _spd_solve(M, Jt)
         Lam = _spd_solve(J @ Minv_Jt, _EYE6)
         damping = 2.0 * np.sqrt(self.stiffness * np.maximum(Lam.diagonal(), 1e-3))
         B_task = Jt @ (damping[:, None] * J)
         # The null-space terms: for the posture term, and for the stability check (which includes
         # the posture's damping either way); skipped when neither needs them.
-        due = self._scale_due()
-        if self.q_null is not None or due:
+        posture, due = self.q_null is not None, self._scale_due()
+        if posture or due:
             # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
             Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
-            null_damping = 2.0 * np.sqrt(self.null_stiffness * dyn.M.diagonal())
-            B = B_task + Nt * null_damping
+            B = B_task + Nt * (2.0 * np.sqrt(self.null_stiffness * M.diagonal()))
         if due:
             self._scale = damping_scale(dyn, B)
-        scale = self._scale
         # Per-step law folded into one matrix: tau = A e - B dq - N (q - q_null) + nle
-        # = W [e; dq; q - q_null] + nle, the vector filled in place (one product per torque update).
-        A = Jt * self.stiffness
-        if self.q_null is None:
-            self._W = np.concatenate((A, -scale * B_task), axis=1)
-        else:
-            self._W = np.concatenate((A, -scale * B, -(Nt * self.null_stiffness)), axis=1)
-        v = self._v = np.empty(self._W.shape[1])
-        self._v_p, self._v_r, self._v_dq, self._v_q = v[:3], v[3:6], v[6:13], v[13:]
+        # = W [e; dq; q - q_null] + nle, W = [A, -scale B, -N], written in place, and the vector
+        # filled in place (one product per torque update).
+        W = self._W = np.empty((ARM_DOF, 20 if posture else 13))
+        np.multiply(Jt, self.stiffness, out=W[:, :6])
+        np.multiply(B if posture else B_task, -self._scale, out=W[:, 6:13])
+        if posture:
+            np.multiply(Nt, -self.null_stiffness, out=W[:, 13:])
+        if len(getattr(self, "_v", ())) != W.shape[1]:
+            v = self._v = np.empty(W.shape[1])
+            self._v_p, self._v_r, self._v_dq, self._v_q = v[:3], v[3:6], v[6:13], v[13:]
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         np.subtract(self._p_t, dyn.p_WE, out=self._v_p)

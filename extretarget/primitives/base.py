@@ -84,11 +84,18 @@ def hand_down(x_axis_W) -> np.ndarray:
     return np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]])
 
 
+_FLIP_XY = np.array([-1.0, -1.0, 1.0])     # columns of a rotation turned 180 deg about its z
+
+
 def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray) -> np.ndarray:
     """The target, or the target turned 180 deg about its z (the hand is symmetric), whichever is
     closer to the current hand orientation (so the wrist never spins half a turn)."""
-    flipped = R_target @ np.diag([-1.0, -1.0, 1.0])
-    return min((R_target, flipped), key=lambda R: np.linalg.norm(pin.log3(R_now.T @ R)))
+    # The closer of two rotations is the one with the larger trace of R_now^T R (the angle is
+    # arccos((trace - 1) / 2)); turning by 180 deg about z flips the sign of the x and y columns'
+    # share of that trace, so the flipped target is closer iff that share is negative.
+    if float((R_now[:, :2] * R_target[:, :2]).sum()) < 0.0:
+        return R_target * _FLIP_XY
+    return R_target
 
 
 def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
@@ -110,10 +117,9 @@ def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3
         X = pin.SE3.Interpolate(X0, X_target, s)
         backend.command_cartesian(X, stiffness=K, q_null=q_null)
         backend.step()
-        state = backend.robot_state()
-        if until is not None and until(state):
+        if until is not None and until(backend.robot_state()):
             return True
-        if s >= 1.0 and math.dist(state.X_WE.translation, p_target) < tol:
+        if s >= 1.0 and math.dist(backend.robot_state().X_WE.translation, p_target) < tol:
             return True
         if t > duration + max_time:
             return False
@@ -154,12 +160,13 @@ def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max
     """Joint-impedance move along a straight joint-space line (peak joint speed `speed` rad/s)."""
     q0 = backend.robot_state().q
     q_target = np.asarray(q_target, dtype=float)[:7]
-    duration = max(float(np.max(np.abs(q_target - q0))) * 1.5 / speed, backend.control_dt)
+    dq = q_target - q0
+    duration = max(float(np.max(np.abs(dq))) * 1.5 / speed, backend.control_dt)
     t0 = backend.time()
     while True:
         t = backend.time() - t0
         s = min(t / duration, 1.0)
-        backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * (q_target - q0))
+        backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * dq)
         backend.step()
         if s >= 1.0 and np.max(np.abs(backend.robot_state().q - q_target)) < tol:
             return True
