@@ -110,12 +110,14 @@ def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3
     # per tick: loop invariants hoisted, math.dist (numpy's norm wrapper costs ~3 us here)
     K = CARTESIAN_STIFFNESS if stiffness is None else stiffness
     p_target = X_target.translation
+    at_end = False                                  # the end of the line commanded: held from then on
     while True:
         t = backend.time() - t0
         s = min(t / duration, 1.0)
         s = s * s * (3.0 - 2.0 * s)                 # smooth start and stop
-        X = pin.SE3.Interpolate(X0, X_target, s)
-        backend.command_cartesian(X, stiffness=K, q_null=q_null)
+        if not at_end:
+            backend.command_cartesian(pin.SE3.Interpolate(X0, X_target, s), stiffness=K, q_null=q_null)
+            at_end = s >= 1.0
         backend.step()
         if until is not None and until(backend.robot_state()):
             return True
@@ -163,10 +165,13 @@ def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max
     dq = q_target - q0
     duration = max(float(np.max(np.abs(dq))) * 1.5 / speed, backend.control_dt)
     t0 = backend.time()
+    at_end = False                                  # q_target commanded: held from then on
     while True:
         t = backend.time() - t0
         s = min(t / duration, 1.0)
-        backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * dq)
+        if not at_end:
+            backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * dq)
+            at_end = s >= 1.0
         backend.step()
         if s >= 1.0 and np.max(np.abs(backend.robot_state().q - q_target)) < tol:
             return True
