@@ -143,17 +143,18 @@ class CartesianImpedance(_Law):
         J, M = dyn.J, dyn.M
         Jt = J.T
         # M and J M^-1 J^T are SPD: LAPACK's Cholesky solve directly (numpy.linalg's wrappers
-        # cost more than the 7x7 solve itself)
+        # cost more than the 7x7 solve itself). Products by ndarray.dot: the same BLAS call and
+        # result as `@`, at half its dispatch cost on these small matrices (here and in `torque`).
         Minv_Jt = _spd_solve(M, Jt)
-        Lam = _spd_solve(J @ Minv_Jt, _EYE6)
+        Lam = _spd_solve(J.dot(Minv_Jt), _EYE6)
         damping = 2.0 * np.sqrt(self.stiffness * np.maximum(Lam.diagonal(), 1e-3))
-        B_task = Jt @ (damping[:, None] * J)
+        B_task = Jt.dot(damping[:, None] * J)
         # The null-space terms: for the posture term, and for the stability check (which includes
         # the posture's damping either way); skipped when neither needs them.
         posture, due = self.q_null is not None, self._scale_due()
         if posture or due:
             # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
-            Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
+            Nt = _EYE7 - Jt.dot(Lam).dot(Minv_Jt.T)
             B = B_task + Nt * (2.0 * np.sqrt(self.null_stiffness * M.diagonal()))
         if due:
             self._scale = damping_scale(dyn, B)
@@ -171,11 +172,11 @@ class CartesianImpedance(_Law):
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         np.subtract(self._p_t, dyn.p_WE, out=self._v_p)
-        self._v_r[:] = pin.log3(self._R_t @ dyn.R_WE.T)
+        self._v_r[:] = pin.log3(self._R_t.dot(dyn.R_WE.T))
         self._v_dq[:] = dq
         if self.q_null is not None:
             np.subtract(q, self.q_null, out=self._v_q)
-        tau = self._W @ self._v
+        tau = self._W.dot(self._v)
         tau += dyn.nle
         return tau
 
