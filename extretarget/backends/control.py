@@ -29,7 +29,6 @@ TCP_FRAME = "panda_grasptarget"
 TORQUE_LIMIT = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
 _EYE7 = np.eye(ARM_DOF)
 _EYE6 = np.eye(6)
-_LOWER = np.tril_indices(ARM_DOF, -1)
 
 
 def panda_urdf() -> str:
@@ -54,13 +53,18 @@ class ArmDynamics:
         self.tcp = self.model.getFrameId(TCP_FRAME)
         self.q_lo = self.model.lowerPositionLimit[:ARM_DOF].copy()
         self.q_hi = self.model.upperPositionLimit[:ARM_DOF].copy()
+        # Live views of the TCP placement in `data` (updated in place by every `update`): the laws
+        # read them each torque update without Pinocchio's per-access wrapper objects (~2 us each).
+        X = self.data.oMf[self.tcp]
+        self.p_WE, self.R_WE = X.translation, X.rotation
 
     def update(self, q9: np.ndarray, dq9: np.ndarray) -> None:
         """Per torque update: kinematics and velocities, TCP placement and nle (gravity + Coriolis)
         at (q, dq). (Pinocchio's nle does not update the placements oMi, so both passes run.)"""
-        pin.forwardKinematics(self.model, self.data, q9, dq9)
-        pin.updateFramePlacement(self.model, self.data, self.tcp)
-        self.nle = pin.nonLinearEffects(self.model, self.data, q9, dq9)[:ARM_DOF]
+        model, data = self.model, self.data
+        pin.forwardKinematics(model, data, q9, dq9)
+        pin.updateFramePlacement(model, data, self.tcp)
+        self.nle = pin.nonLinearEffects(model, data, q9, dq9)[:ARM_DOF]
 
     def tcp_velocity(self) -> np.ndarray:
         """(6,) TCP twist in W at the last `update` (linear, angular: J dq without forming J)."""
@@ -68,10 +72,8 @@ class ArmDynamics:
 
     def update_inertia(self, q9: np.ndarray) -> None:
         """Per control tick (configuration-dependent terms change slowly): M and the TCP Jacobian."""
-        pin.crba(self.model, self.data, q9)
-        M = self.data.M[:ARM_DOF, :ARM_DOF].copy()
-        M[_LOWER] = M.T[_LOWER]                   # CRBA fills only the upper triangle
-        self.M = M
+        # Pinocchio's Python crba returns M whole (its binding mirrors the upper triangle CRBA fills)
+        self.M = pin.crba(self.model, self.data, q9)[:ARM_DOF, :ARM_DOF].copy()
         pin.computeJointJacobians(self.model, self.data, q9)
         self.J = pin.getFrameJacobian(self.model, self.data, self.tcp,
                                       pin.LOCAL_WORLD_ALIGNED)[:, :ARM_DOF].copy()
@@ -94,12 +96,11 @@ class _Law:
 
     SCALE_EVERY = 4
 
-    def _scaled(self, dyn: ArmDynamics, B: np.ndarray) -> float:
+    def _scale_due(self) -> bool:
+        """Whether this prepare re-checks the damping's stability (`damping_scale` into _scale)."""
         n = getattr(self, "_prepares", 0)
-        if n % self.SCALE_EVERY == 0:
-            self._scale = damping_scale(dyn, B)
         self._prepares = n + 1
-        return self._scale
+        return n % self.SCALE_EVERY == 0
 
     def restiffen(self) -> None:
         """Stiffness changed: recompute the damping scale at the next prepare."""
@@ -114,8 +115,10 @@ class JointImpedance(_Law):
     stiffness: np.ndarray = field(default_factory=JOINT_STIFFNESS.copy)
 
     def prepare(self, dyn: ArmDynamics) -> None:
-        d = 2.0 * np.sqrt(self.stiffness * np.diag(dyn.M))
-        self._damping = d * self._scaled(dyn, np.diag(d))
+        d = 2.0 * np.sqrt(self.stiffness * dyn.M.diagonal())
+        if self._scale_due():
+            self._scale = damping_scale(dyn, np.diag(d))
+        self._damping = d * self._scale
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         return self.stiffness * (self.q_target - q) - self._damping * dq + dyn.nle
@@ -137,37 +140,43 @@ class CartesianImpedance(_Law):
         self.null_stiffness = null_stiffness
 
     def prepare(self, dyn: ArmDynamics) -> None:
-        J = dyn.J
+        J, M = dyn.J, dyn.M
         Jt = J.T
         # M and J M^-1 J^T are SPD: LAPACK's Cholesky solve directly (numpy.linalg's wrappers
-        # cost more than the 7x7 solve itself)
-        Minv_Jt = _spd_solve(dyn.M, Jt)
-        Lam = _spd_solve(J @ Minv_Jt, _EYE6)
-        damping = 2.0 * np.sqrt(self.stiffness * np.maximum(np.diag(Lam), 1e-3))
-        # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
-        Nt = _EYE7 - Jt @ Lam @ Minv_Jt.T
-        null_damping = 2.0 * np.sqrt(self.null_stiffness * np.diag(dyn.M))
-        B_task = Jt @ (damping[:, None] * J)
-        B_null = Nt * null_damping
-        scale = self._scaled(dyn, B_task + B_null)
+        # cost more than the 7x7 solve itself). Products by ndarray.dot: the same BLAS call and
+        # result as `@`, at half its dispatch cost on these small matrices (here and in `torque`).
+        Minv_Jt = _spd_solve(M, Jt)
+        Lam = _spd_solve(J.dot(Minv_Jt), _EYE6)
+        damping = 2.0 * np.sqrt(self.stiffness * np.maximum(Lam.diagonal(), 1e-3))
+        B_task = Jt.dot(damping[:, None] * J)
+        # The null-space terms: for the posture term, and for the stability check (which includes
+        # the posture's damping either way); skipped when neither needs them.
+        posture, due = self.q_null is not None, self._scale_due()
+        if posture or due:
+            # Null-space projector N^T = I - J^T Λ J M^-1 keeps the posture term off the task.
+            Nt = _EYE7 - Jt.dot(Lam).dot(Minv_Jt.T)
+            B = B_task + Nt * (2.0 * np.sqrt(self.null_stiffness * M.diagonal()))
+        if due:
+            self._scale = damping_scale(dyn, B)
         # Per-step law folded into one matrix: tau = A e - B dq - N (q - q_null) + nle
-        # = W [e; dq; q - q_null] + nle, the vector filled in place (one product per torque update).
-        A = Jt * self.stiffness
-        if self.q_null is None:
-            self._W = np.hstack([A, -scale * B_task])
-        else:
-            self._W = np.hstack([A, -scale * (B_task + B_null), -(Nt * self.null_stiffness)])
-        v = self._v = np.empty(self._W.shape[1])
-        self._v_p, self._v_r, self._v_dq, self._v_q = v[:3], v[3:6], v[6:13], v[13:]
+        # = W [e; dq; q - q_null] + nle, W = [A, -scale B, -N], written in place, and the vector
+        # filled in place (one product per torque update).
+        W = self._W = np.empty((ARM_DOF, 20 if posture else 13))
+        np.multiply(Jt, self.stiffness, out=W[:, :6])
+        np.multiply(B if posture else B_task, -self._scale, out=W[:, 6:13])
+        if posture:
+            np.multiply(Nt, -self.null_stiffness, out=W[:, 13:])
+        if len(getattr(self, "_v", ())) != W.shape[1]:
+            v = self._v = np.empty(W.shape[1])
+            self._v_p, self._v_r, self._v_dq, self._v_q = v[:3], v[3:6], v[6:13], v[13:]
 
     def torque(self, dyn: ArmDynamics, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        X = dyn.data.oMf[dyn.tcp]
-        np.subtract(self._p_t, X.translation, out=self._v_p)
-        self._v_r[:] = pin.log3(self._R_t @ X.rotation.T)
+        np.subtract(self._p_t, dyn.p_WE, out=self._v_p)
+        self._v_r[:] = pin.log3(self._R_t.dot(dyn.R_WE.T))
         self._v_dq[:] = dq
         if self.q_null is not None:
             np.subtract(q, self.q_null, out=self._v_q)
-        tau = self._W @ self._v
+        tau = self._W.dot(self._v)
         tau += dyn.nle
         return tau
 
@@ -196,7 +205,11 @@ def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
     makes the joints chatter at the update rate. Scaling B so that eigenvalue stays below `limit`
     keeps every mode damped monotonically.
     """
-    lam = float(np.max(np.abs(np.linalg.eigvals(_spd_solve(dyn.M, B))))) * dyn.dt
+    # LAPACK's dgeev directly, as numpy.linalg.eigvals does (its wrapper costs more than the 7x7)
+    wr, wi, _, _, info = lapack.dgeev(_spd_solve(dyn.M, B), compute_vl=0, compute_vr=0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeev: eigenvalues did not converge (info {info})")
+    lam = float(np.max(np.hypot(wr, wi))) * dyn.dt
     return min(1.0, limit / lam) if lam > 0 else 1.0
 
 

@@ -84,6 +84,9 @@ def hand_down(x_axis_W) -> np.ndarray:
     return np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]])
 
 
+_FLIP_XY = np.array([-1.0, -1.0, 1.0])     # columns of a rotation turned 180 deg about its z
+
+
 def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray, q7: float | None = None,
                      q7_range: tuple[float, float] | None = None) -> np.ndarray:
     """The target, or the target turned 180 deg about its z (the hand is symmetric), whichever is
@@ -91,15 +94,17 @@ def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray, q7: float | None =
     joint's angle q7 and its range, the closer one that keeps joint 7 in range: a turn of the hand
     about its z turns joint 7 by as much, and nearest turns alone wound an FR3's joint 7 into its
     limit over a long push."""
-    flipped = R_target @ np.diag([-1.0, -1.0, 1.0])
-    turns = sorted(((pin.log3(R_now.T @ R), k) for k, R in enumerate((R_target, flipped))),
-                   key=lambda t: float(t[0] @ t[0]))
+    # The closer of two rotations is the one with the larger trace of R_now^T R (the angle is
+    # arccos((trace - 1) / 2)); turning by 180 deg about z flips the sign of the x and y columns'
+    # share of that trace, so the flipped target is closer iff that share is negative.
+    flipped = R_target * _FLIP_XY
+    near, far = (flipped, R_target) if float((R_now[:, :2] * R_target[:, :2]).sum()) < 0.0 else (R_target, flipped)
     if q7 is not None:
         lo, hi = q7_range
-        for w, k in turns:
-            if lo <= q7 + w[2] <= hi:
-                return (R_target, flipped)[k]
-    return (R_target, flipped)[turns[0][1]]
+        for R in (near, far):
+            if lo <= q7 + pin.log3(R_now.T @ R)[2] <= hi:
+                return R
+    return near
 
 
 def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
@@ -114,17 +119,18 @@ def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3
     # per tick: loop invariants hoisted, math.dist (numpy's norm wrapper costs ~3 us here)
     K = CARTESIAN_STIFFNESS if stiffness is None else stiffness
     p_target = X_target.translation
+    at_end = False                                  # the end of the line commanded: held from then on
     while True:
         t = backend.time() - t0
         s = min(t / duration, 1.0)
         s = s * s * (3.0 - 2.0 * s)                 # smooth start and stop
-        X = pin.SE3.Interpolate(X0, X_target, s)
-        backend.command_cartesian(X, stiffness=K, q_null=q_null)
+        if not at_end:
+            backend.command_cartesian(pin.SE3.Interpolate(X0, X_target, s), stiffness=K, q_null=q_null)
+            at_end = s >= 1.0
         backend.step()
-        state = backend.robot_state()
-        if until is not None and until(state):
+        if until is not None and until(backend.robot_state()):
             return True
-        if s >= 1.0 and math.dist(state.X_WE.translation, p_target) < tol:
+        if s >= 1.0 and math.dist(backend.robot_state().X_WE.translation, p_target) < tol:
             return True
         if t > duration + max_time:
             return False
@@ -165,12 +171,16 @@ def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max
     """Joint-impedance move along a straight joint-space line (peak joint speed `speed` rad/s)."""
     q0 = backend.robot_state().q
     q_target = np.asarray(q_target, dtype=float)[:7]
-    duration = max(float(np.max(np.abs(q_target - q0))) * 1.5 / speed, backend.control_dt)
+    dq = q_target - q0
+    duration = max(float(np.max(np.abs(dq))) * 1.5 / speed, backend.control_dt)
     t0 = backend.time()
+    at_end = False                                  # q_target commanded: held from then on
     while True:
         t = backend.time() - t0
         s = min(t / duration, 1.0)
-        backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * (q_target - q0))
+        if not at_end:
+            backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * dq)
+            at_end = s >= 1.0
         backend.step()
         if s >= 1.0 and np.max(np.abs(backend.robot_state().q - q_target)) < tol:
             return True
