@@ -112,6 +112,7 @@ class PushController:
         obj, goal = task.scene.object, task.goal
         X_G = goal.X
         ext = np.asarray(obj.extents, dtype=float)
+        center_O = np.asarray(obj.center_O, dtype=float)     # a computed model property: once
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
         t0 = backend.time()
         face = None
@@ -145,7 +146,7 @@ class PushController:
                 return Outcome(False, f"push did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)",
                                {"pos_err": dist, "rot_err_deg": math.degrees(yaw_err)})
-            faces = self._faces(X, ext, obj.center_O)
+            faces = self._faces(X, ext, center_O)
             # A face pushed without progress toward G_i (the object jammed against the wall or an
             # obstacle, or the fingers against a fixture) is given up like a face the fingers cannot
             # reach. Not near G_i: turning in place is slow progress, not a jam.
@@ -158,7 +159,7 @@ class PushController:
                 face = None
                 progress.since = backend.time()
             u = e / dist if dist > 1e-3 else None
-            score = [(-f["n"]) @ u if u is not None else 0.0 for f in faces]
+            score = [-float(f["n"] @ u) if u is not None else 0.0 for f in faces]
             # A face the fingers could not get down beside stays out until the object has moved.
             if blocked and np.linalg.norm(X.translation[:2] - blocked_at) > 0.02:
                 blocked = set()
@@ -191,7 +192,7 @@ class PushController:
             s = s_held
             d = -f["n"]
             if u is not None and dist > 0.5 * goal.pos_tol:
-                tilt = float(np.clip(heading, -math.radians(self.max_tilt_deg), math.radians(self.max_tilt_deg)))
+                tilt = min(max(heading, -math.radians(self.max_tilt_deg)), math.radians(self.max_tilt_deg))
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
             state = backend.robot_state()
@@ -214,12 +215,13 @@ class PushController:
                     break
                 continue
             # in contact: the orientation nearest the hand's (a half turn is made only in the air)
-            R = nearest_hand_yaw(self._hands(f)[hand_k], tcp.rotation)
+            R = nearest_hand_yaw(self._hand(f, hand_k), tcp.rotation)
             # Near the goal, small steps (the object coasts); the turning term only while far.
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
             turn_need = f["b"] * abs(turn_by) if not near or turning else 0.0
             step = min(self.lead, max(dist, turn_need) + 0.003)
-            target = np.append(p_c + step * d - 0.004 * f["n"], z)
+            x, y = p_c + step * d - 0.004 * f["n"]
+            target = np.array([x, y, z])
             # The target follows the object, so unlimited it runs away with it (25 cm/s seen in
             # retrieval trials; the object then coasts past G_i into the next obstacle).
             if cmd is None:
@@ -264,7 +266,7 @@ class PushController:
         toward the goal (by `heading`) keeps it on course, the yaw staying within `steer_window`
         of the goal yaw meanwhile. (Near G_i the turn is the goal yaw error alone.)"""
         window = self.steer_window * math.radians(goal.rot_tol_deg)
-        return float(np.clip(heading, yaw_err - window, yaw_err + window))
+        return float(min(max(heading, yaw_err - window), yaw_err + window))
 
     def _turning_offset(self, f: dict, turn_by: float) -> float:
         """Contact offset s along face f that turns the object by `turn_by`: pushing at
@@ -277,10 +279,15 @@ class PushController:
         return next((k * s for k in (1.0, 0.5) if self._free_hand(f, f["c"] + k * s * f["t"], z) is not None), 0.0)
 
     @staticmethod
+    def _hand(f: dict, k: int) -> np.ndarray:
+        """Hand orientation k of `_hands(f)`, built alone (the push loop needs one per tick)."""
+        return hand_down(f["n"] if k == 0 else f["t"])
+
+    @staticmethod
     def _hands(f: dict) -> list[np.ndarray]:
         """The two hand orientations for pushing face f: the thin side of the closed fingers (1 cm
         half thickness) toward the face, and the hand turned 90 deg (closing axis along the normal)."""
-        return [hand_down(np.append(f["n"], 0.0)), hand_down(np.append(f["t"], 0.0))]
+        return [PushController._hand(f, 0), PushController._hand(f, 1)]
 
     def _touch(self, f: dict, p_c, z: float, R: np.ndarray, standoff: float = 0.0) -> pin.SE3:
         """TCP pose with the fingers `standoff` m out from face f at p_c (hand at R)."""
