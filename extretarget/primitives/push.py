@@ -438,13 +438,14 @@ class PushController:
         self._first = False
         if far and task.posture_at is not None:
             q = task.posture_at(X)
-            if q is not None:
+            # A joint-space line is not a straight TCP path: from a hand just lifted off the
+            # ground beside the object it swept the hand into an obstacle (retrieval, 50 N). Only
+            # along a line the hand clears the fixtures on; the posture task follows the arm
+            # (the null space pulling toward a posture the arm never moved to swung an FR3 round
+            # its base).
+            if q is not None and self._joint_path_clear(backend.robot_state().q, q):
                 self._posture = q
-                # A joint-space line is not a straight TCP path: from a hand just lifted off the
-                # ground beside the object it swept the hand into an obstacle (retrieval, 50 N).
-                # Only along a line the hand clears the fixtures on.
-                if self._joint_path_clear(backend.robot_state().q, q):
-                    move_joints(backend, q, speed=2.0)
+                move_joints(backend, q, speed=2.0)
         tcp = backend.robot_state().X_WE
         high = max(high, tcp.translation[2])
         # The traverse: the hand turns first, where it is, then crosses (a turn while crossing
