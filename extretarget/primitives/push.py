@@ -195,8 +195,7 @@ class PushController:
                 tilt = min(max(heading, -math.radians(self.max_tilt_deg)), math.radians(self.max_tilt_deg))
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
-            state = backend.robot_state()
-            tcp, q7 = state.X_WE, float(state.q[6])
+            tcp = backend.robot_state().X_WE
             off = p_c - tcp.translation[:2]
             far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > 0.03 or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
@@ -204,7 +203,8 @@ class PushController:
                 cmd, guard_at = None, -np.inf
                 k = self._free_hand(f, p_c, z, travel=float(np.clip(e @ -f["n"], 0.0, self.max_travel)))
                 if k is not None and self._recontact(backend, task, X, f, p_c, z,
-                                                     nearest_hand_yaw(self._hands(f)[k], tcp.rotation, q7, q7_range)):
+                                                     nearest_hand_yaw(self._hands(f)[k], tcp.rotation,
+                                                                      float(backend.robot_state().q[6]), q7_range)):
                     hand_k = k
                     continue
                 if within(goal, observe_mean(backend, 0.2), 0.85):
@@ -421,7 +421,8 @@ class PushController:
 
     def _joint_path_clear(self, q_from, q_to, samples: int = 12) -> bool:
         """The hand clears every fixture by `traverse_clearance` along the joint-space line."""
-        return all(self._clear.distance(tcp_pose(q_from + s * (np.asarray(q_to) - q_from))) >= self.traverse_clearance
+        dq = np.asarray(q_to) - q_from
+        return all(self._clear.distance(tcp_pose(q_from + s * dq)) >= self.traverse_clearance
                    for s in np.linspace(0.0, 1.0, samples))
 
     def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> float:

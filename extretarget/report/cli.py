@@ -130,9 +130,8 @@ def rerun(
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
 ):
     """Run one recorded trial again alone: its drawn scene, model error, seed and options."""
-    from .rerun import find_record, rerun as rerun_record
-
     from ..render import check_video_path
+    from .rerun import find_record, rerun as rerun_record
 
     try:
         if video is not None:
