@@ -61,8 +61,18 @@ from .safety import ArmKinematics, SafetyLimits, SafetyStop
 
 log = logging.getLogger(__name__)
 
-#: Joint stiffness of joint-space moves, Nm/rad (libfranka's joint impedance example gains).
-JOINT_STIFFNESS = np.array([600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0])
+#: Joint stiffness of joint-space moves, Nm/rad: half libfranka's joint impedance example gains
+#: (600, 600, 600, 600, 250, 150, 50), which that example runs behind a motion generator that keeps
+#: the joint errors small. Ours start from an arm still moving (a push's lift straight into a
+#: joint-space traverse): the switch leaves the shoulder ~0.1 rad off its target, and a joint
+#: oscillating by A at w = sqrt(K / M) needs a torque rate of about K w A, which must stay under the
+#: Franka's 1000 Nm/s (MAX_DELTA_TAU). At 600 Nm/rad (FR3 shoulder folded: M = 1.1 kg m^2) the
+#: rate limit is reached at A = 0.07 rad; the rate-limited torque then lags and the oscillation
+#: grows: on robot-sim joint 2 swung from 0.1 to 1.2 rad in 1.5 s with its target fixed, and in
+#: robot-sim Table I trials the arm then left the workspace. At 300 the limit is at A = 0.2 rad:
+#: the same move settled to 5 mrad, the TCP dipping 6-19 mm below the line at the switch (29 mm
+#: and diverging at 600).
+JOINT_STIFFNESS = np.array([300.0, 300.0, 300.0, 300.0, 125.0, 75.0, 25.0])
 #: Cartesian stiffness when a command gives none (the primitives' free-motion stiffness).
 CARTESIAN_STIFFNESS = np.array([1500.0, 1500.0, 1500.0, 60.0, 60.0, 60.0])
 POSTURE_STIFFNESS = 10.0           # Nm/rad, null space
