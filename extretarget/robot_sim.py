@@ -57,6 +57,7 @@ from . import geometry
 from .backends.pose_stream import PoseSample
 from .formats import Scene, dump_yaml, to_yaml_dict
 
+CELL_MODEL = "fr3"                # franky-sim serves an FR3 (libfranka 0.21, robot server version 10)
 OBJECT_FRICTION = 0.01           # the object's own MuJoCo coefficient (MAX rule: the partner decides)
 FINGER_FRICTION = 1.0            # PyBullet's finger coefficient (backends.sim.Physics.finger_friction)
 HAND_BODIES = ("hand", "left_finger", "right_finger")
@@ -377,7 +378,7 @@ class RobotCell:
         # 0.3-0.9 s during Table I trials at load 13, robot and stream frozen together), which is
         # not a tracker fault. A lab sets its own tracker's limits (robot_config).
         period = 1.0 / self.options.perception_hz
-        return RobotConfig(model="fr3", fci_host=self.hostname, realtime="ignore",
+        return RobotConfig(model=CELL_MODEL, fci_host=self.hostname, realtime="ignore",
                            pose_source=PoseSourceConfig(address=self.publisher.endpoint,
                                                         object=self.scene.object.name,
                                                         max_age=self.options.latency + period + STALL_MARGIN,
@@ -491,11 +492,12 @@ def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = N
     plan is built once and given to both (the cell needs it for a scene without a task goal)."""
     from .formats import load_demo, load_scene
     from .retarget.plan import build_plan
-    from .robot_trial import run_robot_trial
+    from .robot_trial import run_robot_trial, scene_for_robot
 
     scene_m = load_scene(scene)
     if object is not None:
         scene_m = scene_m.with_object(object)
+    scene_m = scene_for_robot(scene_m, CELL_MODEL)          # the plan is made for the cell's arm
     plan_path = Path(workdir) / "plan.yaml"
     dump_yaml(to_yaml_dict(build_plan(load_demo(demo), scene_m, seed=seed)), plan_path)
     with RobotSimProcess(scene, workdir, pose_noise=pose_noise, latency=latency, seed=seed,

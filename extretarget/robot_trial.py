@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from .formats import Scene, TrialResult, load_demo, load_plan, load_scene
+from .formats.loader import FormatError, locate, read_yaml
 from .formats.robot_config import RobotConfig, load_robot_config
 
 log = logging.getLogger(__name__)
@@ -187,6 +188,11 @@ def run_robot_trial(demo: Path, scene: Path, robot: Path | RobotConfig, *, objec
     except Infeasible as e:
         result.failure_reason, result.failed_primitive = f"infeasible plan: {e}", e.primitive
         return result
+    if plan_m.robot_model != cfg.model:
+        # its configurations are another arm's IK (the FR3's joint 6 starts at 0.54 rad, the Panda's at 0)
+        _, line = locate(read_yaml(plan)[1], ("robot_model",))
+        raise FormatError(plan, "robot_model", line, f"the plan was made for the {plan_m.robot_model}, the robot "
+                                                     f"is the {cfg.model} (robot.yaml model): plan for it")
     backend = None
     try:
         with FrankaBackend(cfg, scene_m) as backend:

@@ -303,6 +303,36 @@ def test_the_tcp_setpoint_speed_is_limited(cell, spy):
     assert np.allclose(steps, cfg.safety.max_tcp_speed / 60.0, rtol=1e-6)
 
 
+#: A push's lift and joint-space traverse from a robot-sim Table I trial (retrieval/cereal at
+#: 75d79a9, whose arm then left the workspace): the arm where the lift began, and the traverse's
+#: target.
+LIFT_Q = [-0.143, 0.163, -0.11, -2.902, 0.015, 3.051, 0.52]
+TRAVERSE_Q = [-0.004, -0.022, -0.179, -2.622, -0.007, 2.6, 0.609]
+
+
+def test_a_joint_move_begun_with_the_arm_moving_settles(cell):
+    """The push's lift (up at 0.3 m/s, ended 2 cm short, the arm still moving) straight into a
+    joint move: the shoulder is left ~0.1 rad off, and the joint stiffness must let it settle
+    under the 1000 Nm/s torque-rate limit (at 600 Nm/rad it swung to 1.2 rad here)."""
+    from extretarget.primitives.base import move_joints, servo
+
+    cfg, scene, pub = cell
+    with FrankaBackend(cfg, scene) as b:
+        assert move_joints(b, LIFT_Q, speed=0.5, max_time=3.0)
+        X = b.robot_state().X_WE
+        servo(b, pin.SE3(X.rotation, X.translation + [0.0, 0.0, 0.064]), tol=0.02, speed=0.3, max_time=0.3,
+              q_null=b.robot_state().q)
+        z = []
+        move_joints(b, TRAVERSE_Q, speed=0.8, max_time=1.0)
+        for _ in range(60):
+            b.command_joint(TRAVERSE_Q)
+            b.step()
+            z.append(b.robot_state().X_WE.translation[2])
+        err = np.abs(b.robot_state().q - TRAVERSE_Q)
+    assert err.max() < 0.02, f"joint error {np.round(err, 3)} rad 1 s after the move"
+    assert np.ptp(z) < 0.01, f"the TCP still moving by {np.ptp(z) * 1000:.0f} mm over the hold"
+
+
 def test_dry_run_prints_the_motions_and_moves_nothing(cell, spy, capsys):
     from extretarget.robot_trial import run_robot_trial
 

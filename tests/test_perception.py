@@ -296,3 +296,14 @@ def test_calibrate_camera_from_rendered_charuco_views(tmp_path):
         res = CliRunner().invoke(app, ["calibrate-camera", *(map(str, paths[:5]) if args else [str(junk)]), *args,
                                        "-o", str(bad)])
         assert res.exit_code == 2 and msg in " ".join(res.output.split()) and not bad.exists(), res.output
+
+
+def test_the_evaluation_command_helps_and_refuses_a_directory_that_is_not_a_rendered_demo(tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        evaluate.main(["--help"])
+    assert e.value.code == 0 and "rendered video" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as e:
+        evaluate.main([str(tmp_path)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert e.value.code == 2 and err[-1].endswith(f"{tmp_path}: not a rendered demo (no meta.yaml, tags.yaml, "
+                                                  "camera.yaml, truth.csv)")

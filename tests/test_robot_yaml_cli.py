@@ -102,3 +102,23 @@ def test_a_robot_that_cannot_be_reached_still_writes_the_trial_json_with_the_rea
     trial = json.loads(out.read_text())
     assert trial["aborted"] and not trial["success"]
     assert trial["failure_reason"].startswith("aborted: NetworkException: libfranka: Connection to FCI refused")
+
+
+def test_a_plan_made_for_another_arm_is_refused_before_anything_connects(tmp_path):
+    """A saved Panda plan on an FR3: its configurations are the Panda's IK (one line, exit 2)."""
+    pytest.importorskip("franky")
+    pytest.importorskip("zmq")
+    plan = tmp_path / "plan.yaml"
+    res = CliRunner().invoke(app, ["retarget", DEMO, SCENE, "-o", str(plan)])
+    assert res.exit_code == 0 and "robot_model: panda" in plan.read_text(), res.output
+    robot = tmp_path / "robot.yaml"
+    robot.write_text("model: fr3\nfci_host: 127.0.0.77\nrealtime: ignore\n")
+    out = tmp_path / "trial.json"
+    res = CliRunner().invoke(app, ["execute", DEMO, SCENE, "--backend", "franka", "--robot", str(robot),
+                                   "--plan", str(plan), "-o", str(out)])
+    lines = res.output.strip().splitlines()
+    line = next(i + 1 for i, t in enumerate(plan.read_text().splitlines()) if t.startswith("robot_model:"))
+    assert res.exit_code == 2 and len(lines) == 1, res.output
+    assert lines[0] == (f"error: {plan}:{line}: robot_model: the plan was made for the panda, the robot is the "
+                        "fr3 (robot.yaml model): plan for it"), res.output
+    assert not out.exists()

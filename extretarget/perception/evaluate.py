@@ -81,20 +81,36 @@ def demo_check(demo_path: Path, video_dir: Path) -> tuple[bool, float, str]:
                          + ", ".join(f"{x:.2f}" for x in meta["switch_times"]) + ")")
 
 
+def _parse(argv: list[str]) -> tuple[list[Path], Path | None]:
+    """The video directories and --demos DIR; a bad argument or a directory that is not a rendered
+    demo is one line from argparse, exit 2."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m extretarget.perception.evaluate", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("videos", nargs="+", type=Path, help="directories written by synth.render_demo")
+    parser.add_argument("--demos", type=Path, help="directory of TASK.yaml written by record-demo --from-video")
+    args = parser.parse_args(argv)
+    for d in args.videos:
+        missing = [f for f in ("meta.yaml", "tags.yaml", "camera.yaml", "truth.csv") if not (d / f).is_file()]
+        if missing:
+            parser.error(f"{d}: not a rendered demo (no {', '.join(missing)})")
+    if args.demos is not None and not args.demos.is_dir():
+        parser.error(f"--demos {args.demos}: no such directory")
+    return args.videos, args.demos
+
+
 def main(argv: list[str]) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    demos = None
-    if "--demos" in argv:
-        i = argv.index("--demos")
-        demos, argv = Path(argv[i + 1]), argv[:i] + argv[i + 2:]
+    videos, demos = _parse(argv)
     table = Table(title="tag tracker vs rendered truth")
     for col in ("video", "frames", "tracked", "pos mm med/p95", "rot deg med/p95", "hidden", "hidden w/ pose",
                 "other unseen", "fps wall/cpu"):
         table.add_column(col, no_wrap=True)
     worst = []
-    for d in map(Path, argv):
+    for d in videos:
         _, a = evaluate_dir(d)
         table.add_row(d.name, str(a.frames), str(a.tracked), f"{a.pos_mm[0]:.2f} / {a.pos_mm[1]:.2f}",
                       f"{a.rot_deg[0]:.2f} / {a.rot_deg[1]:.2f}", str(a.hidden), str(a.hidden_tracked),
@@ -105,7 +121,7 @@ def main(argv: list[str]) -> int:
     ok = all(a.pos_mm[0] <= 3 and a.rot_deg[0] <= 1 and a.pos_mm[1] <= 8 and a.rot_deg[1] <= 3
              and a.hidden_tracked == 0 for a in worst)
     if demos is not None:
-        for d in map(Path, argv):
+        for d in videos:
             labels, err, text = demo_check(demos / f"{d.name}.yaml", d)
             ok &= labels and err <= 0.25
             console.print(f"{d.name}: labels {'right' if labels else 'WRONG'}, max switch-time error "

@@ -202,10 +202,14 @@ class PushController:
             if contact or far:
                 cmd, guard_at = None, -np.inf
                 k = self._free_hand(f, p_c, z, travel=float(np.clip(e @ -f["n"], 0.0, self.max_travel)))
+                t_recontact = backend.time()
                 if k is not None and self._recontact(backend, task, X, f, p_c, z,
                                                      nearest_hand_yaw(self._hands(f)[k], tcp.rotation,
                                                                       float(backend.robot_state().q[6]), q7_range)):
+                    # The stall clock counts pushing, not the re-contact (on robot-sim's FR3 one
+                    # took 3.5-6 s of the 4 s stall_s: the face was given up as the fingers arrived).
                     hand_k = k
+                    progress.since += backend.time() - t_recontact
                     continue
                 if within(goal, observe_mean(backend, 0.2), 0.85):
                     break               # in G_i already, and no room to push any closer
