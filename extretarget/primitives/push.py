@@ -99,6 +99,9 @@ class PushController:
     stiffness: float = 1500.0
     clearance: float = 0.012        # m the hand keeps from fixtures at the poses it comes down to
     traverse_clearance: float = 0.03  # m over fixtures while crossing over the object
+    far_side: float = 0.03          # m sideways from the contact point at which the hand re-contacts
+    land_tol: float = 0.02          # m: a re-contact must come down this close to the contact point,
+                                    # inside far_side (at 2.9 cm it re-contacted in a loop for 60 s)
     ahead: float = 0.015            # m ahead of the hand checked while pushing
     push_clearance: float = 0.008   # m from a fixture at which a push stops short
     guard_s: float = 0.1            # s between two checks of the hand while pushing
@@ -132,6 +135,7 @@ class PushController:
         s_raw_held = None               # the unlimited offset the held contact was chosen for
         guard_at = -np.inf              # time of the last look-ahead check
         self._drags = 0                 # top-contact drags so far
+        paused_at = None                # (face, least error) when the stall clock was last paused
         while True:
             X = observe(backend)
             e = X_G.translation[:2] - X.translation[:2]
@@ -197,7 +201,7 @@ class PushController:
             p_c = f["c"] + s * f["t"]
             tcp = backend.robot_state().X_WE
             off = p_c - tcp.translation[:2]
-            far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > 0.03 or \
+            far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > self.far_side or \
                 (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
             if contact or far:
                 cmd, guard_at = None, -np.inf
@@ -206,10 +210,14 @@ class PushController:
                 if k is not None and self._recontact(backend, task, X, f, p_c, z,
                                                      nearest_hand_yaw(self._hands(f)[k], tcp.rotation,
                                                                       float(backend.robot_state().q[6]), q7_range)):
-                    # The stall clock counts pushing, not the re-contact (on robot-sim's FR3 one
-                    # took 3.5-6 s of the 4 s stall_s: the face was given up as the fingers arrived).
+                    # The stall clock counts pushing, not the way to a face (on robot-sim's FR3 a
+                    # re-contact took 3.5-6 s of the 4 s stall_s: the face was given up as the
+                    # fingers arrived); but a re-contact again on the same face, with no progress
+                    # since the last, is a push that is not working (it looped for 60 s).
                     hand_k = k
-                    progress.since += backend.time() - t_recontact
+                    if (face, progress.least) != paused_at:
+                        progress.since += backend.time() - t_recontact
+                        paused_at = (face, progress.least)
                     continue
                 if within(goal, observe_mean(backend, 0.2), 0.85):
                     break               # in G_i already, and no room to push any closer
@@ -351,7 +359,7 @@ class PushController:
         # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
         # instead of beside the face.
         p_E = backend.robot_state().X_WE.translation
-        return p_E[2] < z + 0.015 and float(np.linalg.norm(p_E[:2] - p_c)) < 0.03
+        return p_E[2] < z + 0.015 and float(np.linalg.norm(p_E[:2] - p_c)) < self.land_tol
 
     def _give_up_face(self, backend, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float, face: int,
                       blocked: set, progress: Progress):
