@@ -100,8 +100,9 @@ class PushController:
     clearance: float = 0.012        # m the hand keeps from fixtures at the poses it comes down to
     traverse_clearance: float = 0.03  # m over fixtures while crossing over the object
     far_side: float = 0.03          # m sideways from the contact point at which the hand re-contacts
-    land_tol: float = 0.02          # m: a re-contact must come down this close to the contact point,
-                                    # inside far_side (at 2.9 cm it re-contacted in a loop for 60 s)
+    land_tol: float = 0.02          # m sideways from the contact point within which a re-contact must
+                                    # come down: inside far_side (at 2.3 cm it drifted past far_side and
+                                    # re-contacted in a loop for 60 s)
     ahead: float = 0.015            # m ahead of the hand checked while pushing
     push_clearance: float = 0.008   # m from a fixture at which a push stops short
     guard_s: float = 0.1            # s between two checks of the hand while pushing
@@ -359,7 +360,8 @@ class PushController:
         # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
         # instead of beside the face.
         p_E = backend.robot_state().X_WE.translation
-        return p_E[2] < z + 0.015 and float(np.linalg.norm(p_E[:2] - p_c)) < self.land_tol
+        d = p_E[:2] - p_c
+        return p_E[2] < z + 0.015 and float(np.linalg.norm(d)) < 0.03 and abs(float(d @ f["t"])) < self.land_tol
 
     def _give_up_face(self, backend, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float, face: int,
                       blocked: set, progress: Progress):
