@@ -126,11 +126,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     # the online retargeting in _execute
     retargeter = Retargeter(scene_m) if plan is None else None
     try:
-        plan_m = load_plan(plan) if plan is not None else retargeter.plan(
+        plan_m = load_plan(plan, scene_m.robot.model) if plan is not None else retargeter.plan(
             demo_m, retarget_x=retarget_x, seed=seed)
-        if plan_m.robot_model != scene_m.robot.model:
-            raise ValueError(f"{plan}: the plan was made for the {plan_m.robot_model}, the scene's robot is "
-                             f"the {scene_m.robot.model} (re-plan with `extretarget retarget`)")
     except Infeasible as e:
         result.failure_reason, result.failed_primitive = f"infeasible plan: {e}", e.primitive
         result.wall_time = time.perf_counter() - t_wall

@@ -23,7 +23,6 @@ import numpy as np
 import pinocchio as pin
 
 from .formats import Scene, TrialResult, load_demo, load_plan, load_scene
-from .formats.loader import FormatError, locate, read_yaml
 from .formats.robot_config import RobotConfig, load_robot_config
 
 log = logging.getLogger(__name__)
@@ -183,16 +182,11 @@ def run_robot_trial(demo: Path, scene: Path, robot: Path | RobotConfig, *, objec
             confirm(i, step)
 
     try:
-        plan_m = load_plan(plan) if plan is not None else build_plan(demo_m, scene_m, retarget_x=retarget_x,
-                                                                     seed=seed)
+        plan_m = (load_plan(plan, cfg.model, robot="the robot", fix=" (robot.yaml model): plan for it")
+                  if plan is not None else build_plan(demo_m, scene_m, retarget_x=retarget_x, seed=seed))
     except Infeasible as e:
         result.failure_reason, result.failed_primitive = f"infeasible plan: {e}", e.primitive
         return result
-    if plan_m.robot_model != cfg.model:
-        # its configurations are another arm's IK (the FR3's joint 6 starts at 0.54 rad, the Panda's at 0)
-        _, line = locate(read_yaml(plan)[1], ("robot_model",))
-        raise FormatError(plan, "robot_model", line, f"the plan was made for the {plan_m.robot_model}, the robot "
-                                                     f"is the {cfg.model} (robot.yaml model): plan for it")
     backend = None
     try:
         with FrankaBackend(cfg, scene_m) as backend:

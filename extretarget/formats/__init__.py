@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .catalogue import catalogue, catalogue_entry, objects_of_class
-from .loader import FormatError, dump_yaml, load, read_yaml
+from .loader import FormatError, dump_yaml, load, locate, read_yaml
 from .models import (ContactStat, Contacts, Demo, Diagnostics, GoalBall, LiftedGoal, ObjectSpec, Plan, PlanStep,
                      Pose, PoseGoal, RegionGoal, Scene, StepResult, TrialResult, Wall)
 
@@ -33,8 +33,16 @@ def load_demo(path: str | Path, *, unsegmented: bool = False) -> Demo:
     return demo
 
 
-def load_plan(path: str | Path) -> Plan:
-    return load(Plan, path)
+def load_plan(path: str | Path, robot_model: str | None = None, robot: str = "the scene's robot",
+              fix: str = " (re-plan with `extretarget retarget`)") -> Plan:
+    """A plan file; with `robot_model`, one made for another arm is refused on its robot_model line
+    (its configurations are that arm's IK: the FR3's joint 6 starts at 0.54 rad, the Panda's at 0)."""
+    plan = load(Plan, path)
+    if robot_model is not None and plan.robot_model != robot_model:
+        _, line = locate(read_yaml(path)[1], ("robot_model",))
+        raise FormatError(path, "robot_model", line, f"the plan was made for the {plan.robot_model}, {robot} is "
+                                                     f"the {robot_model}{fix}")
+    return plan
 
 
 def detect_kind(data: dict) -> str:
