@@ -2,13 +2,15 @@
 
     python -m pytest tests/bench_execute.py -m benchmark -s
 
-Splits each trial's CPU time (time.process_time: robust to other processes on a shared machine)
-into world building (SimBackend construction: URDF and mesh loading), physics stepping (time inside
+Splits each trial's CPU time (time.process_time) into world building (SimBackend construction: URDF and mesh loading), physics stepping (time inside
 PyBullet's stepSimulation), the low-level controllers (torque laws: dynamics, Jacobians, state reads
 and torque commands), online retargeting (RobotIK solves), the primitives' own logic (the rest of
 `run_plan`: setpoints at the control rate, perception, bookkeeping; this includes the backend's
 per-tick work outside its control timer: tracker frames, the contact monitor, the workspace check,
 and the designed push's own loop, most of it) and the rest (loading the files, the plan, the result). Three seeds in one process; medians and spreads are printed.
+The backend splits its ticks into physics and controllers on the wall clock (a CPU-time clock is
+a system call, ~3 us a tick), so the split holds on an idle machine only: the benchmark refuses to
+report when a trial's wall time exceeds its CPU time by more than 5% (another process had the core).
 Acceptance (issue 19): >= 45x real time in CPU time on one core, controllers and primitive logic
 together <= 35% of the physics stepping (issue 3: controllers alone <= 30%). The physics-only
 factor (sim time / stepping time) is the limit PyBullet itself sets.
@@ -56,10 +58,12 @@ def test_push_pivot_grasp_speed(monkeypatch):
     for seed in range(3):
         for k in spent:
             spent[k] = 0.0
-        cpu0 = time.process_time()
+        cpu0, wall0 = time.process_time(), time.perf_counter()
         r = execute.run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml",
                               seed=seed)
-        cpu = time.process_time() - cpu0
+        cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
+        assert wall <= 1.05 * cpu, (f"seed {seed}: wall {wall:.2f} s against CPU {cpu:.2f} s: the machine "
+                                    "is busy, and the wall-clock split would not be the CPU's")
         ph, ct, ik, su = spent["physics"], spent["control"], spent["ik"], spent["setup"]
         logic = spent["run_plan"] - ph - ct - ik
         rest = cpu - spent["run_plan"] - su

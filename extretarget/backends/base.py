@@ -9,8 +9,7 @@ it where it exists and on the averaged observed pose where it does not (a robot)
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol, Sequence
+from typing import NamedTuple, Protocol, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -18,8 +17,9 @@ import pinocchio as pin
 from ..hardware import GRIP_FORCE
 
 
-@dataclass(frozen=True)
-class RobotState:
+class RobotState(NamedTuple):
+    """Proprioception at one tick (a named tuple: built every control tick, ~4x cheaper than a
+    frozen dataclass). Read-only: a backend may hand out views of its own state arrays."""
     q: np.ndarray          # (7,) arm joints, rad
     dq: np.ndarray         # (7,) arm joint velocities, rad/s
     width: float           # gripper opening (sum of both fingers), m

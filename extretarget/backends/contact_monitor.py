@@ -63,11 +63,11 @@ class ContactMonitor:
         # and, with obstacles about, the object's: the same points as in the full contact list, in
         # its order, without the object-ground and object-wall points nothing here reads.
         robot: dict[tuple[int, int], float] = {}
+        env = self.env
         for cp in pb.getContactPoints(self.robot, physicsClientId=c):
-            f = cp[9] * scale
-            if f > 0.0 and cp[2] in self.env:
+            if cp[2] in env and cp[9] > 0.0:        # most points are the fingers on the object
                 k = (cp[3], cp[2])
-                robot[k] = robot.get(k, 0.0) + f
+                robot[k] = robot.get(k, 0.0) + cp[9] * scale
         if self.obstacles:
             obj: dict[int, float] = {}
             for cp in pb.getContactPoints(self.object, physicsClientId=c):

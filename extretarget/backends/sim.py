@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from time import process_time as perf_counter  # CPU time: robust to a shared machine
+from time import perf_counter  # the per-tick split: a system call (process_time) costs ~3 us a tick here
 
 import numpy as np
 import pinocchio as pin
@@ -115,6 +115,7 @@ class SimBackend:
         self.physics = physics
         self.visuals = visuals or gui
         self.control_dt = physics.substeps * physics.dt
+        self._dt = physics.dt                             # for `time()`, asked several times a tick
         self._hold = physics.torque_hold                  # physics steps per torque update
         self._updates = physics.substeps // self._hold    # torque updates per control tick
         if self.perturb.noise is not None:
@@ -191,8 +192,9 @@ class SimBackend:
         for j in FINGER_JOINTS:
             pb.resetJointState(self.robot, j, 0.5 * width, 0.0, physicsClientId=c)
         self.steps = 0
-        self.physics_seconds = 0.0           # wall time inside stepSimulation (profiling)
-        self.control_seconds = 0.0           # wall time in the low-level control laws and state I/O
+        # profiling (tests/bench_execute.py): wall time, which on an idle machine is the CPU time
+        self.physics_seconds = 0.0           # inside stepSimulation
+        self.control_seconds = 0.0           # in the low-level control laws and state I/O
         self._inertia_at = -1
         self._law = JointImpedance(q.copy())
         self._prepared, self._ticks = False, 0
@@ -226,7 +228,7 @@ class SimBackend:
 
     # ------------------------------------------------------------------------------ observation
     def time(self) -> float:
-        return self.steps * self.physics.dt
+        return self.steps * self._dt
 
     def object_pose(self) -> pin.SE3:
         """Ground-truth X_WO (for judging success; controllers use `observe_object`)."""
@@ -236,13 +238,15 @@ class SimBackend:
         v, w = pb.getBaseVelocity(self.object, physicsClientId=self.client)
         return np.asarray(v), np.asarray(w)
 
-    def _record_object(self) -> None:
-        # Tracker frames: keep the true poses of the last `latency` seconds, raw (made SE3 only
-        # when the tracker reports one: at perception_hz, not every tick).
+    def _record_object(self) -> tuple[float, ...]:
+        """Tracker frames: keep the true poses of the last `latency` seconds, raw (made SE3 only
+        when the tracker reports one: at perception_hz, not every tick). Returns this tick's."""
         t, tracks = self.time(), self._tracks
-        tracks.append((t, self.world.object_xyzquat()))
+        raw = self.world.object_xyzquat()
+        tracks.append((t, raw))
         while len(tracks) > 1 and tracks[1][0] <= t - self.latency:
             tracks.popleft()
+        return raw
 
     def observe_object(self) -> pin.SE3:
         t = self.time()
@@ -273,10 +277,10 @@ class SimBackend:
         """The state of the last read, built once per read however often it is asked for (from the
         kinematics of that read: no M or J needed here)."""
         if self._state is None:
+            # q, dq: views of this read's arrays (each read makes new ones, none is written to)
             q9, dyn = self._q9, self.dyn
-            self._state = RobotState(q=q9[:ARM_DOF].copy(), dq=self._dq9[:ARM_DOF].copy(),
-                                     width=float(q9[7] + q9[8]), X_WE=pin.SE3(dyn.R_WE, dyn.p_WE),
-                                     v_WE=dyn.tcp_velocity().copy())
+            self._state = RobotState(q9[:ARM_DOF], self._dq9[:ARM_DOF], float(q9[7] + q9[8]),
+                                     dyn.tcp_pose().copy(), dyn.tcp_velocity().copy())
         return self._state
 
     def contact_force(self, what: str) -> float:
@@ -352,10 +356,10 @@ class SimBackend:
         self._read_state()
         self.physics_seconds += physics
         self.control_seconds += perf_counter() - t0 - physics
-        self._record_object()
+        p = self._record_object()
         self.contacts.tick(self.time())
         for observer in self.observers:
             observer(self)
-        p = self.world.origin_of(self._tracks[-1][1])
+        # the body's COM position: these bounds are metres wide, the COM a few cm from O's origin
         if p[2] < -0.05 or math.hypot(p[0], p[1]) > 1.6:
-            raise ObjectKnockedOff(f"object left the workspace at {np.round(p, 3).tolist()}")
+            raise ObjectKnockedOff(f"object left the workspace: its centre of mass at {np.round(p[:3], 3).tolist()}")

@@ -49,10 +49,6 @@ class World:
         p, q = pb.getBasePositionAndOrientation(self.object, physicsClientId=self.client)
         return p + q
 
-    def origin_of(self, xyzquat):
-        """p_WO of a raw body pose (the body's own position when O is its COM frame)."""
-        return xyzquat[:3] if self._X_IO is None else self.pose_of(xyzquat).translation
-
     def pose_of(self, xyzquat) -> pin.SE3:
         """X_WO of a raw body pose (`object_xyzquat`)."""
         # pin.XYZQUATToSE3 takes xyz + quaternion in xyzw order, and is ~50x cheaper than scipy.

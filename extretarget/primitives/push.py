@@ -115,6 +115,7 @@ class PushController:
     def __call__(self, backend, task: Task) -> Outcome:
         obj, goal = task.scene.object, task.goal
         X_G = goal.X
+        p_G = X_G.translation[:2].copy()
         ext = np.asarray(obj.extents, dtype=float)
         center_O = np.asarray(obj.center_O, dtype=float)     # a computed model property: once
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
@@ -139,8 +140,8 @@ class PushController:
         paused_at = None                # (face, least error) when the stall clock was last paused
         while True:
             X = observe(backend)
-            e = X_G.translation[:2] - X.translation[:2]
-            dist = float(np.linalg.norm(e))
+            e = p_G - X.translation[:2]
+            dist = math.sqrt(e.dot(e))      # np.linalg.norm's value, without its wrapper (per tick)
             yaw_err = _yaw_error(X.rotation, X_G.rotation)
             if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
                 # done only if the object stays inside once it stops
@@ -164,13 +165,13 @@ class PushController:
                 face = None
                 progress.since = backend.time()
             u = e / dist if dist > 1e-3 else None
-            score = [-float(f["n"] @ u) if u is not None else 0.0 for f in faces]
+            score = [-float(f["n"].dot(u)) for f in faces] if u is not None else [0.0] * len(faces)
             # A face the fingers could not get down beside stays out until the object has moved.
             if blocked and np.linalg.norm(X.translation[:2] - blocked_at) > 0.02:
                 blocked = set()
             for k in blocked:
                 score[k] -= 10.0
-            best = int(np.argmax(score))
+            best = score.index(max(score))      # the first largest, as np.argmax
             # Faces change only for translation: in the turning regime near the goal u is noise.
             translating = u is not None and dist > 0.75 * goal.pos_tol
             if face is None or (face in blocked and best != face) or \
@@ -181,7 +182,8 @@ class PushController:
                 contact = False
             f = faces[face]
             z = max(0.5 * f["h"], 0.02)
-            heading = math.atan2(_cross2(-f["n"], u), float(-f["n"] @ u)) if u is not None else 0.0
+            n = f["n"]
+            heading = math.atan2(-_cross2(n, u), -float(n.dot(u))) if u is not None else 0.0
             turn_by = yaw_err if near else self._steer(heading, yaw_err, goal)
             s_want = self._turning_offset(f, turn_by)
             # Far from G_i the contact point stays fixed on the face (sliding the fingers along a
@@ -201,9 +203,10 @@ class PushController:
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
             tcp = backend.robot_state().X_WE
-            off = p_c - tcp.translation[:2]
-            far = np.linalg.norm(off - (off @ f["n"]) * f["n"]) > self.far_side or \
-                (tcp.translation[:2] - p_c) @ f["n"] < -0.015 or abs(tcp.translation[2] - z) > 0.03
+            p_tcp = tcp.translation
+            off = p_c - p_tcp[:2]
+            # sideways |off x n| (n a unit vector), out from the face -off.n, above the push height
+            far = abs(_cross2(off, n)) > self.far_side or float(off.dot(n)) > 0.015 or abs(p_tcp[2] - z) > 0.03
             if contact or far:
                 cmd, guard_at = None, -np.inf
                 k = self._free_hand(f, p_c, z, travel=float(np.clip(e @ -f["n"], 0.0, self.max_travel)))
@@ -233,7 +236,7 @@ class PushController:
             turning = abs(math.degrees(yaw_err)) > self.margin * goal.rot_tol_deg
             turn_need = f["b"] * abs(turn_by) if not near or turning else 0.0
             step = min(self.lead, max(dist, turn_need) + 0.003)
-            x, y = p_c + step * d - 0.004 * f["n"]
+            x, y = p_c + step * d - 0.004 * n
             target = np.array([x, y, z])
             # The target follows the object, so unlimited it runs away with it (25 cm/s seen in
             # retrieval trials; the object then coasts past G_i into the next obstacle).
@@ -241,7 +244,7 @@ class PushController:
                 cmd = tcp.translation.copy()
             delta = target - cmd
             reach = self.max_speed * backend.control_dt
-            cmd = cmd + delta * min(1.0, reach / max(float(np.linalg.norm(delta)), 1e-9))
+            cmd = cmd + delta * min(1.0, reach / max(math.sqrt(delta.dot(delta)), 1e-9))
             # Every `guard_s`: is the hand (where it is, and moved a little ahead) still clear of the
             # wall and the obstacles? If not, stop short: this face is done (or G_i reached).
             if backend.time() - guard_at >= self.guard_s:
@@ -284,8 +287,8 @@ class PushController:
     def _turning_offset(self, f: dict, turn_by: float) -> float:
         """Contact offset s along face f that turns the object by `turn_by`: pushing at
         r = a n + s t with force -n gives a torque -s (t x n)_z."""
-        return float(np.clip(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]),
-                             -self.max_offset * f["b"], self.max_offset * f["b"]))
+        limit = self.max_offset * f["b"]
+        return min(max(-self.yaw_gain * turn_by / _cross2(f["t"], f["n"]), -limit), limit)
 
     def _offset(self, f: dict, s: float, z: float) -> float:
         """The offset s, or less where the hand could not get down beside the face's end."""
@@ -324,19 +327,25 @@ class PushController:
     def _faces(X: pin.SE3, ext: np.ndarray, center_O) -> list[dict]:
         """The object's vertical faces: outward normal n, tangent t, centre c (2-D), half-length b
         and height h."""
-        R = X.rotation
-        c0 = X.act(np.asarray(center_O, dtype=float))
-        up = int(np.argmax(np.abs(R[2, :])))
-        horizontal = [i for i in range(3) if i != up]
-        faces = []
-        for i in horizontal:
-            j = next(k for k in horizontal if k != i)
+        # Per push tick: in floats, three arrays built at the end (numpy's fancy indexing and
+        # reductions cost more than the arithmetic on these few numbers).
+        R = X.rotation.tolist()
+        cx, cy, _ = X.act(np.asarray(center_O, dtype=float)).tolist()
+        up = max(range(3), key=lambda k: abs(R[2][k]))        # the first largest, as np.argmax
+        i, j = [k for k in range(3) if k != up]
+        normals, centres, half = [], [], []
+        for a, b in ((i, j), (j, i)):
+            x, y = R[0][a], R[1][a]
+            norm = math.sqrt(x * x + y * y)
             for sign in (1.0, -1.0):
-                n = sign * R[:2, i]
-                n = n / np.linalg.norm(n)
-                faces.append({"n": n, "t": np.array([-n[1], n[0]]), "c": c0[:2] + 0.5 * ext[i] * n,
-                              "b": 0.5 * ext[j], "h": ext[up]})
-        return faces
+                nx, ny = sign * x / norm, sign * y / norm
+                normals.append((nx, ny))
+                centres.append((cx + 0.5 * ext[a] * nx, cy + 0.5 * ext[a] * ny))
+                half.append(0.5 * ext[b])
+        N, C = np.array(normals), np.array(centres)
+        T = np.array([(-ny, nx) for nx, ny in normals])
+        h = float(ext[up])
+        return [{"n": N[k], "t": T[k], "c": C[k], "b": float(half[k]), "h": h} for k in range(4)]
 
     def _recontact(self, backend, task: Task, X: pin.SE3, f: dict, p_c, z, R) -> bool:
         """Over the top of the object to a point a few cm out from the face, then down beside it,
