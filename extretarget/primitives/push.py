@@ -148,7 +148,8 @@ class PushController:
                 if confirmed_in(backend, goal, backend.robot_state().X_WE, K, self._posture):
                     break
                 continue
-            if backend.time() - t0 > task.time_limit:
+            now = backend.time()            # until the next step (or a motion: re-contact, retreat)
+            if now - t0 > task.time_limit:
                 return Outcome(False, f"push did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)",
                                {"pos_err": dist, "rot_err_deg": math.degrees(yaw_err)})
@@ -157,13 +158,12 @@ class PushController:
             # obstacle, or the fingers against a fixture) is given up like a face the fingers cannot
             # reach. Not near G_i: turning in place is slow progress, not a jam.
             near = dist <= 2.0 * goal.pos_tol       # turning into G_i rather than travelling
-            stalled = progress.stalled(dist / goal.pos_tol + abs(math.degrees(yaw_err)) / goal.rot_tol_deg,
-                                       backend.time())
+            stalled = progress.stalled(dist / goal.pos_tol + abs(math.degrees(yaw_err)) / goal.rot_tol_deg, now)
             if stalled and face is not None and not near:
                 blocked.add(face)
                 blocked_at = X.translation[:2].copy()
                 face = None
-                progress.since = backend.time()
+                progress.since = now
             u = e / dist if dist > 1e-3 else None
             score = [-float(f["n"].dot(u)) for f in faces] if u is not None else [0.0] * len(faces)
             # A face the fingers could not get down beside stays out until the object has moved.
@@ -210,7 +210,7 @@ class PushController:
             if contact or far:
                 cmd, guard_at = None, -np.inf
                 k = self._free_hand(f, p_c, z, travel=float(np.clip(e @ -f["n"], 0.0, self.max_travel)))
-                t_recontact = backend.time()
+                t_recontact = now
                 if k is not None and self._recontact(backend, task, X, f, p_c, z,
                                                      nearest_hand_yaw(self._hands(f)[k], tcp.rotation,
                                                                       float(backend.robot_state().q[6]), q7_range)):
@@ -247,8 +247,8 @@ class PushController:
             cmd = cmd + delta * min(1.0, reach / max(math.sqrt(delta.dot(delta)), 1e-9))
             # Every `guard_s`: is the hand (where it is, and moved a little ahead) still clear of the
             # wall and the obstacles? If not, stop short: this face is done (or G_i reached).
-            if backend.time() - guard_at >= self.guard_s:
-                guard_at = backend.time()
+            if now - guard_at >= self.guard_s:
+                guard_at = now
                 ahead = pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z))
                 if min(self._clear.distance(tcp), self._clear.distance(ahead)) < self.push_clearance:
                     cmd = None
