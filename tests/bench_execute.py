@@ -86,6 +86,8 @@ def test_push_pivot_grasp_speed(monkeypatch):
     print(f"real-time factor (CPU, one core): median {np.median(rtf):.1f}x (min {rtf.min():.1f}, "
           f"max {rtf.max():.1f}); PyBullet stepping alone: median {np.median(limit):.1f}x "
           f"(min {limit.min():.1f}, max {limit.max():.1f})")
+    alone = np.array([w["control"] / w["physics"] for w in rows])
+    print(f"controllers / physics: median {np.median(alone):.2f} (min {alone.min():.2f}, max {alone.max():.2f})")
     print(f"(controllers + primitive logic) / physics: median {np.median(share):.2f} "
           f"(min {share.min():.2f}, max {share.max():.2f}); per trial s: physics {spread('physics')}, "
           f"controllers {spread('control')}, primitive logic {spread('logic')}, rest {spread('rest')}, "
