@@ -386,6 +386,35 @@ class RobotWorld:
         return self.X_WO.act(self.center_O)
 
 
+class ArmKinematics:
+    """TCP pose and twist of one arm model (`robot.robot_model`: "fr3" | "panda"), fingers closed
+    (the TCP frame is fixed to the hand)."""
+
+    def __init__(self, model: str):
+        self.robot = robot_model(model)
+        self._data = self.robot.model.createData()
+        self._q9 = np.zeros(self.robot.model.nq)
+
+    def tcp_pose(self, q7) -> pin.SE3:
+        self._q9[:7] = np.asarray(q7, dtype=float)[:7]
+        pin.framesForwardKinematics(self.robot.model, self._data, self._q9)
+        return self._data.oMf[self.robot.tcp].copy()
+
+    def tcp_twist(self, q7, dq7) -> np.ndarray:
+        """(6,) TCP velocity, linear then angular, in W (world-aligned) from joint velocities."""
+        self._q9[:7] = np.asarray(q7, dtype=float)[:7]
+        J = pin.computeFrameJacobian(self.robot.model, self._data, self._q9, self.robot.tcp,
+                                     pin.LOCAL_WORLD_ALIGNED)
+        return J[:, :7] @ np.asarray(dq7, dtype=float)[:7]
+
+
+@functools.cache
+def arm_kinematics(model: str = "panda") -> ArmKinematics:
+    """One `ArmKinematics` per model and process (the controllers' forward kinematics of the
+    scene's own arm; not thread-safe: it keeps one Pinocchio data)."""
+    return ArmKinematics(model)
+
+
 def hand_rotation(x_W: np.ndarray, z_W: np.ndarray) -> np.ndarray:
     """R_WH of a hand whose front is x_W (made orthogonal to z_W) and whose fingers point along z_W."""
     z = z_W / np.linalg.norm(z_W)

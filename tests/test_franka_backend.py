@@ -455,7 +455,7 @@ def test_connect_sets_the_collision_thresholds_dynamics_factor_and_tcp(cell, mon
     assert calls == [[list(cfg.collision.torque_thresholds), list(cfg.collision.force_thresholds)]]
     assert np.isclose(rdf.velocity, 0.1) and np.isclose(rdf.acceleration, 0.1) and np.isclose(rdf.jerk, 0.1)
     # The EE is the project's TCP: the robot's O_T_EE equals the planner's forward kinematics at q.
-    from extretarget.backends.safety import ArmKinematics
+    from extretarget.robot import ArmKinematics
 
     assert np.allclose(ne, [0.0, 0.0, 0.105 - 0.1034], atol=1e-6)
     fk = ArmKinematics("fr3").tcp_pose(np.asarray(b.robot.state.q))    # the FR3's own description

@@ -6,7 +6,8 @@ import pinocchio as pin
 import pytest
 from typer.testing import CliRunner
 
-from extretarget.backends.safety import ArmKinematics, SafetyLimits, SafetyStop
+from extretarget.backends.safety import SafetyLimits, SafetyStop
+from extretarget.robot import ArmKinematics
 from extretarget.cli import app
 from extretarget.formats.robot_config import Safety
 

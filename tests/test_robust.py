@@ -4,7 +4,7 @@ frictions and the mass are off. Each case failed before its fix (noted per test)
 import numpy as np
 
 from extretarget import geometry
-from extretarget.backends.control import tcp_pose
+from extretarget.robot import arm_kinematics
 from extretarget.backends.perturb import Perturbation
 from extretarget.backends.sim import SimBackend
 from extretarget.evaluate import primitives as ev
@@ -19,7 +19,8 @@ def _relocate(b, scene, requirement, seed):
     X = observe_mean(b)
     r = ik.solve(requirement, X, seed=seed)
     assert r.success
-    return r.q, move_robot_to(b, r.q, q_pre=pre_contact(ik, r.q, X, seed=seed), home_q=scene.robot.home_q)
+    return r.q, move_robot_to(b, r.q, q_pre=pre_contact(ik, r.q, X, seed=seed), home_q=scene.robot.home_q,
+                              model=scene.robot.model)
 
 
 def test_move_robot_to_a_grasp_around_a_box_5mm_wider_than_planned():
@@ -31,7 +32,7 @@ def test_move_robot_to_a_grasp_around_a_box_5mm_wider_than_planned():
         assert missed is None
         top = float(geometry.transform_points(b.object_pose(), b.true_scene.object.corners_O)[:, 2].max())
         z = b.robot_state().X_WE.translation[2]
-        assert abs(z - tcp_pose(q[:7]).translation[2]) < 0.004        # at grasp depth,
+        assert abs(z - arm_kinematics("panda").tcp_pose(q[:7]).translation[2]) < 0.004        # at grasp depth,
         assert z < top - 0.01                                           # around the object
 
 
@@ -43,7 +44,7 @@ def test_move_robot_to_ends_on_a_top_contact_that_is_higher_than_planned():
         q, missed = _relocate(b, sc.scene, "top", 0)
         assert missed is None
         assert b.contact_force("object") > TOUCH_FORCE
-        assert b.robot_state().X_WE.translation[2] > tcp_pose(q[:7]).translation[2] + 0.005
+        assert b.robot_state().X_WE.translation[2] > arm_kinematics("panda").tcp_pose(q[:7]).translation[2] + 0.005
 
 
 def test_pull_keeps_its_contact_on_a_heavier_box_with_slippery_fingers():

@@ -81,13 +81,6 @@ class ArmDynamics:
     def tcp_pose(self) -> pin.SE3:
         return self.data.oMf[self.tcp]
 
-    def tcp_pose_at(self, q7) -> pin.SE3:
-        """Forward kinematics of the TCP at an arm configuration (fingers closed)."""
-        q9 = np.zeros(self.model.nq)
-        q9[:ARM_DOF] = q7
-        pin.framesForwardKinematics(self.model, self.data, q9)
-        return self.data.oMf[self.tcp].copy()
-
 
 class _Law:
     """What the laws share: the configuration-dependent terms (M, J, Λ, the stable damping) are
@@ -211,14 +204,3 @@ def damping_scale(dyn: ArmDynamics, B: np.ndarray, limit: float = 0.8) -> float:
         raise np.linalg.LinAlgError(f"dgeev: eigenvalues did not converge (info {info})")
     lam = float(np.max(np.hypot(wr, wi))) * dyn.dt
     return min(1.0, limit / lam) if lam > 0 else 1.0
-
-
-_FK: ArmDynamics | None = None
-
-
-def tcp_pose(q7) -> pin.SE3:
-    """TCP pose of the Panda at arm configuration q (kinematics only; any backend)."""
-    global _FK
-    if _FK is None:
-        _FK = ArmDynamics()
-    return _FK.tcp_pose_at(q7)

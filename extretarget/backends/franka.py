@@ -57,7 +57,8 @@ from ..formats import Scene
 from ..formats.robot_config import RobotConfig
 from .base import RobotState
 from .pose_stream import PoseSample, ZmqPoseSource
-from .safety import ArmKinematics, SafetyLimits, SafetyStop
+from ..robot import ArmKinematics
+from .safety import SafetyLimits, SafetyStop
 
 log = logging.getLogger(__name__)
 

@@ -20,30 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..formats.robot_config import Safety
-
-
-class ArmKinematics:
-    """TCP pose and twist of one arm model (`robot.robot_model`: "fr3" | "panda"), fingers closed
-    (the TCP frame is fixed to the hand)."""
-
-    def __init__(self, model: str):
-        from ..robot import robot_model
-
-        self.robot = robot_model(model)
-        self._data = self.robot.model.createData()
-        self._q9 = np.zeros(self.robot.model.nq)
-
-    def tcp_pose(self, q7) -> pin.SE3:
-        self._q9[:7] = np.asarray(q7, dtype=float)[:7]
-        pin.framesForwardKinematics(self.robot.model, self._data, self._q9)
-        return self._data.oMf[self.robot.tcp].copy()
-
-    def tcp_twist(self, q7, dq7) -> np.ndarray:
-        """(6,) TCP velocity, linear then angular, in W (world-aligned) from joint velocities."""
-        self._q9[:7] = np.asarray(q7, dtype=float)[:7]
-        J = pin.computeFrameJacobian(self.robot.model, self._data, self._q9, self.robot.tcp,
-                                     pin.LOCAL_WORLD_ALIGNED)
-        return J[:, :7] @ np.asarray(dq7, dtype=float)[:7]
+from ..robot import ArmKinematics
 
 
 class SafetyStop(RuntimeError):
@@ -114,4 +91,4 @@ class SafetyLimits:
         return pin.SE3(X_to.rotation, X_from.translation + s * (X_to.translation - X_from.translation)), True
 
 
-__all__ = ["ArmKinematics", "SafetyStop", "SafetyLimits"]
+__all__ = ["SafetyStop", "SafetyLimits"]

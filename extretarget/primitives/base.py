@@ -28,6 +28,7 @@ import pinocchio as pin  # noqa: E402
 
 from ..formats import GoalBall, Scene  # noqa: E402
 from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, MAX_WIDTH  # noqa: E402
+from ..robot import arm_kinematics  # noqa: E402
 
 
 def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
@@ -209,7 +210,7 @@ TOUCH_FORCE = 2.0
 REOPEN = 0.02
 
 
-def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> str | None:
+def move_robot_to(backend, q_goal, *, q_pre, home_q, model: str, drop: float = 0.10) -> str | None:
     """Collision-free relocation to a contact configuration (the paper's move_robot_to).
 
     Joint impedance along joint-space lines, as the authors do, to the home configuration and to
@@ -221,11 +222,11 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, drop: float = 0.10) -> str 
     Without a pre-contact waypoint (none collision-free along the approach normal, e.g. an
     obstacle right behind the contact) the hand comes down vertically instead: Cartesian moves
     from home to `drop` m above the contact and straight down to it, posture held at q_goal.
+    `model`: the arm's ("panda" | "fr3"), whose kinematics put the Cartesian stretch's ends.
     Returns None if every waypoint was reached (the contact: made), else which one was missed and
     by how much (it goes on to the next waypoint either way, as before, so the caller decides).
     """
-    from ..backends.control import tcp_pose
-
+    tcp_pose = arm_kinematics(model).tcp_pose
     q_goal = np.asarray(q_goal, dtype=float)
     width = float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH
     backend.command_gripper(width)

@@ -38,8 +38,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..backends.control import tcp_pose
-from ..robot import operating_limits
+from ..robot import arm_kinematics, operating_limits
 from .pull import PullController
 from .push_clearance import HandClearance
 from .base import (Outcome, PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
@@ -445,7 +444,8 @@ class PushController:
     def _joint_path_clear(self, q_from, q_to, samples: int = 12) -> bool:
         """The hand clears every fixture by `traverse_clearance` along the joint-space line."""
         dq = np.asarray(q_to) - q_from
-        return all(self._clear.distance(tcp_pose(q_from + s * dq)) >= self.traverse_clearance
+        fk = arm_kinematics(self._clear.model)
+        return all(self._clear.distance(fk.tcp_pose(q_from + s * dq)) >= self.traverse_clearance
                    for s in np.linspace(0.0, 1.0, samples))
 
     def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> float:

@@ -26,7 +26,8 @@ class HandClearance:
     """Signed distances (m) of the closed hand at a TCP pose X_WE to the scene's wall and obstacles."""
 
     def __init__(self, scene: Scene, width: float = 0.0):
-        p = robot_model(scene.robot.model)
+        self.model = scene.robot.model        # the arm whose hand this is ("panda" | "fr3")
+        p = robot_model(self.model)
         data = p.model.createData()
         x = np.r_[np.asarray(scene.robot.home_q, dtype=float), width]
         geom_data = pin.GeometryData(p.geom)
