@@ -297,6 +297,20 @@ def test_torn_last_line_is_ignored_and_rewritten(suite_file, tmp_path):
     assert path.read_bytes().endswith(b"\n") and all(json.loads(x) for x in path.read_bytes().splitlines())
 
 
+def test_records_hold_paths_relative_to_their_directory_and_rerun_after_a_move(suite_file, tmp_path):
+    import shutil
+    from extretarget.report.rerun import find_record
+    plan = plan_trials(load_suite(suite_file))
+    run_suite(plan, tmp_path / "out", workers=1, trial_fn=FAKE, progress=False, only=["grasping"])
+    rec = records_of(tmp_path / "out")[0]
+    assert (rec["scene"], rec["demo"]) == (os.path.join("..", "scene.yaml"), os.path.join("..", "demo.yaml"))
+    # the tree moved elsewhere (a clone): the record still names its files
+    moved = tmp_path.parent / (tmp_path.name + "_moved")
+    shutil.copytree(tmp_path, moved)
+    found = find_record(moved / "out", rec["key"][:12])
+    assert found["scene"] == str(moved / "scene.yaml") and found["demo"] == str(moved / "demo.yaml")
+
+
 def test_append_line_is_whole_lines(tmp_path):
     path = tmp_path / "x.jsonl"
     for i in range(3):

@@ -3,6 +3,7 @@ object, seed and options, the drawn scene-family member and the model error it r
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from ..formats import Scene, TrialResult
@@ -10,13 +11,16 @@ from .runner import TRIALS_FILE, read_records
 
 
 def find_record(out: str | Path, key: str) -> dict:
-    """The record in OUT/trials.jsonl whose key starts with `key`; ValueError if none or several."""
+    """The record in OUT/trials.jsonl whose key starts with `key`, its demo and scene paths
+    resolved against OUT (records store them relative to it; older ones absolute); ValueError if
+    none or several."""
     records, _ = read_records(Path(out) / TRIALS_FILE)
     hits = [r for r in records if str(r.get("key", "")).startswith(key)]
     if len(hits) != 1:
         raise ValueError(f"{len(hits)} trials in {Path(out) / TRIALS_FILE} have a key starting {key!r} "
                          f"(give a longer prefix)" if hits else f"no trial with key {key!r} in {out}")
-    return hits[0]
+    return {**hits[0], **{k: os.path.normpath(Path(out).resolve() / hits[0][k])
+                          for k in ("demo", "scene") if hits[0].get(k)}}
 
 
 def rerun(record: dict, **options) -> TrialResult:

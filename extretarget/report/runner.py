@@ -59,6 +59,15 @@ def append_line(path: Path, record: dict) -> None:
         os.close(fd)
 
 
+def portable(record: dict, out: Path) -> dict:
+    """The record with its demo and scene paths relative to `out`, the directory of the
+    trials.jsonl it goes into (FORMATS.md: a path inside a file is relative to that file), so a
+    results directory committed inside the tree reruns from any clone of it."""
+    base = Path(out).resolve()
+    return {**record, **{k: os.path.relpath(Path(record[k]).resolve(), base)
+                         for k in ("demo", "scene") if record.get(k)}}
+
+
 def read_records(path: Path, *, repair: bool = False) -> tuple[list[dict], int]:
     """The JSON records of a .jsonl file, and how many whole lines were unreadable.
 
@@ -340,7 +349,7 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
                                                "seed": spec.seed, **outcome})
                         append_line(out / ERRORS_FILE, summary.errors[-1])
                     else:
-                        append_line(out / TRIALS_FILE, outcome)
+                        append_line(out / TRIALS_FILE, portable(outcome, out))
                         summary.ran += 1
                         summary.successes += bool(outcome["success"])
                         successes += bool(outcome["success"])
