@@ -249,7 +249,7 @@ def relocate(backend, ik, step, X_obs: pin.SE3, seed: int, home) -> np.ndarray |
     if not r.success:
         raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
                                       f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-    missed = move_robot_to(backend, r.q, q_pre=q_pre, home_q=home, model=ik.scene.robot.model)
+    missed = move_robot_to(backend, r.q, q_pre=q_pre, home_q=home, scene=ik.scene)
     if missed is not None:
         raise _Failed(step.primitive, f"move_robot_to: {missed}")
     return r.q

@@ -116,7 +116,7 @@ def test_pose_filter_averages_tracker_noise_and_follows_a_move():
 
 def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
     from extretarget.primitives.push import PushController
-    from extretarget.primitives.push_clearance import HandClearance
+    from extretarget.primitives.hand_clearance import HandClearance
 
     # Pushing the -x face of a box near its end, 6.5 cm from a 16 cm high obstacle: with the
     # thin side of the fingers toward the face the hand (+-10 cm along the closing axis) would come

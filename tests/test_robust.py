@@ -20,7 +20,7 @@ def _relocate(b, scene, requirement, seed):
     r = ik.solve(requirement, X, seed=seed)
     assert r.success
     return r.q, move_robot_to(b, r.q, q_pre=pre_contact(ik, r.q, X, seed=seed), home_q=scene.robot.home_q,
-                              model=scene.robot.model)
+                              scene=scene)
 
 
 def test_move_robot_to_a_grasp_around_a_box_5mm_wider_than_planned():

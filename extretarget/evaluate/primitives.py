@@ -164,7 +164,7 @@ def relocate(backend, ik, scene: Scene, requirement: str, seed: int) -> np.ndarr
         raise PrimitiveFailed(f"retarget_q found no '{requirement}' configuration "
                               f"({r.failed}: {r.best_residual:.1f})")
     move_robot_to(backend, r.q, q_pre=pre_contact(ik, r.q, X_WO, seed=seed),
-                  home_q=scene.robot.home_q, model=scene.robot.model)
+                  home_q=scene.robot.home_q, scene=scene)
     return r.q
 
 

@@ -194,12 +194,26 @@ def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max
 APPROACH_DISTANCES = (0.07, 0.05, 0.035)
 
 
+#: m the hand keeps from the fixtures at the pre-contact waypoint and along move_robot_to's
+#: joint-space line to it (a line that comes closer is replaced by a move across above and down):
+#: the joint move's few mm of tracking error (waypoints RobotIK admitted 0.5-2 mm into obstacle 3
+#: pressed on it at 21-36 N; at 1 cm, waypoints 6-7 mm clear that had worked were refused).
+RELOCATION_CLEARANCE = 0.003
+
+
 def pre_contact(ik, q, X_WO: pin.SE3, seed: int = 0):
     """retarget_q's configuration q backed off along the approach normal (RobotIK.approach), at the
-    largest of APPROACH_DISTANCES that is collision-free; None if none is."""
+    largest of APPROACH_DISTANCES that is collision-free with the hand RELOCATION_CLEARANCE from
+    every fixture (RobotIK's check admits touching); None if none is."""
+    from .hand_clearance import HandClearance
+
+    clear, fk = None, arm_kinematics(ik.scene.robot.model)
     for d in APPROACH_DISTANCES:
         r = ik.approach(q, X_WO, distance=d, seed=seed)
-        if r.success:
+        if not r.success:
+            continue
+        clear = clear or HandClearance(ik.scene, width=float(r.q[7]) if len(r.q) > 7 else MAX_WIDTH)
+        if clear.distance(fk.tcp_pose(r.q[:7])) >= RELOCATION_CLEARANCE:
             return r.q
     return None
 
@@ -210,7 +224,7 @@ TOUCH_FORCE = 2.0
 REOPEN = 0.02
 
 
-def move_robot_to(backend, q_goal, *, q_pre, home_q, model: str, drop: float = 0.10) -> str | None:
+def move_robot_to(backend, q_goal, *, q_pre, home_q, scene: Scene, drop: float = 0.10) -> str | None:
     """Collision-free relocation to a contact configuration (the paper's move_robot_to).
 
     Joint impedance along joint-space lines, as the authors do, to the home configuration and to
@@ -222,11 +236,17 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, model: str, drop: float = 0
     Without a pre-contact waypoint (none collision-free along the approach normal, e.g. an
     obstacle right behind the contact) the hand comes down vertically instead: Cartesian moves
     from home to `drop` m above the contact and straight down to it, posture held at q_goal.
-    `model`: the arm's ("panda" | "fr3"), whose kinematics put the Cartesian stretch's ends.
+    A joint-space line from home to the waypoint can sweep the hand through an obstacle beside the
+    contact: where the hand would come within
+    RELOCATION_CLEARANCE of a fixture on it, the hand moves across at the home height and straight
+    down onto the waypoint instead, if that path is clear (Cartesian, posture held at q_pre).
+    `scene`: its fixtures, and its arm's kinematics (which put the Cartesian stretches' ends).
     Returns None if every waypoint was reached (the contact: made), else which one was missed and
     by how much (it goes on to the next waypoint either way, as before, so the caller decides).
     """
-    tcp_pose = arm_kinematics(model).tcp_pose
+    from .hand_clearance import HandClearance
+
+    tcp_pose = arm_kinematics(scene.robot.model).tcp_pose
     q_goal = np.asarray(q_goal, dtype=float)
     width = float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH
     backend.command_gripper(width)
@@ -240,8 +260,21 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, model: str, drop: float = 0
     joints("home", home_q)
     X_goal = tcp_pose(q_goal[:7])
     if q_pre is not None:
-        joints("pre-contact waypoint", q_pre)
-        X_from = tcp_pose(np.asarray(q_pre, dtype=float)[:7])
+        q_pre = np.asarray(q_pre, dtype=float)[:7]
+        X_from = tcp_pose(q_pre)
+        clear = HandClearance(scene, width=width)
+        X_home = tcp_pose(np.asarray(home_q, dtype=float)[:7])
+        X_over = pin.SE3(X_from.rotation, np.append(X_from.translation[:2], X_home.translation[2]))
+        # joint-line samples ~2 cm apart along the TCP's chord (a 12-sample line skipped past a corner)
+        samples = max(12, int(np.ceil(np.linalg.norm(X_from.translation - X_home.translation) / 0.02)))
+        if clear.joint_line_clear(home_q, q_pre, RELOCATION_CLEARANCE, samples) or \
+                min(clear.path_distance(X_home, X_over), clear.path_distance(X_over, X_from)) < RELOCATION_CLEARANCE:
+            joints("pre-contact waypoint", q_pre)
+        else:
+            servo(backend, X_over, q_null=q_pre, tol=0.02, speed=0.3)
+            if not servo(backend, X_from, q_null=q_pre, tol=0.01, speed=0.3):
+                err = float(np.linalg.norm(backend.robot_state().X_WE.translation - X_from.translation))
+                missed.append(f"pre-contact waypoint not reached from above ({err * 1e3:.1f} mm off)")
     else:
         X_from = pin.SE3(X_goal.rotation, X_goal.translation + np.array([0.0, 0.0, drop]))
         if not servo(backend, X_from, q_null=q_goal[:7], tol=0.01, speed=0.3):

@@ -18,7 +18,7 @@ most `max_speed`, so the object is pushed quasi-statically instead of coasting p
 pushed for `stall_s` without progress is given up for another. Re-contacts (a new face or offset, or
 the object turned away from the fingers) go over the top of the object, never around it; every pose
 and path of a re-contact is checked against the real hand and finger geometry (coal,
-`push_clearance.HandClearance`): the hand orientation and the standoff are the ones the check finds
+`hand_clearance.HandClearance`): the hand orientation and the standoff are the ones the check finds
 free, the traverse rises until it is clear, and a face the hand cannot get down beside (or push
 without running into a fixture) is given up. While pushing, the pose ahead of the hand is checked
 every centimetre of travel, and the push stops short of a fixture. When the face that pushes toward
@@ -38,9 +38,9 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..robot import arm_kinematics, operating_limits
+from ..robot import operating_limits
 from .pull import PullController
-from .push_clearance import HandClearance
+from .hand_clearance import HandClearance
 from .base import (Outcome, PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
                    nearest_hand_yaw, observe_mean, retreat, servo, within)
 
@@ -52,7 +52,7 @@ def _cross2(a, b) -> float:
 #: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
 #: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis). The
 #: learned push's quick 2-D check (primitives/push_learned.py); the designed push uses coal distances
-#: of the real hand geometry (push_clearance.HandClearance).
+#: of the real hand geometry (hand_clearance.HandClearance).
 FINGERS = (np.array([0.011, 0.022]), -0.012)
 HAND_BODY = (np.array([0.03, 0.105]), 0.045)
 
@@ -441,13 +441,6 @@ class PushController:
         off = float(np.linalg.norm(X.translation - hover.translation))
         return self._clear.path_distance(X, X_to) >= self.clearance + off
 
-    def _joint_path_clear(self, q_from, q_to, samples: int = 12) -> bool:
-        """The hand clears every fixture by `traverse_clearance` along the joint-space line."""
-        dq = np.asarray(q_to) - q_from
-        fk = arm_kinematics(self._clear.model)
-        return all(self._clear.distance(fk.tcp_pose(q_from + s * dq)) >= self.traverse_clearance
-                   for s in np.linspace(0.0, 1.0, samples))
-
     def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> float:
         """Up to `high` (or higher, until clear of every fixture), turned to R, and across to
         hover over `xy`; the hover height."""
@@ -467,7 +460,7 @@ class PushController:
             # along a line the hand clears the fixtures on; the posture task follows the arm
             # (the null space pulling toward a posture the arm never moved to swung an FR3 round
             # its base).
-            if q is not None and self._joint_path_clear(backend.robot_state().q, q):
+            if q is not None and self._clear.joint_line_clear(backend.robot_state().q, q, self.traverse_clearance):
                 self._posture = q
                 move_joints(backend, q, speed=2.0)
         tcp = backend.robot_state().X_WE

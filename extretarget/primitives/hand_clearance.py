@@ -1,12 +1,14 @@
-"""Clearance of the pushing hand from the wall and the obstacles, from the robot's real geometry.
+"""Clearance of the hand from the wall and the obstacles, from the robot's real geometry.
 
-The designed push keeps the paper's assumption (Sec. III: no robot-environment contact) by asking
-coal for the signed distance between the closed hand (the hand body and both fingers: the convex
-hulls of the scene's robot model, `robot.robot_model`) and the fixtures, at the TCP poses it is about
-to command: the pre-contact standoff, the descent beside a face, the traverse over the object and
-the pushing poses ahead of the fingers. The hand and fingers are rigid in the TCP frame once the
-gripper is closed, so no kinematics are needed: geometry is built once per trial and every query is
-a handful of coal distance calls, made at decisions only (never every control tick).
+The primitives keep the paper's assumption (Sec. III: no robot-environment contact) by asking coal
+for the signed distance between the hand (the hand body and both fingers at a given opening: the
+convex hulls of the scene's robot model, `robot.robot_model`) and the fixtures, at the TCP poses
+they are about to command: the designed push's pre-contact standoff, its descent beside a face,
+its traverse over the object and its pushing poses ahead of the fingers; and the joint-space
+lines of a relocation (`move_robot_to`, the push's traverse), through the arm's own forward
+kinematics. The hand and fingers are rigid in the TCP frame at a fixed opening, so a pose query
+needs no kinematics: geometry is built once per use and every query is a handful of coal distance
+calls, made at decisions only (never every control tick).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..formats import Scene
-from ..robot import pin_q, robot_model
+from ..robot import arm_kinematics, pin_q, robot_model
 
 #: The links rigid with the TCP while the gripper is closed.
 HAND_LINKS = ("hand", "leftfinger", "rightfinger")
@@ -77,6 +79,17 @@ class HandClearance:
         ang = float(np.linalg.norm(pin.log3(X_a.rotation.T @ X_b.rotation)))
         n = max(1, int(np.ceil(max(dist / step, ang / 0.1))))
         return min(self.distance(pin.SE3.Interpolate(X_a, X_b, k / n)) for k in range(n + 1))
+
+    def joint_line_clear(self, q_from, q_to, clearance: float, samples: int = 12) -> bool:
+        """Whether the hand clears every fixture by `clearance` m at `samples` configurations along
+        the joint-space line q_from -> q_to (7 arm joints; the TCP by the arm's own kinematics)."""
+        if not self.fixtures:
+            return True
+        fk = arm_kinematics(self.model)
+        q_from = np.asarray(q_from, dtype=float)[:7]
+        dq = np.asarray(q_to, dtype=float)[:7] - q_from
+        return all(self.distance(fk.tcp_pose(q_from + s * dq)) >= clearance
+                   for s in np.linspace(0.0, 1.0, samples))
 
     def reach(self, R_WE: np.ndarray, direction_W: np.ndarray) -> float:
         """How far (m) the closed fingers extend from the TCP along the horizontal `direction_W`
