@@ -29,6 +29,7 @@ import pinocchio as pin  # noqa: E402
 from ..formats import GoalBall, Scene  # noqa: E402
 from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, MAX_WIDTH  # noqa: E402
 from ..robot import arm_kinematics  # noqa: E402
+from .hand_clearance import HandClearance  # noqa: E402
 
 
 def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
@@ -205,8 +206,6 @@ def pre_contact(ik, q, X_WO: pin.SE3, seed: int = 0):
     """retarget_q's configuration q backed off along the approach normal (RobotIK.approach), at the
     largest of APPROACH_DISTANCES that is collision-free with the hand RELOCATION_CLEARANCE from
     every fixture (RobotIK's check admits touching); None if none is."""
-    from .hand_clearance import HandClearance
-
     clear, fk = None, arm_kinematics(ik.scene.robot.model)
     for d in APPROACH_DISTANCES:
         r = ik.approach(q, X_WO, distance=d, seed=seed)
@@ -237,15 +236,13 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, scene: Scene, drop: float =
     obstacle right behind the contact) the hand comes down vertically instead: Cartesian moves
     from home to `drop` m above the contact and straight down to it, posture held at q_goal.
     A joint-space line from home to the waypoint can sweep the hand through an obstacle beside the
-    contact: where the hand would come within
-    RELOCATION_CLEARANCE of a fixture on it, the hand moves across at the home height and straight
-    down onto the waypoint instead, if that path is clear (Cartesian, posture held at q_pre).
+    contact: where the hand would come within RELOCATION_CLEARANCE of a fixture on it, the hand
+    moves across at the home height and straight down onto the waypoint instead, if that path is
+    clear (Cartesian, posture held at q_pre).
     `scene`: its fixtures, and its arm's kinematics (which put the Cartesian stretches' ends).
     Returns None if every waypoint was reached (the contact: made), else which one was missed and
     by how much (it goes on to the next waypoint either way, as before, so the caller decides).
     """
-    from .hand_clearance import HandClearance
-
     tcp_pose = arm_kinematics(scene.robot.model).tcp_pose
     q_goal = np.asarray(q_goal, dtype=float)
     width = float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH
