@@ -297,13 +297,15 @@ def test_torn_last_line_is_ignored_and_rewritten(suite_file, tmp_path):
     assert path.read_bytes().endswith(b"\n") and all(json.loads(x) for x in path.read_bytes().splitlines())
 
 
-def test_records_hold_paths_relative_to_their_directory_and_rerun_after_a_move(suite_file, tmp_path):
+def test_records_and_layout_hold_paths_relative_to_their_directory_and_rerun_after_a_move(suite_file, tmp_path):
     import shutil
     from extretarget.report.rerun import find_record
     plan = plan_trials(load_suite(suite_file))
     run_suite(plan, tmp_path / "out", workers=1, trial_fn=FAKE, progress=False, only=["grasping"])
     rec = records_of(tmp_path / "out")[0]
     assert (rec["scene"], rec["demo"]) == (os.path.join("..", "scene.yaml"), os.path.join("..", "demo.yaml"))
+    cells = json.loads((tmp_path / "out" / "suite.json").read_text())["suite"]["cells"]
+    assert {(c["scene"], c["demo"]) for c in cells} == {(rec["scene"], rec["demo"])}
     # the tree moved elsewhere (a clone): the record still names its files
     moved = tmp_path.parent / (tmp_path.name + "_moved")
     shutil.copytree(tmp_path, moved)

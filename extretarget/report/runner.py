@@ -59,13 +59,13 @@ def append_line(path: Path, record: dict) -> None:
         os.close(fd)
 
 
-def portable(record: dict, out: Path) -> dict:
-    """The record with its demo and scene paths relative to `out`, the directory of the
-    trials.jsonl it goes into (FORMATS.md: a path inside a file is relative to that file), so a
-    results directory committed inside the tree reruns from any clone of it."""
+def portable(record: dict, out: Path, keys: tuple[str, ...] = ("demo", "scene")) -> dict:
+    """The record with its file paths (`keys`) relative to `out`, the directory of the file it
+    goes into (FORMATS.md: a path inside a file is relative to that file), so a results directory
+    committed inside the tree reruns from any clone of it."""
     base = Path(out).resolve()
     return {**record, **{k: os.path.relpath(Path(record[k]).resolve(), base)
-                         for k in ("demo", "scene") if record.get(k)}}
+                         for k in keys if record.get(k)}}
 
 
 def read_records(path: Path, *, repair: bool = False) -> tuple[list[dict], int]:
@@ -295,7 +295,11 @@ def _write_layout(out: Path, plan: SuitePlan) -> None:
         if old is not None and old != plan.suite.name:
             raise RunnerError(f"{out} holds results of suite {old!r}, not {plan.suite.name!r}: "
                               f"use another --out")
-    write_json_atomic(path, plan.layout())
+    layout = plan.layout()
+    # the cells' files relative to OUT, as in the trial records (`portable`)
+    layout["suite"]["cells"] = [portable(c, out, ("demo", "scene", "push_policy"))
+                                for c in layout["suite"]["cells"]]
+    write_json_atomic(path, layout)
 
 
 def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
