@@ -14,6 +14,10 @@ report when a trial's wall time exceeds its CPU time by more than 5% (another pr
 Acceptance (issue 19): >= 45x real time in CPU time on one core, controllers and primitive logic
 together <= 35% of the physics stepping (issue 3: controllers alone <= 30%). The physics-only
 factor (sim time / stepping time) is the limit PyBullet itself sets.
+
+`test_library_calls` runs the same trials with every PyBullet (but stepSimulation), Pinocchio and
+LAPACK call timed: what the controllers and primitive logic spend inside those libraries' Python
+bindings, which no change of ours can take out of a 60 Hz Python tick, against the physics.
 """
 
 import time
@@ -100,3 +104,81 @@ def test_push_pivot_grasp_speed(monkeypatch):
     assert control / physics <= 0.30                           # issue 3
     assert sim_t / sum(w["cpu"] for w in rows) >= 45.0          # issue 19 (issue 3: 20x)
     assert (control + logic) / physics <= 0.35                  # issue 19
+
+
+
+@pytest.mark.benchmark
+def test_library_calls(monkeypatch):
+    import collections
+    import types
+
+    import pinocchio as pin
+    import pybullet as pb
+    from scipy.linalg import lapack
+
+    from extretarget import execute
+    from extretarget.backends import sim
+    from extretarget.retarget import robot_ik
+
+    clock = time.perf_counter       # the clock SimBackend.step splits its ticks with
+    spent: collections.Counter = collections.Counter()
+    calls: collections.Counter = collections.Counter()
+    state = {"on": False}           # inside run_plan and outside IK (which the share leaves out)
+
+    def timed_call(name, fn):
+        def wrapper(*a, **kw):
+            if not state["on"]:
+                return fn(*a, **kw)
+            t = clock()
+            try:
+                return fn(*a, **kw)
+            finally:
+                spent[name] += clock() - t
+                calls[name] += 1
+        return wrapper
+
+    for module, prefix in ((pb, "pybullet"), (pin, "pinocchio")):
+        for name in dir(module):
+            fn = getattr(module, name)
+            if name.startswith("_") or name == "stepSimulation" or isinstance(fn, type) or not callable(fn) \
+                    or isinstance(fn, types.ModuleType):
+                continue
+            monkeypatch.setattr(module, name, timed_call(f"{prefix}.{name}", fn))
+    for name in ("dposv", "dgeev"):
+        monkeypatch.setattr(lapack, name, timed_call(f"lapack.{name}", getattr(lapack, name)))
+
+    def switched(fn, on):
+        def wrapper(*a, **kw):
+            before, state["on"] = state["on"], on
+            try:
+                return fn(*a, **kw)
+            finally:
+                state["on"] = before
+        return wrapper
+
+    monkeypatch.setattr(execute, "run_plan", switched(execute.run_plan, True))
+    monkeypatch.setattr(robot_ik.RobotIK, "solve", switched(robot_ik.RobotIK.solve, False))
+    monkeypatch.setattr(robot_ik.RobotIK, "approach", switched(robot_ik.RobotIK.approach, False))
+    physics = [0.0]
+    close = sim.SimBackend.close
+
+    def close_and_count(self):
+        physics[0] += self.physics_seconds
+        close(self)
+
+    monkeypatch.setattr(sim.SimBackend, "close", close_and_count)
+    ticks = 0
+    for seed in range(3):
+        r = execute.run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml", seed=seed)
+        assert r.success
+        ticks += round(r.sim_time * 60.0)
+    total = sum(spent.values())
+    print(f"\n3 trials, {ticks} control ticks, physics {physics[0]:.2f} s: PyBullet, Pinocchio and LAPACK calls "
+          f"in the controllers and primitive logic: {total / physics[0]:.3f} of physics "
+          f"({1e6 * total / ticks:.1f} us a tick, {sum(calls.values()) / ticks:.1f} calls a tick)")
+    for name, t in spent.most_common(12):
+        print(f"  {name:42s} {t / physics[0]:.3f} of physics  {calls[name] / ticks:5.2f} calls a tick "
+              f"{1e6 * t / calls[name]:6.2f} us a call")
+    # every tick reads the joint states, commands the arm and reads the object's pose and contacts
+    assert all(calls[f"pybullet.{n}"] >= ticks for n in
+               ("getJointStates", "setJointMotorControlArray", "getBasePositionAndOrientation", "getContactPoints"))
