@@ -15,8 +15,8 @@ Acceptance (issue 19): >= 45x real time in CPU time on one core, controllers and
 together <= 35% of the physics stepping (issue 3: controllers alone <= 30%). The physics-only
 factor (sim time / stepping time) is the limit PyBullet itself sets.
 
-`test_library_calls` runs the same trials with every PyBullet (but stepSimulation), Pinocchio and
-LAPACK call timed: what the controllers and primitive logic spend inside those libraries' Python
+`test_library_calls` runs the same trials with every PyBullet (but stepSimulation), Pinocchio, coal
+and LAPACK function call timed (methods of their objects, e.g. SE3 products, are not): what the controllers and primitive logic spend inside those libraries' Python
 bindings, which no change of ours can take out of a 60 Hz Python tick, against the physics.
 """
 
@@ -112,6 +112,7 @@ def test_library_calls(monkeypatch):
     import collections
     import types
 
+    import coal
     import pinocchio as pin
     import pybullet as pb
     from scipy.linalg import lapack
@@ -137,7 +138,7 @@ def test_library_calls(monkeypatch):
                 calls[name] += 1
         return wrapper
 
-    for module, prefix in ((pb, "pybullet"), (pin, "pinocchio")):
+    for module, prefix in ((pb, "pybullet"), (pin, "pinocchio"), (coal, "coal")):
         for name in dir(module):
             fn = getattr(module, name)
             if name.startswith("_") or name == "stepSimulation" or isinstance(fn, type) or not callable(fn) \
@@ -173,7 +174,7 @@ def test_library_calls(monkeypatch):
         assert r.success
         ticks += round(r.sim_time * 60.0)
     total = sum(spent.values())
-    print(f"\n3 trials, {ticks} control ticks, physics {physics[0]:.2f} s: PyBullet, Pinocchio and LAPACK calls "
+    print(f"\n3 trials, {ticks} control ticks, physics {physics[0]:.2f} s: PyBullet, Pinocchio, coal and LAPACK calls "
           f"in the controllers and primitive logic: {total / physics[0]:.3f} of physics "
           f"({1e6 * total / ticks:.1f} us a tick, {sum(calls.values()) / ticks:.1f} calls a tick)")
     for name, t in spent.most_common(12):
