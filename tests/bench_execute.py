@@ -2,12 +2,13 @@
 
     python -m pytest tests/bench_execute.py -m benchmark -s
 
-Splits each trial's CPU time (time.process_time) into world building (SimBackend construction: URDF and mesh loading), physics stepping (time inside
-PyBullet's stepSimulation), the low-level controllers (torque laws: dynamics, Jacobians, state reads
+Splits each trial's CPU time (time.process_time) into world building (SimBackend construction:
+URDF and mesh loading), physics stepping (time inside PyBullet's stepSimulation), the low-level controllers (torque laws: dynamics, Jacobians, state reads
 and torque commands), online retargeting (RobotIK solves), the primitives' own logic (the rest of
 `run_plan`: setpoints at the control rate, perception, bookkeeping; this includes the backend's
 per-tick work outside its control timer: tracker frames, the contact monitor, the workspace check,
-and the designed push's own loop, most of it) and the rest (loading the files, the plan, the result). Three seeds in one process; medians and spreads are printed.
+and the designed push's own loop, most of it) and the rest (loading the files, the plan, the
+result). Three seeds in one process; medians and spreads are printed.
 The backend splits its ticks into physics and controllers on the wall clock (a CPU-time clock is
 a system call, ~3 us a tick), so the split holds on an idle machine only: the benchmark refuses to
 report when a trial's wall time exceeds its CPU time by more than 5% (another process had the core).
@@ -16,8 +17,9 @@ together <= 35% of the physics stepping (issue 3: controllers alone <= 30%). The
 factor (sim time / stepping time) is the limit PyBullet itself sets.
 
 `test_library_calls` runs the same trials with every PyBullet (but stepSimulation), Pinocchio, coal
-and LAPACK function call timed (methods of their objects, e.g. SE3 products, are not): what the controllers and primitive logic spend inside those libraries' Python
-bindings, which no change of ours can take out of a 60 Hz Python tick, against the physics.
+and LAPACK function call timed (methods of their objects, e.g. SE3 products, are not): what the
+controllers and primitive logic spend inside those libraries' Python bindings, which no change of
+ours can take out of a 60 Hz Python tick, against the physics.
 """
 
 import time
@@ -27,6 +29,28 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _trial(seed: int):
+    """The benchmark's push-pivot-grasp trial (grasping demo on its test scene)."""
+    from extretarget import execute
+
+    return execute.run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml", seed=seed)
+
+
+def _count_backends(monkeypatch, spent: dict) -> None:
+    """Add each closed SimBackend's physics and controller seconds into spent["physics"] and
+    spent["control"]."""
+    from extretarget.backends import sim
+
+    close = sim.SimBackend.close
+
+    def close_and_count(self):
+        spent["physics"] += self.physics_seconds
+        spent["control"] += self.control_seconds
+        close(self)
+
+    monkeypatch.setattr(sim.SimBackend, "close", close_and_count)
 
 
 @pytest.mark.benchmark
@@ -50,21 +74,13 @@ def test_push_pivot_grasp_speed(monkeypatch):
     monkeypatch.setattr(robot_ik.RobotIK, "approach", timed(robot_ik.RobotIK.approach, "ik"))
     monkeypatch.setattr(execute, "run_plan", timed(execute.run_plan, "run_plan"))
     monkeypatch.setattr(sim.SimBackend, "__init__", timed(sim.SimBackend.__init__, "setup"))
-    close = sim.SimBackend.close
-
-    def close_and_count(self):
-        spent["physics"] += self.physics_seconds
-        spent["control"] += self.control_seconds
-        close(self)
-
-    monkeypatch.setattr(sim.SimBackend, "close", close_and_count)
+    _count_backends(monkeypatch, spent)
     rows = []
     for seed in range(3):
         for k in spent:
             spent[k] = 0.0
         cpu0, wall0 = time.process_time(), time.perf_counter()
-        r = execute.run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml",
-                              seed=seed)
+        r = _trial(seed)
         cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
         assert wall <= 1.05 * cpu, (f"seed {seed}: wall {wall:.2f} s against CPU {cpu:.2f} s: the machine "
                                     "is busy, and the wall-clock split would not be the CPU's")
@@ -104,7 +120,6 @@ def test_push_pivot_grasp_speed(monkeypatch):
     assert control / physics <= 0.30                           # issue 3
     assert sim_t / sum(w["cpu"] for w in rows) >= 45.0          # issue 19 (issue 3: 20x)
     assert (control + logic) / physics <= 0.35                  # issue 19
-
 
 
 @pytest.mark.benchmark
@@ -160,25 +175,20 @@ def test_library_calls(monkeypatch):
     monkeypatch.setattr(execute, "run_plan", switched(execute.run_plan, True))
     monkeypatch.setattr(robot_ik.RobotIK, "solve", switched(robot_ik.RobotIK.solve, False))
     monkeypatch.setattr(robot_ik.RobotIK, "approach", switched(robot_ik.RobotIK.approach, False))
-    physics = [0.0]
-    close = sim.SimBackend.close
-
-    def close_and_count(self):
-        physics[0] += self.physics_seconds
-        close(self)
-
-    monkeypatch.setattr(sim.SimBackend, "close", close_and_count)
+    backends = {"physics": 0.0, "control": 0.0}
+    _count_backends(monkeypatch, backends)
     ticks = 0
     for seed in range(3):
-        r = execute.run_trial(ROOT / "demos" / "grasping.yaml", ROOT / "scenes" / "grasping_test.yaml", seed=seed)
+        r = _trial(seed)
         assert r.success
-        ticks += round(r.sim_time * 60.0)
+        ticks += round(r.sim_time * sim.Physics().control_hz)
+    physics = backends["physics"]
     total = sum(spent.values())
-    print(f"\n3 trials, {ticks} control ticks, physics {physics[0]:.2f} s: PyBullet, Pinocchio, coal and LAPACK calls "
-          f"in the controllers and primitive logic: {total / physics[0]:.3f} of physics "
+    print(f"\n3 trials, {ticks} control ticks, physics {physics:.2f} s: PyBullet, Pinocchio, coal and LAPACK calls "
+          f"in the controllers and primitive logic: {total / physics:.3f} of physics "
           f"({1e6 * total / ticks:.1f} us a tick, {sum(calls.values()) / ticks:.1f} calls a tick)")
     for name, t in spent.most_common(12):
-        print(f"  {name:42s} {t / physics[0]:.3f} of physics  {calls[name] / ticks:5.2f} calls a tick "
+        print(f"  {name:42s} {t / physics:.3f} of physics  {calls[name] / ticks:5.2f} calls a tick "
               f"{1e6 * t / calls[name]:6.2f} us a call")
     # every tick reads the joint states, commands the arm and reads the object's pose and contacts
     assert all(calls[f"pybullet.{n}"] >= ticks for n in
