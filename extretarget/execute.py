@@ -79,7 +79,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
               retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
               gui: bool = False, start_jitter: tuple[float, float] = (0.0, 0.0),
-              push_policy: Path | None = None, perturb=None, variant: dict | None = None) -> TrialResult:
+              push_policy: Path | None = None, perturb=None, variant: dict | None = None,
+              trace=None, attach=None) -> TrialResult:
     """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring).
 
     start_jitter (m, deg): the object is placed up to this far (uniformly, in x and y) and turned up
@@ -87,7 +88,9 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     down for each hardware trial); 0 keeps the scene's pose exactly. push_policy: the learned push's
     policy file (default: the shipped one). perturb: model error of the simulated world
     (`backends.perturb.Perturbation`, its dict, or `--perturb` text); its tracker noise, if set,
-    replaces pose_noise. variant: a drawn scene-family member (`families.apply_variant`)."""
+    replaces pose_noise. variant: a drawn scene-family member (`families.apply_variant`).
+    trace: a `trace.Trace` that gets one row per control tick and the header (FORMATS.md Trace).
+    attach(backend): called once the simulated world exists (e.g. cameras joining its observers)."""
     from .backends.contact_monitor import COLLISION_FORCE, RobotCollision
     from .backends.perturb import Perturbation
     from .backends.sim import ObjectKnockedOff, SimBackend
@@ -134,7 +137,14 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         return result
 
     with SimBackend(scene_m, seed=seed, pose_noise=pose_noise, gui=gui, perturb=perturb,
-                    collision_force=COLLISION_FORCE, visuals=video is not None) as backend:
+                    collision_force=COLLISION_FORCE, visuals=video is not None or attach is not None) as backend:
+        phase = [-1, "move_robot_to"]    # (plan step, primitive) running; -1 while relocating
+        if trace is not None:
+            trace.meta.update(trace_header(scene_m, plan_m, demo_m, seed, perturb, pose_noise,
+                                           backend.control_dt))
+            backend.observers.append(_trace_observer(backend, trace, phase))
+        if attach is not None:
+            attach(backend)
         recorder = None
         if video is not None:
             from .render import Recorder
@@ -142,7 +152,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         current = ["task_goal"]          # what runs: a step's primitive, or the task goal's check
         try:
             run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, current=current,
-                     ik=None if retargeter is None else retargeter.robot_ik)
+                     ik=None if retargeter is None else retargeter.robot_ik, phase=phase)
         except ObjectKnockedOff as e:
             result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current[0]
         except RobotCollision as e:
@@ -160,15 +170,17 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
 
 def run_plan(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
              push_policy: Path | None = None, before_step=None, current: list | None = None,
-             ik=None) -> None:
+             ik=None, phase: list | None = None) -> None:
     """Algorithm 1 on any `Backend`, then the task goal; fills `result` (success, or what failed and
     why: a step's primitive, or "task_goal" when every step succeeded but the task goal did not
     hold). `before_step(i, step)` runs before each primitive (--confirm); `current[0]` is kept
     naming what runs, for failures the backend raises from inside a step (a collision, the object
-    knocked off). ik: the scene's `RobotIK` if the caller has one (built here otherwise)."""
+    knocked off). ik: the scene's `RobotIK` if the caller has one (built here otherwise).
+    phase: kept as [plan step index, primitive] while a step runs, [-1, "move_robot_to"] while
+    relocating (the trace's step and primitive columns)."""
     current = ["task_goal"] if current is None else current
     try:
-        _execute(backend, scene, plan, seed, result, push, push_policy, before_step, current, ik)
+        _execute(backend, scene, plan, seed, result, push, push_policy, before_step, current, ik, phase)
         current[0] = "task_goal"
         result.success, reason = _task_success(backend, scene, plan)
         if not result.success:
@@ -191,8 +203,9 @@ def _record_contacts(result: TrialResult, summary: dict) -> None:
 
 def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
              push_policy: Path | None = None, before_step=None, current: list | None = None,
-             ik=None) -> None:
-    """The plan's steps; `current[0]` names the running step's primitive."""
+             ik=None, phase: list | None = None) -> None:
+    """The plan's steps; `current[0]` names the running step's primitive, `phase` (if given)
+    the step index and primitive, or -1 and "move_robot_to" while relocating."""
     if ik is None:
         from .retarget.robot_ik import RobotIK
         ik = RobotIK(scene)
@@ -205,8 +218,12 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
         if before_step is not None:
             before_step(i, step)
         t0 = backend.time()
+        if phase is not None:
+            phase[:] = [-1, "move_robot_to"]
         X_obs = on_ground(observe_mean(backend), scene)   # robot still: averaged tracker frames
         q = relocate(backend, ik, step, X_obs, seed, home)
+        if phase is not None:
+            phase[:] = [i, step.primitive]
         task = Task(goal=step.goal, scene=scene, robot_q=q,
                     time_limit=TIME_LIMITS.get(step.primitive, 20.0),
                     posture_at=ik_posture(ik, seed))
@@ -323,6 +340,95 @@ def judge_goal(goal, scene: Scene, X: pin.SE3, X_before: pin.SE3 | None = None) 
     if goal.contains(X):
         return True, None
     return False, "task goal: final pose outside the last goal"
+
+
+# ----------------------------------------------------------------------------------- trace
+def trace_header(scene: Scene, plan, demo, seed: int, perturb, pose_noise, control_dt: float) -> dict:
+    """The trace's header (FORMATS.md Trace): the scene as drawn, the plan's goals G_i and contact
+    configurations σ_i, the robot model, the seed, and what a replay needs to rebuild the world."""
+    return {
+        "scene": scene.model_dump(mode="json", by_alias=True), "robot_model": scene.robot.model,
+        "seed": int(seed), "demo": demo.name, "primitives": [s.primitive for s in plan.steps],
+        "goals": [{"primitive": s.primitive, "xyz": list(s.goal.xyz), "quat_xyzw": list(s.goal.quat_xyzw),
+                   "pos_tol": s.goal.pos_tol, "rot_tol_deg": s.goal.rot_tol_deg} for s in plan.steps],
+        "contacts": [{"object_env": list(s.contacts.object_env), "robot_object": s.contacts.robot_object}
+                     for s in plan.steps],
+        "perturb": None if perturb.nominal else perturb.as_dict(),
+        "pose_noise": [float(pose_noise[0]), float(pose_noise[1])], "control_dt": control_dt,
+    }
+
+
+def _trace_observer(backend, trace, phase: list):
+    """A SimBackend observer recording one trace row per control tick (FORMATS.md Trace).
+
+    Stands in for the executor's own per-tick recording (issue: primitives as policies) until that
+    lands; it reads the backend from outside: the state before the tick (what the policy saw), the
+    control law's target during the tick (joint targets as a TCP pose by forward kinematics), the
+    last gripper command, the last tracker frame, and this tick's contact forces. Two optional
+    columns, cmd_stiffness (6 or 7) and cmd_q_null (7, NaN if none), let a replay reproduce the
+    impedance the command ran with."""
+    import pybullet as pb
+
+    from .backends.control import CartesianImpedance
+    from .backends.sim import FINGER_LINKS
+    from .hardware import GRIP_FORCE, MAX_WIDTH
+    from .robot import arm_kinematics
+
+    fk = arm_kinematics("panda")
+    gripper = [MAX_WIDTH, GRIP_FORCE]           # reset() opened the hand before this wrapper exists
+    command_gripper = backend.command_gripper
+
+    def record_gripper(width: float, force: float = GRIP_FORCE) -> None:
+        gripper[:] = [float(width), float(force)]
+        command_gripper(width, force)
+
+    backend.command_gripper = record_gripper
+    nan7 = np.full(7, np.nan)
+    env = {backend.ground, *backend.fixtures}
+    scale = backend.world.force_scale
+
+    def state() -> dict:
+        s = backend.robot_state()
+        p, q = geometry.xyz_quat(s.X_WE)
+        tp, tq = geometry.xyz_quat(backend.object_pose())
+        obs = backend._last_obs                 # (time, pose) of the tracker's last report
+        op, oq = geometry.xyz_quat(obs[1]) if obs is not None else (np.full(3, np.nan), np.full(4, np.nan))
+        age = backend.time() - obs[0] + backend.latency if obs is not None else np.nan
+        return {"t": backend.time(), "q": s.q.copy(), "dq": s.dq.copy(), "width": s.width,
+                "tcp_xyz": p, "tcp_quat_xyzw": q, "obj_xyz": op, "obj_quat_xyzw": oq,
+                "obj_seen": obs is not None, "obj_age": age, "true_obj_xyz": tp, "true_obj_quat_xyzw": tq}
+
+    def stiffness7(k) -> np.ndarray:
+        """A law's stiffness as 7 numbers: a joint law's 7, a Cartesian law's 6 and a NaN."""
+        out = np.full(7, np.nan)
+        k = np.asarray(k, dtype=float).ravel()
+        out[:len(k)] = k
+        return out
+
+    before = [state()]
+
+    def observe(_backend) -> None:
+        law = backend._law
+        if isinstance(law, CartesianImpedance):
+            kind, X, q_cmd = "cartesian", law.X_target, nan7
+            q_null = nan7 if law.q_null is None else law.q_null
+        else:
+            kind, q_cmd, q_null = "joint", np.array(law.q_target, dtype=float), nan7
+            X = fk.tcp_pose(q_cmd)
+        cp, cq = geometry.xyz_quat(X)
+        f_obj = f_env = 0.0
+        for c in pb.getContactPoints(backend.robot, physicsClientId=backend.client):
+            if c[2] == backend.object and c[3] in FINGER_LINKS:
+                f_obj += c[9]
+            elif c[2] in env:
+                f_env += c[9]
+        trace.record(**before[0], step=phase[0], primitive=phase[1], cmd_kind=kind, cmd_xyz=cp,
+                     cmd_quat_xyzw=cq, cmd_q=q_cmd, cmd_width=gripper[0], cmd_force=gripper[1],
+                     f_object=f_obj * scale, f_env=f_env * scale,
+                     cmd_stiffness=stiffness7(law.stiffness), cmd_q_null=q_null)
+        before[0] = state()
+
+    return observe
 
 
 __all__ = ["run_trial", "run_plan", "judged_pose", "task_goal", "judge_goal"]
