@@ -130,6 +130,13 @@ from .robot_sim_cli import robot_sim as _robot_sim  # noqa: E402
 
 app.command("robot-sim")(_robot_sim)
 
+# ----------------------------------------------------------------------------- generate, view (issue 29)
+from .dataset.cli import generate as _generate, view as _view  # noqa: E402
+from .report.cli import _OptionalRayAddress  # noqa: E402
+
+app.command("generate", cls=_OptionalRayAddress)(_generate)
+app.command("view")(_view)
+
 # ----------------------------------------------------------------------------- execute (issue 3)
 @app.command()
 def execute(

@@ -137,7 +137,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         return result
 
     with SimBackend(scene_m, seed=seed, pose_noise=pose_noise, gui=gui, perturb=perturb,
-                    collision_force=COLLISION_FORCE, visuals=video is not None or attach is not None) as backend:
+                    collision_force=COLLISION_FORCE, visuals=video is not None) as backend:
         phase = [-1, "move_robot_to"]    # (plan step, primitive) running; -1 while relocating
         if trace is not None:
             trace.meta.update(trace_header(scene_m, plan_m, demo_m, seed, perturb, pose_noise,

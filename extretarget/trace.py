@@ -92,7 +92,7 @@ class Trace:
                 np.savez(f, **cols, **{META_KEY: np.array(meta)})
             return
         pa, pq = _pyarrow("saving a trace as .parquet")
-        table = pa.table({k: _arrow(pa, v) for k, v in cols.items()})
+        table = pa.table({k: arrow_column(pa, v) for k, v in cols.items()})
         pq.write_table(table.replace_schema_metadata({PARQUET_META: meta.encode()}), path)
 
     @classmethod
@@ -172,8 +172,9 @@ def _pyarrow(purpose: str):
     return pa, import_extra("pyarrow.parquet", "dataset", purpose)
 
 
-def _arrow(pa, a: np.ndarray):
-    """A column as arrow: scalars as they are, (n, k) as fixed-size lists of k."""
+def arrow_column(pa, a: np.ndarray):
+    """A column as arrow: scalars as they are, (n, k) as fixed-size lists of k (what lerobot's
+    `get_hf_features_from_features` maps a shape [k] to)."""
     if a.ndim == 1:
         return pa.array(a.tolist() if a.dtype.kind == "U" else a)
     flat = np.ascontiguousarray(a).reshape(len(a), -1)

@@ -247,6 +247,12 @@ def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tup
                 ray.cancel(ref, force=True)
 
 
+def executor(use_ray: bool, workers: int):
+    """The executor generator of a run: `(todo, trial_fn, workers, address)` -> (spec, outcome) as
+    trials finish; closing it early (a consumer's break) stops the trials still running."""
+    return _ray if use_ray else (_pool if workers > 1 else _serial)
+
+
 # ----------------------------------------------------------------------------------- the run
 @dataclass
 class RunSummary:
@@ -336,7 +342,7 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
         successes = sum(bool(by_key[t.key].get("success")) for t in selected if t.key in by_key)
         if not todo:
             return summary
-        backend = _ray if use_ray else (_pool if workers > 1 else _serial)
+        backend = executor(use_ray, workers)
         t0 = time.perf_counter()
         code = code_version()
         columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
