@@ -47,7 +47,7 @@ def synthetic_trace(n: int = 300, seed: int = 0, scene: str = "grasping_test"):
                 {"object_env": [], "robot_object": "grasp"}]
     trace = Trace({"scene": scene_m.model_dump(mode="json", by_alias=True), "goals": goals,
                    "robot_model": "panda", "seed": seed, "demo": "grasping", "primitives": prims,
-                   "contacts": contacts})
+                   "contacts": contacts, "perturb": None, "pose_noise": [0.0, 0.0], "control_dt": 1 / 60})
     # the steps' boundaries: a relocation (step -1) before each step
     bounds = np.linspace(0, n, 2 * len(prims) + 1).astype(int)
     for k in range(n):
