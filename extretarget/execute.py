@@ -387,16 +387,22 @@ def _trace_observer(backend, trace, phase: list):
     env = {backend.ground, *backend.fixtures}
     scale = backend.world.force_scale
 
+    # Poses as xyz + quaternion xyzw by Pinocchio's SE3ToXYZQUAT (a few us; the sign as it gives
+    # it): four conversions a tick through geometry.xyz_quat cost a third of the trial's time.
+    to7 = pin.SE3ToXYZQUAT
+    seen = [None, np.full(7, np.nan)]           # the last tracker report and its xyz + quat
+
     def state() -> dict:
         s = backend.robot_state()
-        p, q = geometry.xyz_quat(s.X_WE)
-        tp, tq = geometry.xyz_quat(backend.object_pose())
+        tcp, true = to7(s.X_WE), to7(backend.object_pose())
         obs = backend._last_obs                 # (time, pose) of the tracker's last report
-        op, oq = geometry.xyz_quat(obs[1]) if obs is not None else (np.full(3, np.nan), np.full(4, np.nan))
+        if obs is not None and obs is not seen[0]:
+            seen[:] = [obs, to7(obs[1])]
         age = backend.time() - obs[0] + backend.latency if obs is not None else np.nan
         return {"t": backend.time(), "q": s.q.copy(), "dq": s.dq.copy(), "width": s.width,
-                "tcp_xyz": p, "tcp_quat_xyzw": q, "obj_xyz": op, "obj_quat_xyzw": oq,
-                "obj_seen": obs is not None, "obj_age": age, "true_obj_xyz": tp, "true_obj_quat_xyzw": tq}
+                "tcp_xyz": tcp[:3], "tcp_quat_xyzw": tcp[3:], "obj_xyz": seen[1][:3],
+                "obj_quat_xyzw": seen[1][3:], "obj_seen": obs is not None, "obj_age": age,
+                "true_obj_xyz": true[:3], "true_obj_quat_xyzw": true[3:]}
 
     def stiffness7(k) -> np.ndarray:
         """A law's stiffness as 7 numbers: a joint law's 7, a Cartesian law's 6 and a NaN."""
@@ -415,15 +421,15 @@ def _trace_observer(backend, trace, phase: list):
         else:
             kind, q_cmd, q_null = "joint", np.array(law.q_target, dtype=float), nan7
             X = fk.tcp_pose(q_cmd)
-        cp, cq = geometry.xyz_quat(X)
+        cmd = to7(X)
         f_obj = f_env = 0.0
         for c in pb.getContactPoints(backend.robot, physicsClientId=backend.client):
             if c[2] == backend.object and c[3] in FINGER_LINKS:
                 f_obj += c[9]
             elif c[2] in env:
                 f_env += c[9]
-        trace.record(**before[0], step=phase[0], primitive=phase[1], cmd_kind=kind, cmd_xyz=cp,
-                     cmd_quat_xyzw=cq, cmd_q=q_cmd, cmd_width=gripper[0], cmd_force=gripper[1],
+        trace.record(**before[0], step=phase[0], primitive=phase[1], cmd_kind=kind, cmd_xyz=cmd[:3],
+                     cmd_quat_xyzw=cmd[3:], cmd_q=q_cmd, cmd_width=gripper[0], cmd_force=gripper[1],
                      f_object=f_obj * scale, f_env=f_env * scale,
                      cmd_stiffness=stiffness7(law.stiffness), cmd_q_null=q_null)
         before[0] = state()

@@ -7,7 +7,8 @@ a camera on a Franka's hand sits. Frames are rendered at the dataset's fps on th
 the frames `frames.episode_frames` takes of the trace.
 
 The world is the trial's, built without the Panda's visual meshes (`SimBackend(visuals=False)`),
-so the arm is drawn as its collision hulls: a 128x128 image then costs ~6 ms instead of ~16 ms.
+so the arm is drawn as its collision hulls: a 128x128 image then costs ~3.5 ms instead of ~16 ms
+(visual meshes) or ~6 ms (with shadows).
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ import numpy as np
 
 CAMERAS = ("front", "wrist")
 CODEC, PIX_FMT, GOP, CRF = "h264", "yuv420p", 2, 30   # lerobot's encoder settings with its h264 codec
-FRONT = {"target": (0.45, 0.0, 0.25), "distance": 1.7, "yaw": 50.0, "pitch": -25.0}   # render.frame's
+FRONT = {"target": (0.45, 0.0, 0.25), "distance": 1.7, "yaw": 50.0, "pitch": -25.0}   # orbit about target, m / deg
+FRONT_FOV_DEG, WRIST_FOV_DEG = 50.0, 70.0
 WRIST_EYE_E = np.array([0.07, 0.0, -0.05])            # camera in the TCP frame E, m
 WRIST_LOOK_E = np.array([0.0, 0.0, 0.15])             # the point it looks at, in E
 
@@ -44,17 +46,33 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def front_frame(world, width: int, height: int) -> np.ndarray:
+    import pybullet as pb
+
+    view = pb.computeViewMatrixFromYawPitchRoll(FRONT["target"], FRONT["distance"], FRONT["yaw"],
+                                                FRONT["pitch"], 0.0, 2, physicsClientId=world.client)
+    return _image(world, view, width, height, FRONT_FOV_DEG)
+
+
 def wrist_frame(world, width: int, height: int) -> np.ndarray:
     import pybullet as pb
 
     X = world.robot_state().X_WE
     eye, look = X.act(WRIST_EYE_E), X.act(WRIST_LOOK_E)
-    up = -X.rotation[:, 0]
+    view = pb.computeViewMatrix(eye.tolist(), look.tolist(), (-X.rotation[:, 0]).tolist(),
+                                physicsClientId=world.client)
+    return _image(world, view, width, height, WRIST_FOV_DEG)
+
+
+def _image(world, view, width: int, height: int, fov_deg: float) -> np.ndarray:
+    """RGB (h, w, 3) from PyBullet's CPU renderer, without shadows or a segmentation mask (shadows
+    doubled the cost of a 128x128 image, 3.5 -> 7.5 ms)."""
+    import pybullet as pb
+
     c = world.client
-    view = pb.computeViewMatrix(eye.tolist(), look.tolist(), up.tolist(), physicsClientId=c)
-    proj = pb.computeProjectionMatrixFOV(70.0, width / height, 0.01, 3.0, physicsClientId=c)
-    _, _, rgba, _, _ = pb.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER,
-                                         physicsClientId=c)
+    proj = pb.computeProjectionMatrixFOV(fov_deg, width / height, 0.01, 5.0, physicsClientId=c)
+    _, _, rgba, _, _ = pb.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER, shadow=0,
+                                         flags=pb.ER_NO_SEGMENTATION_MASK, physicsClientId=c)
     return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]
 
 
@@ -75,11 +93,9 @@ class Cameras:
             self._render(world)
 
     def _render(self, world) -> None:
-        from ..render import frame
-
         w, h = self.size
         for n in self.names:
-            self.frames[n].append(frame(world, w, h, **FRONT) if n == "front" else wrist_frame(world, w, h))
+            self.frames[n].append(front_frame(world, w, h) if n == "front" else wrist_frame(world, w, h))
         self._next += 1
 
     def save(self, directory: Path, n_frames: int) -> dict[str, dict]:

@@ -43,7 +43,8 @@ DEFAULT_FEATURES = {
     "index": {"dtype": "int64", "shape": [1], "names": None},
     "task_index": {"dtype": "int64", "shape": [1], "names": None},
 }
-FRAMES_FILE, EPISODE_FILE, TRACE_FILE = "frames.npz", "episode.json", "trace.parquet"
+# the full-rate trace as .npz: written in ~5 ms where parquet took ~60 ms, a tenth of a trial
+FRAMES_FILE, EPISODE_FILE, TRACE_FILE = "frames.npz", "episode.json", "trace.npz"
 LABELS = ("primitive_index", "contact_index")   # categorical features: int indices into `labels`
 
 
