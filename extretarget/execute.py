@@ -364,9 +364,10 @@ def _trace_observer(backend, trace, phase: list):
     Stands in for the executor's own per-tick recording (issue: primitives as policies) until that
     lands; it reads the backend from outside: the state before the tick (what the policy saw), the
     control law's target during the tick (joint targets as a TCP pose by forward kinematics), the
-    last gripper command, the last tracker frame, and this tick's contact forces. Two optional
-    columns, cmd_stiffness (6 or 7) and cmd_q_null (7, NaN if none), let a replay reproduce the
-    impedance the command ran with."""
+    last gripper command, the last tracker frame, and this tick's contact forces. Optional
+    columns let a replay reproduce the command exactly: cmd_stiffness (the law's 6 or 7),
+    cmd_q_null (7, NaN if none) and cmd_R (the Cartesian target's rotation matrix, row-major: a
+    quaternion round trip changes it in the 16th digit, which a grasp amplified to 1.4 cm)."""
     import pybullet as pb
 
     from .backends.control import CartesianImpedance
@@ -383,7 +384,7 @@ def _trace_observer(backend, trace, phase: list):
         command_gripper(width, force)
 
     backend.command_gripper = record_gripper
-    nan7 = np.full(7, np.nan)
+    nan7, nan9 = np.full(7, np.nan), np.full(9, np.nan)
     env = {backend.ground, *backend.fixtures}
     scale = backend.world.force_scale
 
@@ -418,9 +419,10 @@ def _trace_observer(backend, trace, phase: list):
         if isinstance(law, CartesianImpedance):
             kind, X, q_cmd = "cartesian", law.X_target, nan7
             q_null = nan7 if law.q_null is None else law.q_null
+            R = X.rotation.ravel()
         else:
             kind, q_cmd, q_null = "joint", np.array(law.q_target, dtype=float), nan7
-            X = fk.tcp_pose(q_cmd)
+            X, R = fk.tcp_pose(q_cmd), nan9
         cmd = to7(X)
         f_obj = f_env = 0.0
         for c in pb.getContactPoints(backend.robot, physicsClientId=backend.client):
@@ -431,7 +433,7 @@ def _trace_observer(backend, trace, phase: list):
         trace.record(**before[0], step=phase[0], primitive=phase[1], cmd_kind=kind, cmd_xyz=cmd[:3],
                      cmd_quat_xyzw=cmd[3:], cmd_q=q_cmd, cmd_width=gripper[0], cmd_force=gripper[1],
                      f_object=f_obj * scale, f_env=f_env * scale,
-                     cmd_stiffness=stiffness7(law.stiffness), cmd_q_null=q_null)
+                     cmd_stiffness=stiffness7(law.stiffness), cmd_q_null=q_null, cmd_R=R)
         before[0] = state()
 
     return observe

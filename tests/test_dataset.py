@@ -258,8 +258,8 @@ def test_generate_resumes_and_replays(tmp_path):
     assert s2.episodes == 3 and _episodes(out)["extretarget/key"][:2] == first
     info = json.loads((out / "meta/info.json").read_text())
     assert info["total_episodes"] == 3 and info["video_path"] is None
-    r = replay(out, 1)
-    assert r.ticks > 1000 and r.pos_err < 0.01, r
+    (r,) = replay(out, [1])
+    assert r.ticks > 1000 and r.pos_err < 1e-6, r          # the same physics, command by command
 
 
 def test_generate_refuses_other_options_in_the_same_directory(tmp_path):

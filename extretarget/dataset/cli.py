@@ -73,11 +73,11 @@ def generate(
 def _replay(root: Path, episodes: list[int]) -> None:
     from .generate import replay
 
-    for k in episodes:
-        try:
-            r = replay(root, k)
-        except (FormatError, ValueError) as e:
-            fail(str(e))
+    try:
+        results = replay(root, episodes)
+    except (FormatError, ValueError) as e:
+        fail(str(e))
+    for k, r in zip(episodes, results):
         console.print(f"episode {k}: final object pose {_pose(r.replayed)} replayed, {_pose(r.recorded)} "
                       f"recorded: {r.pos_err * 100:.2f} cm, {r.rot_err_deg:.2f} deg apart ({r.ticks} ticks)",
                       highlight=False)

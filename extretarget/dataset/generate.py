@@ -17,12 +17,14 @@ from __future__ import annotations
 import functools
 import json
 import math
+import os
 import shutil
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 
 from .. import geometry
 from ..formats import Scene, TrialResult
@@ -163,7 +165,8 @@ def generate(suite_path, cell: str, episodes: int, out, *, fps: int = 10, camera
         t0 = time.perf_counter()
         if successes < episodes and todo:
             fn = functools.partial(record_episode, recording=recording)
-            run = runner.executor(use_ray, workers)
+            # worker processes even for one worker: their one-thread BLAS is what replay() runs with
+            run = runner.executor(use_ray, workers, in_process=False)
             with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
                           TextColumn("{task.completed:.0f}/{task.total:.0f} episodes, "
                                      "{task.fields[trials]} trials, errors {task.fields[err]}"),
@@ -252,10 +255,26 @@ def episode_row(root, k: int) -> dict:
     raise ValueError(f"{root}: no episode {k} (episodes: {sum(pq.read_metadata(f).num_rows for f in files)})")
 
 
-def replay(root, k: int) -> ReplayResult:
-    """Episode k's recorded commands (the full-rate trace: Cartesian or joint target with its
+def replay(root, episodes: list[int]) -> list[ReplayResult]:
+    """Each episode's recorded commands (the full-rate trace: Cartesian or joint target with its
     stiffness and posture, gripper width and force, per tick) sent open loop to a fresh simulated
-    world of its recorded scene, model error and seed; the final object pose against the recorded."""
+    world of its recorded scene, model error and seed; the final object pose against the recorded.
+
+    Run in a worker process with the runner's one-thread BLAS settings, as the episodes were
+    recorded (`generate` always runs its trials in such workers): LAPACK with two threads sums in
+    another order, and a grasp amplifies the 16th digit to centimetres."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    for k, v in runner.THREAD_ENV.items():      # inherited by the spawned worker
+        os.environ.setdefault(k, v)
+    with ProcessPoolExecutor(1, mp_context=get_context("spawn"), initializer=runner._init_worker,
+                             initargs=(runner.DEFAULT_TRIAL_FN,)) as pool:
+        return list(pool.map(functools.partial(replay_episode, root), episodes))
+
+
+def replay_episode(root, k: int) -> ReplayResult:
+    """`replay` of episode k in this process."""
     row = episode_row(root, k)
     trace = load_trace(Path(root) / row["extretarget/trace"])
     c = trace.columns()
@@ -305,7 +324,9 @@ def _command(world, c: dict, i: int) -> None:
     else:
         q_null = c["cmd_q_null"][i] if "cmd_q_null" in c else None
         q_null = None if q_null is None or np.isnan(q_null).any() else q_null
-        world.command_cartesian(geometry.se3(c["cmd_xyz"][i], c["cmd_quat_xyzw"][i]), q_null=q_null)
+        R = c["cmd_R"][i] if "cmd_R" in c else None
+        X = geometry.se3(c["cmd_xyz"][i], c["cmd_quat_xyzw"][i]) if R is None else pin.SE3(R.reshape(3, 3), c["cmd_xyz"][i])
+        world.command_cartesian(X, q_null=q_null)
         k = None if stiff is None else stiff[:6]
     law = world._law
     if k is not None and not np.array_equal(np.asarray(law.stiffness), k):

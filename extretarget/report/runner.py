@@ -247,10 +247,11 @@ def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tup
                 ray.cancel(ref, force=True)
 
 
-def executor(use_ray: bool, workers: int):
+def executor(use_ray: bool, workers: int, in_process: bool = True):
     """The executor generator of a run: `(todo, trial_fn, workers, address)` -> (spec, outcome) as
-    trials finish; closing it early (a consumer's break) stops the trials still running."""
-    return _ray if use_ray else (_pool if workers > 1 else _serial)
+    trials finish; closing it early (a consumer's break) stops the trials still running. One
+    worker runs in this process unless in_process is false."""
+    return _ray if use_ray else (_pool if workers > 1 or not in_process else _serial)
 
 
 # ----------------------------------------------------------------------------------- the run
