@@ -126,3 +126,68 @@ def _log_robot(rr, c: dict, times) -> None:
             rr.log(path, rr.Asset3D(path=go.meshPath), static=True)
         rr.send_columns(path, indexes=[times],
                         columns=rr.Transform3D.columns(translation=poses[g, :, :3], quaternion=poses[g, :, 3:]))
+
+
+def render_png(source, path: str | Path, *, episode: int = 0) -> Path:
+    """A still of what `view` shows, for documents (rerun's viewer needs a GPU to draw; its headless
+    mode panics on this machine's software OpenGL): PyBullet pictures of the world at the start of
+    each step and at the end, the goals G_i as coloured boxes, above the contact forces over time
+    with the primitive timeline shaded."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pybullet as pb
+
+    from . import render
+    from .backends.sim import SimBackend
+    from .formats import Scene
+    from .geometry import se3
+
+    trace = load_source(source, episode)
+    c, m = trace.columns(), trace.meta
+    scene = Scene.model_validate(m["scene"])
+    starts = [int(np.argmax(c["step"] == i)) for i in range(len(m["goals"])) if (c["step"] == i).any()]
+    ticks = [*starts, len(trace) - 1]
+    panels = []
+    with SimBackend(scene, visuals=True) as world:
+        camera = {"target": (0.5, 0.0, 0.1), "distance": 1.2, "yaw": 50.0, "pitch": -30.0}
+        for j, k in enumerate(ticks):
+            world.reset(X_WO=se3(c["true_obj_xyz"][k], c["true_obj_quat_xyzw"][k]), q=c["q"][k], width=c["width"][k])
+            ghost = None
+            if j < len(starts):      # the step's goal G_i (the CPU renderer draws it opaque: one at a time)
+                g = m["goals"][j]
+                ghost = render._ghost(world, scene.object, se3(g["xyz"], g["quat_xyzw"]),
+                                      tuple(v / 255 for v in GOAL_COLOURS[j % len(GOAL_COLOURS)]) + (1.0,))
+            label = (f"t={c['t'][k]:.1f} s: step {j + 1} {m['goals'][j]['primitive']}, its goal G{j + 1}"
+                     if ghost is not None else f"t={c['t'][k]:.1f} s: end")
+            panels.append((label, render.frame(world, 480, 360, **camera)))
+            if ghost is not None:
+                pb.removeBody(ghost, physicsClientId=world.client)
+    fig = plt.figure(figsize=(3.2 * len(panels), 5.6))
+    for j, (label, img) in enumerate(panels):
+        ax = fig.add_subplot(2, len(panels), j + 1)
+        ax.imshow(img)
+        ax.set_title(label, fontsize=8)
+        ax.axis("off")
+    ax = fig.add_subplot(2, 1, 2)
+    ax.plot(c["t"], c["f_object"], label="f_object (fingers-object), N", lw=0.8)
+    ax.plot(c["t"], c["f_env"], label="f_env (robot-environment), N", lw=0.8)
+    edges = np.flatnonzero((c["step"][1:] != c["step"][:-1]) | (c["primitive"][1:] != c["primitive"][:-1])) + 1
+    bounds = [0, *edges.tolist(), len(trace) - 1]
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        s = int(c["step"][a])
+        colour = "0.9" if s < 0 else tuple(v / 255 for v in GOAL_COLOURS[s % len(GOAL_COLOURS)])
+        ax.axvspan(c["t"][a], c["t"][b], color=colour, alpha=0.35, lw=0)
+        ax.text(0.5 * (c["t"][a] + c["t"][b]), 1.0, str(c["primitive"][a]), ha="center", va="bottom",
+                fontsize=7, transform=ax.get_xaxis_transform())
+    ax.set_xlabel("t, s")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title(f"{m.get('demo', '')}: contact forces and the primitive timeline (grey: move_robot_to)",
+                 fontsize=9, pad=14)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path

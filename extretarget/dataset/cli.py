@@ -91,13 +91,17 @@ def view(
     source: Path = typer.Argument(..., help="A trace (.npz / .parquet from execute --trace) or a dataset directory."),
     episode: int = typer.Option(0, "--episode", help="The dataset's episode to show."),
     save: Optional[Path] = typer.Option(None, "--save", help="Write a rerun recording (.rrd) instead of opening the viewer."),
+    png: Optional[Path] = typer.Option(None, "--png", help="Also draw a still of it with PyBullet (rerun needs a GPU to draw)."),
 ):
     """Show a trial in rerun: robot, object, wall, obstacles, goals G_i, contact forces, primitive timeline."""
-    from ..view import view as show
+    from ..view import render_png, view as show
 
     if save is not None and save.suffix != ".rrd":
         fail(f"--save {save}: a rerun recording is a .rrd file")
     try:
+        if png is not None:
+            render_png(source, png, episode=episode)
+            console.print(f"wrote {png}", highlight=False)
         show(source, episode=episode, save=save)
     except (FormatError, ValueError) as e:
         fail(str(e))
