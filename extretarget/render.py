@@ -148,6 +148,13 @@ def render_plan(plan: Plan, scene: Scene, path: str | Path, camera: dict | None 
         ax.set_title(title, fontsize=9)
     fig.suptitle(f"{Path(plan.demo).name} -> {Path(plan.scene).name}" + ("" if plan.retarget_x else " (no retarget_x)")
                  + ("" if plan.robot_model == "panda" else f" ({plan.robot_model} drawn as the Panda)"), fontsize=10)
+    return save_figure(fig, path)
+
+
+def save_figure(fig, path: str | Path) -> Path:
+    """A matplotlib figure laid out tight, written as a PNG at 90 dpi (its folder made), closed."""
+    import matplotlib.pyplot as plt
+
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -185,9 +185,4 @@ def render_png(source, path: str | Path, *, episode: int = 0) -> Path:
     ax.legend(fontsize=8, loc="upper left")
     ax.set_title(f"{m.get('demo', '')}: contact forces and the primitive timeline (grey: move_robot_to)",
                  fontsize=9, pad=14)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return render.save_figure(fig, path)

@@ -31,7 +31,7 @@ av = pytest.importorskip("av")
 
 from extretarget.dataset.cameras import Cameras  # noqa: E402
 from extretarget.dataset.generate import generate, replay, save_episode  # noqa: E402
-from extretarget.dataset.lerobot import task_of, write_dataset  # noqa: E402
+from extretarget.dataset.lerobot import write_dataset  # noqa: E402
 from extretarget.formats import TrialResult  # noqa: E402
 
 LEROBOT_FILES = ("lerobot/datasets/utils.py", "lerobot/datasets/lerobot_dataset.py",
@@ -107,14 +107,26 @@ def synthetic_dataset(tmp_path_factory):
     return root, info, [len(range(0, n, 6)) for n in (301, 240, 180)]   # frames: every 6th tick
 
 
+@pytest.fixture(scope="module")
+def dataset(synthetic_dataset):
+    """The dataset the layout tests check: $EXTRETARGET_DATASET (e.g. a `generate` run's directory)
+    if set, else the synthetic one."""
+    other = os.environ.get("EXTRETARGET_DATASET")
+    if not other:
+        return synthetic_dataset
+    root = Path(other)
+    info = json.loads((root / "meta/info.json").read_text())
+    return root, info, _episodes(root)["length"]
+
+
 def _episodes(root: Path) -> dict:
     return pq.read_table(root / "meta/episodes/chunk-000/file-000.parquet").to_pydict()
 
 
 # ----------------------------------------------------------------------------------- layout
 @needs_lerobot
-def test_layout_matches_lerobot_source(synthetic_dataset):
-    root, info, _ = synthetic_dataset
+def test_layout_matches_lerobot_source(dataset):
+    root, info, _ = dataset
     utils = module_constants(SOURCE["lerobot/datasets/utils.py"])
     version = module_constants(SOURCE["lerobot/datasets/lerobot_dataset.py"])["CODEBASE_VERSION"]
     assert info["codebase_version"] == version == "v3.0"
@@ -150,10 +162,10 @@ def test_episode_table_has_every_column_lerobot_reads(synthetic_dataset):
 
 
 @needs_lerobot
-def test_data_rows_follow_lerobot_features(synthetic_dataset):
+def test_data_rows_follow_lerobot_features(dataset):
     """Column types as lerobot's get_hf_features_from_features maps the declared shapes (a shape
     (1,) a plain value, (n,) a sequence of length n), indices consistent, timestamps k / fps."""
-    root, info, lengths = synthetic_dataset
+    root, info, lengths = dataset
     table = pq.read_table(root / info["data_path"].format(chunk_index=0, file_index=0))
     feats = {k: f for k, f in info["features"].items() if f["dtype"] != "video"}
     assert set(table.column_names) == set(feats)
@@ -176,40 +188,50 @@ def test_data_rows_follow_lerobot_features(synthetic_dataset):
     labels = info["extretarget"]["labels"]
     assert labels["primitive_index"][0] == "move_robot_to"
     assert max(d["primitive_index"]) < len(labels["primitive_index"])
-    assert "ground+wall | top" in labels["contact_index"]
+    assert labels["contact_index"][0] == "relocating" and max(d["contact_index"]) < len(labels["contact_index"])
+    # the σ of a frame is its plan step's: relocating exactly while step_index is -1
+    assert [c == 0 for c in d["contact_index"]] == [s < 0 for s in d["step_index"]]
 
 
 @needs_lerobot
-def test_video_frames_decode_where_lerobot_looks(synthetic_dataset):
+def test_video_frames_decode_where_lerobot_looks(dataset, synthetic_dataset):
     """Each episode's frames decoded at from_timestamp + k / fps, the nearest frame within
-    lerobot's tolerance as its pyav path picks them, with the declared shape and the right images."""
-    root, info, lengths = synthetic_dataset
+    lerobot's tolerance as its pyav path picks them, with the declared shape (and, in the
+    synthetic dataset, the images that were written)."""
+    root, info, lengths = dataset
     src = SOURCE["lerobot/datasets/lerobot_dataset.py"]
     tolerance = float(re.search(r"tolerance_s: float = ([0-9.e-]+)", src).group(1))
-    key = "observation.images.front"
-    shape = tuple(info["features"][key]["shape"])
     eps = _episodes(root)
-    path = root / info["video_path"].format(video_key=key, chunk_index=0, file_index=0)
-    with av.open(str(path)) as f:
-        stream = f.streams.video[0]
-        decoded = [(float(fr.pts * stream.time_base), fr.to_ndarray(format="rgb24")) for fr in f.decode(stream)]
-    ts = np.array([t for t, _ in decoded])
-    for e in range(len(lengths)):
-        m = eps["length"][e]
-        query = eps[f"videos/{key}/from_timestamp"][e] + np.arange(m) / info["fps"]
-        assert query[-1] < eps[f"videos/{key}/to_timestamp"][e]
-        nearest = np.abs(ts[None, :] - query[:, None]).argmin(1)
-        assert np.abs(ts[nearest] - query).max() < tolerance
-        want = _frames_for(m, shade=e)
-        for k, j in enumerate(nearest):
-            img = decoded[j][1]
-            assert img.shape == shape
-            assert abs(float(img.mean()) - float(want[k].mean())) < 4.0, (e, k)
+    keys = [k for k, f in info["features"].items() if f["dtype"] == "video"]
+    assert keys or dataset is not synthetic_dataset
+    for key in keys:
+        shape = tuple(info["features"][key]["shape"])
+        decoded: dict = {}
+        for e in range(len(lengths)):
+            file = (eps[f"videos/{key}/chunk_index"][e], eps[f"videos/{key}/file_index"][e])
+            if file not in decoded:
+                path = root / info["video_path"].format(video_key=key, chunk_index=file[0], file_index=file[1])
+                with av.open(str(path)) as f:
+                    stream = f.streams.video[0]
+                    frames = [(float(fr.pts * stream.time_base), fr.to_ndarray(format="rgb24"))
+                              for fr in f.decode(stream)]
+                decoded[file] = (np.array([t for t, _ in frames]), [img for _, img in frames])
+            ts, imgs = decoded[file]
+            m = eps["length"][e]
+            query = eps[f"videos/{key}/from_timestamp"][e] + np.arange(m) / info["fps"]
+            assert query[-1] < eps[f"videos/{key}/to_timestamp"][e] <= ts[-1] + 1.5 / info["fps"]
+            nearest = np.abs(ts[None, :] - query[:, None]).argmin(1)
+            assert np.abs(ts[nearest] - query).max() < tolerance, (key, e)
+            assert all(imgs[j].shape == shape for j in nearest)
+            if dataset is synthetic_dataset:
+                want = _frames_for(m, shade=e)
+                for k, j in enumerate(nearest):
+                    assert abs(float(imgs[j].mean()) - float(want[k].mean())) < 4.0, (e, k)
 
 
 @needs_lerobot
-def test_stats_and_tasks(synthetic_dataset):
-    root, info, _ = synthetic_dataset
+def test_stats_and_tasks(dataset):
+    root, info, _ = dataset
     stats = json.loads((root / "meta/stats.json").read_text())
     for k, f in info["features"].items():
         s = stats[k]
@@ -221,12 +243,12 @@ def test_stats_and_tasks(synthetic_dataset):
     table = pq.read_table(root / "meta/tasks.parquet")
     meta = json.loads(table.schema.metadata[b"pandas"])
     index = meta["index_columns"][0]
-    assert table.column(index).to_pylist() == ["grasping: push -> pivot -> grasp"]
-    assert table.column("task_index").to_pylist() == [0]
+    tasks = table.column(index).to_pylist()
+    assert set(tasks) == {t for ts in _episodes(root)["tasks"] for t in ts}
+    assert table.column("task_index").to_pylist() == list(range(len(tasks)))
     if importlib.util.find_spec("pandas"):       # what lerobot's load_tasks does
         import pandas as pd
-        assert int(pd.read_parquet(root / "meta/tasks.parquet").loc[task_of(
-            {"demo": "grasping", "primitives": ["push", "pivot", "grasp"]})].task_index) == 0
+        assert int(pd.read_parquet(root / "meta/tasks.parquet").loc[tasks[-1]].task_index) == len(tasks) - 1
 
 
 def test_lerobot_dataset_loads(synthetic_dataset):
@@ -269,3 +291,23 @@ def test_generate_refuses_other_options_in_the_same_directory(tmp_path):
                                                    "fps": 5, "cameras": [], "image_size": [128, 128]}))
     with pytest.raises(ValueError, match="fps=5"):
         generate(SUITE, "grasping", 1, out, workers=1, progress=False)
+
+
+def test_kept_episodes_in_plan_order(tmp_path):
+    """The first N successes in plan order, failures among them only with keep_failed, trials
+    without an episode directory (infeasible plans) left out."""
+    from types import SimpleNamespace
+
+    from extretarget.dataset.generate import _kept, episode_dir
+
+    trials = [SimpleNamespace(key=f"k{i}", object="o", seed=i, index=i) for i in range(6)]
+    done = {f"k{i}": {"success": ok} for i, ok in enumerate([False, True, True, False, True, True])}
+    for i in range(6):
+        if i != 3:                                   # trial 3: no frames (an infeasible plan)
+            d = episode_dir(tmp_path, "o", i)
+            d.mkdir(parents=True)
+            (d / "episode.json").write_text("{}")
+    plan = SimpleNamespace(trials=trials)
+    assert [e["key"] for _, e in _kept(plan, done, 3, False, tmp_path)] == ["k1", "k2", "k4"]
+    assert [e["key"] for _, e in _kept(plan, done, 3, True, tmp_path)] == ["k0", "k1", "k2", "k4"]
+    assert [e["key"] for _, e in _kept(plan, {"k5": {"success": True}}, 3, True, tmp_path)] == ["k5"]
