@@ -33,16 +33,124 @@ import pinocchio as pin
 from . import geometry
 from .formats import (ContactStat, LiftedGoal, PoseGoal, RegionGoal, Scene, StepResult, TrialResult,
                       load_demo, load_plan, load_scene)
-from .primitives import REGISTRY, push_controller
+from .primitives import REGISTRY
+from .primitives.base import Task, hold, ik_posture, move_joints, move_robot_to, observe_mean, pre_contact, retreat
+from .primitives.policy import CartesianTarget, Command, Observation, PolicyIO, Status
 from .primitives.push import PUSH_KINDS
-from .primitives.base import (PrimitiveFailed, Task, hold, ik_posture, move_joints, move_robot_to,
-                              observe_mean, pre_contact, retreat)
 
 log = logging.getLogger(__name__)
 
-#: Simulated-time budget of each primitive, s. The designed push is slow near walls and obstacles
-#: (it re-contacts carefully) but keeps progressing: 30 s ended 2-4 cm short in a third of avoidance runs.
-TIME_LIMITS = {"push": 60.0, "pull": 20.0, "pivot": 20.0, "grasp": 15.0}
+#: s a policy may run past its task's time limit before the executor ends it: every primitive
+#: watches its own limit from when its main phase starts; this is the backstop for the phases
+#: around it (approach, retreat, settling) and for a plugin that never ends.
+GRACE_S = 30.0
+
+
+class Executor:
+    """The one control loop (Algorithm 1's inner loop): observe the backend, let the running policy
+    or motion act on the observation, send its command, advance the backend one control period.
+
+    Only the executor steps a backend. `run(policy, task)` runs a `policy.Policy` until its status
+    is no longer running (or its time limit and GRACE_S have passed); `drive(coroutine)` runs one
+    of the motion coroutines of `primitives.base` written against `self.io` (relocation, retreat,
+    settling) and returns its value. The backend's own safety (the sim's contact monitor and
+    workspace check, the robot's pose watchdog and fences) acts inside its `step` and raises there.
+    With a `trace` (`trace.Trace`), every tick's observation and command is recorded; `label` and
+    `step_index` name what runs (the trace's primitive and step columns)."""
+
+    def __init__(self, backend, *, trace=None, tcp_pose=None):
+        self.backend, self.trace = backend, trace
+        self.io = PolicyIO(Observation.of_backend(backend))
+        self.label, self.step_index = "move_robot_to", -1
+        # for the trace: forward kinematics of joint targets, and what the arm and gripper hold
+        self._tcp_pose, self._arm, self._grip = tcp_pose, None, None
+        self._seen = None
+
+    @property
+    def obs(self) -> Observation:
+        return self.io.obs
+
+    def resync(self) -> None:
+        """Observe anew (after the backend was reset from outside the loop)."""
+        self.io.obs = Observation.of_backend(self.backend)
+
+    def run(self, policy, task: Task, time_limit: float | None = None) -> Status:
+        """Run `policy` on `task` from the current tick until it ends; its final status."""
+        limit = task.time_limit if time_limit is None else time_limit
+        end = self.io.obs.t + limit + GRACE_S
+        policy.reset(task, self.io.obs)
+        while True:
+            self._send(policy.act(self.io.obs))
+            status = policy.status
+            if not status.running:
+                return status
+            if self.io.obs.t > end:
+                return Status("failed", f"{self.label}: still running {limit + GRACE_S:.0f} s after it "
+                                        f"started (time limit {limit:.0f} s)")
+            self._advance()
+
+    def drive(self, coroutine):
+        """Run a motion coroutine written against `self.io` to its end; its return value."""
+        io = self.io
+        while True:
+            try:
+                next(coroutine)
+            except StopIteration as end:
+                self._send(io.command)
+                io.command = Command()
+                return end.value
+            self._send(io.command)
+            io.command = Command()
+            self._advance()
+
+    def _send(self, cmd: Command) -> None:
+        b, arm, grip = self.backend, cmd.arm, cmd.gripper
+        if arm is not None:
+            if type(arm) is CartesianTarget:
+                b.command_cartesian(arm.X_WE, stiffness=arm.stiffness, q_null=arm.q_null)
+            else:
+                b.command_joint(arm.q, stiffness=arm.stiffness)
+            self._arm = arm
+        if grip is not None:
+            b.command_gripper(grip.width, grip.force)
+            self._grip = grip
+        if self.trace is not None:
+            self._record(cmd.kind)
+
+    def _advance(self) -> None:
+        self.backend.step()
+        self.io.obs = Observation.of_backend(self.backend)
+
+    def _record(self, kind: str) -> None:
+        """One trace row: this tick's observation as the policy saw it (the object as last read by
+        a policy: the recorder never asks the tracker itself) and the command held from now on."""
+        obs, nan3, nan4, nan7 = self.io.obs, [math.nan] * 3, [math.nan] * 4, [math.nan] * 7
+        r = obs.robot
+        self._seen = obs.object_seen or self._seen
+        seen = self._seen
+        truth = getattr(self.backend, "object_pose", None)
+        X_true = truth() if truth is not None else None
+        arm, grip = self._arm, self._grip
+        if arm is None:
+            X_cmd, q_cmd = None, nan7
+        elif type(arm) is CartesianTarget:
+            X_cmd, q_cmd = arm.X_WE, nan7
+        else:
+            q_cmd = np.asarray(arm.q, dtype=float)[:7]
+            X_cmd = self._tcp_pose(q_cmd) if self._tcp_pose is not None else None
+        self.trace.record(
+            t=obs.t, step=self.step_index, primitive=self.label, q=r.q, dq=r.dq, width=r.width,
+            tcp_xyz=r.X_WE.translation, tcp_quat_xyzw=geometry.matrix_quat(r.X_WE.rotation),
+            obj_xyz=seen.X_WO.translation if seen else nan3,
+            obj_quat_xyzw=geometry.matrix_quat(seen.X_WO.rotation) if seen else nan4,
+            obj_seen=bool(seen.seen) if seen else False, obj_age=seen.age if seen else math.nan,
+            true_obj_xyz=X_true.translation if X_true is not None else nan3,
+            true_obj_quat_xyzw=geometry.matrix_quat(X_true.rotation) if X_true is not None else nan4,
+            cmd_kind=kind, cmd_xyz=X_cmd.translation if X_cmd is not None else nan3,
+            cmd_quat_xyzw=geometry.matrix_quat(X_cmd.rotation) if X_cmd is not None else nan4, cmd_q=q_cmd,
+            cmd_width=grip.width if grip is not None else math.nan,
+            cmd_force=grip.force if grip is not None else math.nan,
+            f_object=obs.contact_force("object"), f_env=obs.contact_force("env"))
 
 
 class _Failed(Exception):
@@ -79,7 +187,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
               retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
               gui: bool = False, start_jitter: tuple[float, float] = (0.0, 0.0),
-              push_policy: Path | None = None, perturb=None, variant: dict | None = None) -> TrialResult:
+              push_policy: Path | None = None, perturb=None, variant: dict | None = None,
+              trace=None) -> TrialResult:
     """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring).
 
     start_jitter (m, deg): the object is placed up to this far (uniformly, in x and y) and turned up
@@ -87,7 +196,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     down for each hardware trial); 0 keeps the scene's pose exactly. push_policy: the learned push's
     policy file (default: the shipped one). perturb: model error of the simulated world
     (`backends.perturb.Perturbation`, its dict, or `--perturb` text); its tracker noise, if set,
-    replaces pose_noise. variant: a drawn scene-family member (`families.apply_variant`)."""
+    replaces pose_noise. variant: a drawn scene-family member (`families.apply_variant`).
+    trace: a `trace.Trace` that records every control tick (its header: `trace_header`)."""
     from .backends.contact_monitor import COLLISION_FORCE, RobotCollision
     from .backends.perturb import Perturbation
     from .backends.sim import ObjectKnockedOff, SimBackend
@@ -142,7 +252,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         current = ["task_goal"]          # what runs: a step's primitive, or the task goal's check
         try:
             run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, current=current,
-                     ik=None if retargeter is None else retargeter.robot_ik)
+                     ik=None if retargeter is None else retargeter.robot_ik, trace=trace)
         except ObjectKnockedOff as e:
             result.failure_reason, result.failed_primitive = f"object knocked off: {e}", current[0]
         except RobotCollision as e:
@@ -160,28 +270,45 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
 
 def run_plan(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
              push_policy: Path | None = None, before_step=None, current: list | None = None,
-             ik=None) -> None:
+             ik=None, trace=None) -> None:
     """Algorithm 1 on any `Backend`, then the task goal; fills `result` (success, or what failed and
     why: a step's primitive, or "task_goal" when every step succeeded but the task goal did not
     hold). `before_step(i, step)` runs before each primitive (--confirm); `current[0]` is kept
     naming what runs, for failures the backend raises from inside a step (a collision, the object
-    knocked off). ik: the scene's `RobotIK` if the caller has one (built here otherwise)."""
+    knocked off). ik: the scene's `RobotIK` if the caller has one (built here otherwise). trace: a
+    `trace.Trace` to record every tick into (its header is filled here)."""
+    from .robot import arm_kinematics
+
     current = ["task_goal"] if current is None else current
+    if trace is not None:
+        trace.meta.update(trace_header(scene, plan, seed))
+    ex = Executor(backend, trace=trace, tcp_pose=arm_kinematics(scene.robot.model).tcp_pose)
     try:
-        _execute(backend, scene, plan, seed, result, push, push_policy, before_step, current, ik)
-        current[0] = "task_goal"
-        result.success, reason = _task_success(backend, scene, plan)
+        _execute(ex, scene, plan, seed, result, push, push_policy, before_step, current, ik)
+        current[0] = ex.label = "task_goal"
+        result.success, reason = _task_success(ex, scene, plan)
         if not result.success:
             result.failure_reason, result.failed_primitive = reason, "task_goal"
     except _Failed as e:
         result.failure_reason, result.failed_primitive = e.reason, e.primitive
 
 
-def judged_pose(backend) -> pin.SE3:
+def trace_header(scene: Scene, plan, seed: int) -> dict:
+    """What a trace's reader needs besides its rows (FORMATS.md Trace): the scene as run, the plan's
+    goals G_i and contact configurations, the robot model, the seed."""
+    return {"scene": scene.model_dump(mode="json", by_alias=True), "robot_model": scene.robot.model,
+            "seed": seed, "demo": plan.demo, "primitives": [s.primitive for s in plan.steps],
+            "goals": [{"primitive": s.primitive, "xyz": [float(v) for v in s.goal.X.translation],
+                       "quat_xyzw": [float(v) for v in geometry.matrix_quat(s.goal.X.rotation)],
+                       "pos_tol": s.goal.pos_tol, "rot_tol_deg": s.goal.rot_tol_deg} for s in plan.steps],
+            "contacts": [s.contacts.model_dump(mode="json") for s in plan.steps]}
+
+
+def judged_pose(ex: Executor) -> pin.SE3:
     """The object pose outcomes are judged on: a simulator's true pose (`object_pose`); a robot has
     none, so there the observed pose averaged over 0.3 s with the hand held (TrialResult.judged_on)."""
-    truth = getattr(backend, "object_pose", None)
-    return truth() if truth is not None else observe_mean(backend)
+    truth = getattr(ex.backend, "object_pose", None)
+    return truth() if truth is not None else ex.drive(observe_mean(ex.io))
 
 
 def _record_contacts(result: TrialResult, summary: dict) -> None:
@@ -189,7 +316,7 @@ def _record_contacts(result: TrialResult, summary: dict) -> None:
     result.object_obstacle_contacts = [ContactStat(**c) for c in summary["object_obstacle"]]
 
 
-def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
+def _execute(ex: Executor, scene: Scene, plan, seed: int, result: TrialResult, push: str = "designed",
              push_policy: Path | None = None, before_step=None, current: list | None = None,
              ik=None) -> None:
     """The plan's steps; `current[0]` names the running step's primitive."""
@@ -197,6 +324,8 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
         from .retarget.robot_ik import RobotIK
         ik = RobotIK(scene)
     home = scene.robot.home_q
+    dt = ex.backend.control_dt
+    q = None
     for i, step in enumerate(plan.steps):
         prim = REGISTRY[step.primitive]
         if current is not None:
@@ -204,39 +333,39 @@ def _execute(backend, scene: Scene, plan, seed: int, result: TrialResult, push: 
         log.info("step %d/%d: %s", i + 1, len(plan.steps), step.primitive)
         if before_step is not None:
             before_step(i, step)
-        t0 = backend.time()
-        X_obs = on_ground(observe_mean(backend), scene)   # robot still: averaged tracker frames
-        q = relocate(backend, ik, step, X_obs, seed, home)
-        task = Task(goal=step.goal, scene=scene, robot_q=q,
-                    time_limit=TIME_LIMITS.get(step.primitive, 20.0),
+        t0 = ex.obs.t
+        ex.label, ex.step_index = "move_robot_to", -1
+        if not prim.after_grasp:
+            # robot still: averaged tracker frames
+            X_obs = on_ground(ex.drive(observe_mean(ex.io)), scene)
+            q = relocate(ex, ik, step, X_obs, seed, home)
+        ex.label, ex.step_index = step.primitive, i
+        task = Task(goal=step.goal, scene=scene, robot_q=q, time_limit=prim.time_limit,
                     posture_at=ik_posture(ik, seed))
-        try:
-            controller = push_controller(push, push_policy) if step.primitive == "push" else prim.controller()
-            out = controller(backend, task)
-        except PrimitiveFailed as e:
-            out = None
-            reason = str(e)
-        X = judged_pose(backend)
+        options = {"kind": push, "network": push_policy} if step.primitive == "push" else {}
+        status = ex.run(prim.policy(**options), task)
+        X = judged_pose(ex)
         pos_err = float(np.linalg.norm(X.translation - step.goal.X.translation))
         rot_err = math.degrees(geometry.rotation_angle(X.rotation, step.goal.X.rotation))
-        ok = out is not None and out.success
-        reason = (out.reason if out is not None else reason) if not ok else None
+        ok = status.succeeded
+        reason = None if ok else status.reason
         result.steps.append(StepResult(primitive=step.primitive, success=ok, failure_reason=reason,
-                                       steps=round((backend.time() - t0) / backend.control_dt),
-                                       sim_time=backend.time() - t0, final_pos_err=pos_err,
-                                       final_rot_err_deg=rot_err))
+                                       steps=round((ex.obs.t - t0) / dt), sim_time=ex.obs.t - t0,
+                                       final_pos_err=pos_err, final_rot_err_deg=rot_err))
         if not ok:
             raise _Failed(step.primitive, reason or "primitive failed")
-        if step.primitive != "grasp":
-            retreat(backend, up=0.05)
+        holding = i + 1 < len(plan.steps) and REGISTRY[plan.steps[i + 1].primitive].after_grasp
+        if step.primitive != "grasp" and not holding:
+            ex.label, ex.step_index = "move_robot_to", -1
+            ex.drive(retreat(ex.io, up=0.05))
 
 
-def relocate(backend, ik, step, X_obs: pin.SE3, seed: int, home) -> np.ndarray | None:
+def relocate(ex: Executor, ik, step, X_obs: pin.SE3, seed: int, home) -> np.ndarray | None:
     """retarget_q at the observed pose and move_robot_to there (home first); a primitive without
     σ^q starts from home. Returns the contact configuration (None without σ^q)."""
     prim = REGISTRY[step.primitive]
     if prim.robot_object is None:
-        move_joints(backend, home)
+        ex.drive(move_joints(ex.io, home))
         return None
     q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
     # A contact configuration with a collision-free way in along the approach normal; other
@@ -249,7 +378,7 @@ def relocate(backend, ik, step, X_obs: pin.SE3, seed: int, home) -> np.ndarray |
     if not r.success:
         raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
                                       f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-    missed = move_robot_to(backend, r.q, q_pre=q_pre, home_q=home, scene=ik.scene)
+    missed = ex.drive(move_robot_to(ex.io, r.q, q_pre=q_pre, home_q=home, scene=ik.scene))
     if missed is not None:
         raise _Failed(step.primitive, f"move_robot_to: {missed}")
     return r.q
@@ -275,15 +404,15 @@ def on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
     return X_new
 
 
-def _task_success(backend, scene: Scene, plan) -> tuple[bool, str | None]:
+def _task_success(ex: Executor, scene: Scene, plan) -> tuple[bool, str | None]:
     """The task goal 𝒢 on the judged object pose (`judged_pose`: the true one in simulation;
     FORMATS.md `goal`; default per its rules); a lifted goal is judged over a hold of `hold_s`."""
     goal = task_goal(scene, plan)
     X0 = None
     if isinstance(goal, LiftedGoal):
-        X0 = judged_pose(backend)
-        hold(backend, goal.hold_s)
-    return judge_goal(goal, scene, judged_pose(backend), X_before=X0)
+        X0 = judged_pose(ex)
+        ex.drive(hold(ex.io, goal.hold_s))
+    return judge_goal(goal, scene, judged_pose(ex), X_before=X0)
 
 
 def task_goal(scene: Scene, plan=None):
@@ -325,4 +454,4 @@ def judge_goal(goal, scene: Scene, X: pin.SE3, X_before: pin.SE3 | None = None) 
     return False, "task goal: final pose outside the last goal"
 
 
-__all__ = ["run_trial", "run_plan", "judged_pose", "task_goal", "judge_goal"]
+__all__ = ["Executor", "run_trial", "run_plan", "judged_pose", "task_goal", "judge_goal"]

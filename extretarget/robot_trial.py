@@ -45,8 +45,8 @@ class Motion:
 
 @dataclass
 class DryRunBackend:
-    """A kinematic stand-in that the motion helpers (move_robot_to, move_joints, servo, retreat)
-    drive instead of the robot: every target is checked by the robot backend's limits and then
+    """A kinematic stand-in that the executor drives the motion coroutines (move_robot_to,
+    move_joints, servo, retreat) on instead of the robot: every target is checked by the robot backend's limits and then
     reached at once; nothing is sent. Setpoints are grouped into motions (each helper starts from
     rest, so a zero-length setpoint step starts a new one)."""
 
@@ -114,19 +114,20 @@ def dry_run(backend, scene: Scene, plan, seed: int, say: Callable[[str], None]) 
     on the moving object, are not run), each checked by the limits; the robot's joints are read
     before and after to show that nothing moved."""
     from .backends.safety import SafetyStop
-    from .execute import on_ground, relocate
+    from .execute import Executor, on_ground, relocate
     from .primitives.base import observe_mean, retreat
     from .retarget.robot_ik import RobotIK
 
     q_before = np.asarray(backend.robot.state.q, dtype=float)
     dry = DryRunBackend(backend)
+    ex = Executor(dry)
     ik = RobotIK(scene)
     refused = None
     for i, step in enumerate(plan.steps):
-        X = on_ground(observe_mean(dry) if i == 0 else step.start.X, scene)
+        X = on_ground(ex.drive(observe_mean(ex.io)) if i == 0 else step.start.X, scene)
         n = len(dry.motions)
         try:
-            relocate(dry, ik, step, X, seed, scene.robot.home_q)
+            relocate(ex, ik, step, X, seed, scene.robot.home_q)
         except SafetyStop as e:
             refused = e.reason
         for m in dry.motions[n:]:
@@ -138,7 +139,7 @@ def dry_run(backend, scene: Scene, plan, seed: int, say: Callable[[str], None]) 
             break
         if step.primitive != "grasp":
             n = len(dry.motions)
-            retreat(dry, up=0.05)
+            ex.drive(retreat(ex.io, up=0.05))
             for m in dry.motions[n:]:
                 say(f"  step {i + 1} retreat:       {m.kind:9s} {m.start} -> {m.end}")
     q_after = np.asarray(backend.robot.state.q, dtype=float)

@@ -15,7 +15,7 @@ import pytest
 from extretarget.learn.rollout import make_env
 from extretarget.evaluate.learned_push import panda_table, panda_trial, panda_tasks
 from extretarget.learn.rollout import floating_success, policy_effector, summarise
-from extretarget.primitives.push_policy import Policy
+from extretarget.primitives.push_policy import PushNetwork
 
 SHIPPED = Path(__file__).resolve().parents[1] / "policies" / "push.npz"
 pytestmark = pytest.mark.benchmark
@@ -39,7 +39,7 @@ def test_env_throughput(effector, floor):
 
 @pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
 def test_shipped_policy_heldout_floating():
-    pol = Policy.load(SHIPPED)
+    pol = PushNetwork.load(SHIPPED)
     res = summarise(floating_success(pol))
     print(f"\nheld-out, floating {policy_effector(pol)}:", res)
     ev = pol.meta["evaluation"]
@@ -50,7 +50,7 @@ def test_shipped_policy_heldout_floating():
 
 @pytest.mark.skipif(not SHIPPED.is_file(), reason="no shipped policy")
 def test_panda_acceptance_learned_vs_designed():
-    pol = Policy.load(SHIPPED)
+    pol = PushNetwork.load(SHIPPED)
     tasks = panda_tasks(20)
     results = [panda_trial(n, t, c, i, policy=pol) for c in ("learned", "designed")
                for i, (n, t) in enumerate(tasks)]

@@ -1,5 +1,6 @@
 """Algorithm 1 end to end on the sim backend, and its failure paths (failed trials, not crashes)."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -41,13 +42,11 @@ def test_object_knocked_off_is_a_failed_trial(monkeypatch):
     import pinocchio as pin
     from dataclasses import replace
 
-    def flinging_controller():
-        def run(backend, task):
-            backend.set_object_pose(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.03])))
-            backend.step()
-        return run
+    def fling(ex, *args):       # the world flings the object 3 m away as the pivot's relocation starts
+        ex.backend.set_object_pose(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.03])))
+        ex.drive(execute.hold(ex.io, 0.02))
 
-    monkeypatch.setitem(REGISTRY, "pivot", replace(REGISTRY["pivot"], controller=flinging_controller))
+    monkeypatch.setattr(execute, "relocate", fling)
     r = execute.run_trial(DEMO, SCENE)
     assert not r.success and r.failed_primitive == "pivot"
     assert "knocked off" in r.failure_reason
@@ -65,7 +64,7 @@ def test_unreachable_goal_fails_the_primitive(tmp_path, monkeypatch):
     plan.steps[0].goal.xyz = [0.3, 1.6, 0.03]          # 1.6 m to the side: out of reach
     path = tmp_path / "plan.yaml"
     dump_yaml(to_yaml_dict(plan), path)
-    monkeypatch.setitem(execute.TIME_LIMITS, "push", 5.0)
+    monkeypatch.setitem(REGISTRY, "push", replace(REGISTRY["push"], time_limit=5.0))
     r = execute.run_trial(demo, scene, plan=path)
     assert not r.success and r.failed_primitive == "push"
     assert "did not reach" in r.failure_reason

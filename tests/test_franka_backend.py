@@ -314,16 +314,18 @@ def test_a_joint_move_begun_with_the_arm_moving_settles(cell):
     """The push's lift (up at 0.3 m/s, ended 2 cm short, the arm still moving) straight into a
     joint move: the shoulder is left ~0.1 rad off, and the joint stiffness must let it settle
     under the 1000 Nm/s torque-rate limit (at 600 Nm/rad it swung to 1.2 rad here)."""
+    from extretarget.execute import Executor
     from extretarget.primitives.base import move_joints, servo
 
     cfg, scene, pub = cell
     with FrankaBackend(cfg, scene) as b:
-        assert move_joints(b, LIFT_Q, speed=0.5, max_time=3.0)
+        ex = Executor(b)
+        assert ex.drive(move_joints(ex.io, LIFT_Q, speed=0.5, max_time=3.0))
         X = b.robot_state().X_WE
-        servo(b, pin.SE3(X.rotation, X.translation + [0.0, 0.0, 0.064]), tol=0.02, speed=0.3, max_time=0.3,
-              q_null=b.robot_state().q)
+        ex.drive(servo(ex.io, pin.SE3(X.rotation, X.translation + [0.0, 0.0, 0.064]), tol=0.02, speed=0.3,
+                       max_time=0.3, q_null=b.robot_state().q))
         z = []
-        move_joints(b, TRAVERSE_Q, speed=0.8, max_time=1.0)
+        ex.drive(move_joints(ex.io, TRAVERSE_Q, speed=0.8, max_time=1.0))
         for _ in range(60):
             b.command_joint(TRAVERSE_Q)
             b.step()

@@ -182,6 +182,6 @@ def test_the_check_can_fail(tmp_path):
 def test_primitive_labels_are_the_registry():
     """formats validates primitive labels without importing the primitives (it sits below them)."""
     from extretarget.formats.models import PRIMITIVE_LABELS
-    from extretarget.primitives import REGISTRY
+    from extretarget.primitives import BUILT_IN
 
-    assert tuple(REGISTRY) == PRIMITIVE_LABELS
+    assert tuple(BUILT_IN) == PRIMITIVE_LABELS

@@ -14,7 +14,7 @@ import pytest
 from extretarget.learn.env import Judge, PushEnv, PushTask, heldout_tasks, sample_object, sample_task, training_scene
 from extretarget.primitives.push_observation import (HAND_CLEARANCE, OBS_DIM, OBS_NAMES, REACH, Observer, obs_dim,
                                                      obs_layout, obs_names, planar, within_reach, wrap)
-from extretarget.primitives.push_policy import Policy, PolicyError
+from extretarget.primitives.push_policy import PolicyError, PushNetwork
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "policies" / "push.npz"
@@ -300,7 +300,7 @@ def test_numpy_policy_matches_torch_actor(tmp_path):
     rms = ppo.RunningMeanStd((OBS_DIM,))
     rms.update(np.random.default_rng(0).normal(0.5, 2.0, (100, OBS_DIM)))
     export(tmp_path / "p.npz", model, rms, {"kind": "test"})
-    pol = Policy.load(tmp_path / "p.npz")
+    pol = PushNetwork.load(tmp_path / "p.npz")
     assert pol.meta == {"kind": "test"}
     obs = np.random.default_rng(1).normal(0.5, 2.0, (16, OBS_DIM))
     with torch.no_grad():
@@ -310,9 +310,9 @@ def test_numpy_policy_matches_torch_actor(tmp_path):
     # Loaded without pickle: an object array is refused.
     np.savez(tmp_path / "bad.npz", obs_mean=np.array([object()], dtype=object))
     with pytest.raises(PolicyError):
-        Policy.load(tmp_path / "bad.npz")
+        PushNetwork.load(tmp_path / "bad.npz")
     with pytest.raises(PolicyError):
-        Policy.load(tmp_path / "missing.npz")
+        PushNetwork.load(tmp_path / "missing.npz")
 
 
 def test_training_smoke_writes_policy_log_and_curve(tmp_path):
@@ -327,13 +327,13 @@ def test_training_smoke_writes_policy_log_and_curve(tmp_path):
     rows = (tmp_path / "push_train" / "progress.csv").read_text().splitlines()
     assert len(rows) >= 2 and rows[0].startswith("minutes,env_steps")
     assert len(meta["curve"]) >= 1 and meta["training"]["env_steps"] > 0
-    assert Policy.load(tmp_path / "push.npz").obs_dim == OBS_DIM
+    assert PushNetwork.load(tmp_path / "push.npz").obs_dim == OBS_DIM
     assert json.loads((tmp_path / "push.json").read_text())["observation"]["dim"] == OBS_DIM
     # Fine-tuned on the hand from that run's checkpoint.
     hand = replace(cfg, effector="hand", init=str(tmp_path / "push_train" / "checkpoint.pt"))
     meta = train(tmp_path / "hand.npz", hand, small)
     assert meta["observation"]["effector"] == "hand" and meta["evaluation"]["effector"] == "hand"
-    assert Policy.load(tmp_path / "hand.npz").obs_dim == obs_dim("hand")
+    assert PushNetwork.load(tmp_path / "hand.npz").obs_dim == obs_dim("hand")
 
 
 def test_fine_tuning_starts_from_the_checkpoints_policy(tmp_path):
@@ -397,7 +397,7 @@ def test_starting_from_a_policy_file_keeps_its_actions_and_warms_the_critic_alon
     hand_rms = ppo.RunningMeanStd((obs_dim("hand"),))
     assert load_policy(tmp_path / "p.npz", hand, hand_rms, std=0.09, names=obs_names("hand")) == OBS_DIM
     obs = np.random.default_rng(3).normal(0.3, 1.5, (8, obs_dim("hand")))
-    want = Policy.load(tmp_path / "p.npz")(obs[:, :OBS_DIM])
+    want = PushNetwork.load(tmp_path / "p.npz")(obs[:, :OBS_DIM])
     with torch.no_grad():
         got = hand.actor(torch.as_tensor(hand_rms.normalise(obs))).numpy().clip(-1, 1)
     assert np.allclose(got, want, atol=1e-5)
@@ -415,7 +415,7 @@ def test_starting_from_a_policy_file_keeps_its_actions_and_warms_the_critic_alon
 
 @pytest.mark.parametrize("path", sorted((ROOT / "policies").glob("*.npz")), ids=lambda p: p.name)
 def test_policies_metadata_and_inference(path):
-    pol = Policy.load(path)
+    pol = PushNetwork.load(path)
     meta = json.loads(path.with_suffix(".json").read_text())
     effector = meta["observation"].get("effector", "fingertip")
     obstacles = meta["observation"].get("obstacles", False)

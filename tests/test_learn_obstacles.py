@@ -141,6 +141,7 @@ def test_plain_env_rejects_obstacle_tasks_and_a_blind_policy_sees_none():
 def test_arm_policy_with_obstacle_inputs_sees_the_scenes_obstacles():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
+    from extretarget.execute import Executor
     from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
@@ -149,9 +150,13 @@ def test_arm_policy_with_obstacle_inputs_sees_the_scenes_obstacles():
                                   "obstacles": [{"size": [0.2, 0.2, 0.1], "xy": [0.45, -0.2]}]})
     goal = GoalBall(xyz=[0.55, 0.1, 0.03], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
     with SimBackend(scene) as b:
-        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), obs_dim("fingertip", True))
+        ex = Executor(b)
+        arm = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=5.0), obs_dim("fingertip", True))
+        ex.drive(arm.start())
         obs = arm.observe(b.observe_object(), np.zeros(2))
         assert obs.shape == (obs_dim("fingertip", True),) and obs[OBS_DIM] == 1.0
         assert np.allclose(obs[OBS_DIM + 1:OBS_DIM + 3], [-0.1, -0.3], atol=1e-6)     # goal frame = world here
-        blind = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex = Executor(b)
+        blind = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex.drive(blind.start())
         assert blind.observe(b.observe_object(), np.zeros(2)).shape == (OBS_DIM,)

@@ -24,10 +24,10 @@ def test_learned_push_on_the_panda(index):
 
 def test_learned_push_needs_a_policy_file(tmp_path):
     from extretarget.primitives.push_policy import PolicyError
-    from extretarget.primitives.push_learned import LearnedPushController
+    from extretarget.primitives.push_learned import LearnedPushPolicy
 
     with pytest.raises(PolicyError, match="not found"):
-        LearnedPushController(tmp_path / "none.npz")
+        LearnedPushPolicy(tmp_path / "none.npz")
 
 
 def test_panda_env_runs_the_learned_push_on_the_arm():
@@ -83,21 +83,24 @@ def test_approach_next_to_the_wall_keeps_the_hand_body_off_it():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.primitives.push_observation import OBS_DIM
+    from extretarget.execute import Executor
     from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
     scene = _arm_scene((0.636, -0.087), -23.5)
     goal = GoalBall(xyz=[0.41, -0.16, 0.025], rpy_deg=[0, 0, -32.0], pos_tol=0.02, rot_tol_deg=14.0)
     with SimBackend(scene) as b:
-        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex = Executor(b)
+        arm = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex.drive(arm.start())
         assert not b.robot_touches(b.fixtures[0])
         assert abs(b.robot_state().X_WE.translation[2] - arm.z) < 0.01
         # Stopping leaves no lead: the velocity target is put back on the TCP (a fresh command
         # would otherwise carry it on to the leash).
         for _ in range(3):
-            arm.command(np.array([0.0, 1.0]))
+            ex.drive(arm.command(np.array([0.0, 1.0])))
         tcp = arm.tcp_xy()
-        arm.command(np.zeros(2))
+        ex.drive(arm.command(np.zeros(2)))
         assert np.allclose(arm.target[:2], tcp, atol=1e-9)
 
 
@@ -108,6 +111,7 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.primitives.push_observation import REACH
+    from extretarget.execute import Executor
     from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task, ik_posture
     from extretarget.retarget.robot_ik import RobotIK
@@ -119,7 +123,9 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
     goal = GoalBall(xyz=[0.628, -0.094, 0.03], rpy_deg=[0, 0, 15.0], pos_tol=0.02, rot_tol_deg=15.0)
     with SimBackend(scene) as b:
         assert b.robot_state().X_WE.translation[2] > 0.4          # from up high
-        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0, posture_at=ik_posture(RobotIK(scene))), 23)
+        ex = Executor(b)
+        arm = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=5.0, posture_at=ik_posture(RobotIK(scene))), 23)
+        ex.drive(arm.start())
         s = b.robot_state()
         assert s.q[3] < -0.3, s.q                                  # joint 4's limit is -0.07
         assert np.linalg.norm(s.X_WE.translation[:2]) <= REACH + 0.01
@@ -132,7 +138,7 @@ def test_squeeze_in_between_the_object_and_a_wall_close_behind_it():
     fingers (2.2 cm thick) do not fit and there is none; 10 cm off the 4 cm start is clear."""
     from extretarget.formats import Scene
     from extretarget.primitives.push_learned import _comes_down_clear, _hand_options, _squeeze_in, push_height
-    from extretarget.primitives.push import FINGERS, footprint_blocked
+    from extretarget.primitives.push_learned import FINGERS, footprint_blocked
 
     d = np.array([1.0, 0.0])                                   # from the object toward the wall
 
@@ -252,22 +258,23 @@ def test_a_push_without_progress_restarts_from_where_the_object_is(tmp_path):
 
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
-    from extretarget.primitives.push_policy import Policy
-    from extretarget.primitives.push_learned import LearnedPushController
+    from extretarget.primitives.push_policy import PushNetwork
+    from extretarget.execute import Executor
+    from extretarget.primitives.push_learned import LearnedPushPolicy
     from extretarget.primitives.base import Task
 
-    still = Policy.load(SHIPPED)
-    still = Policy({f"W{i}": np.zeros_like(W) for i, W in enumerate(still.W)} |
+    still = PushNetwork.load(SHIPPED)
+    still = PushNetwork({f"W{i}": np.zeros_like(W) for i, W in enumerate(still.W)} |
                    {f"b{i}": np.zeros_like(b) for i, b in enumerate(still.b)}, still.mean, 1.0 / still.inv_std ** 2)
     assert np.array_equal(still(np.zeros(still.obs_dim)), np.zeros(2))
     scene = _arm_scene((0.45, 0.0), 0.0)
     goal = GoalBall(xyz=[0.6, 0.0, 0.025], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
     with SimBackend(scene) as b:
-        out = LearnedPushController(still, stall_s=2.0)(b, Task(goal=goal, scene=scene, time_limit=12.0))
-    assert not out.success and "did not reach G_i" in out.reason
+        out = Executor(b).run(LearnedPushPolicy(still, stall_s=2.0), Task(goal=goal, scene=scene, time_limit=12.0))
+    assert not out.succeeded and "did not reach G_i" in out.reason
     assert 2 <= out.detail["restarts"] <= 5
     with SimBackend(scene) as b:
-        out = LearnedPushController(still, stall_s=None)(b, Task(goal=goal, scene=scene, time_limit=6.0))
+        out = Executor(b).run(LearnedPushPolicy(still, stall_s=None), Task(goal=goal, scene=scene, time_limit=6.0))
     assert out.detail["restarts"] == 0
 
 
@@ -281,21 +288,24 @@ def test_a_restart_with_the_object_unmoved_starts_from_another_side():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.primitives.push_observation import OBS_DIM
+    from extretarget.execute import Executor
     from extretarget.primitives.push_learned import ArmPusher
     from extretarget.primitives.base import Task
 
     scene = _arm_scene((0.45, 0.0), 0.0)
     goal = GoalBall(xyz=[0.6, 0.0, 0.025], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
     with SimBackend(scene) as b:
-        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex = Executor(b)
+        arm = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex.drive(arm.start())
         first = arm.tcp_xy()
         assert first[0] < 0.45 - 0.05                  # behind the object, away from the goal
-        arm.restart()
+        ex.drive(arm.restart())
         second = arm.tcp_xy()
         assert arm.turn == 1 and np.linalg.norm(second - first) > 0.03
         X = b.object_pose()
         b.set_object_pose(pin.SE3(X.rotation, X.translation + np.array([0.03, 0.0, 0.0])))
-        arm.restart()
+        ex.drive(arm.restart())
         assert arm.turn == 0 and np.linalg.norm(arm.tcp_xy() - (first + [0.03, 0.0])) < 0.01
 
 
@@ -307,17 +317,20 @@ def test_commands_outward_stop_at_the_arms_reach():
     from extretarget.backends.sim import SimBackend
     from extretarget.formats import GoalBall
     from extretarget.primitives.push_observation import OBS_DIM
+    from extretarget.execute import Executor
     from extretarget.primitives.push_learned import ARM_REACH, ArmPusher
     from extretarget.primitives.base import Task
 
     scene = _arm_scene((0.45, 0.0), 0.0)
     goal = GoalBall(xyz=[0.45, 0.15, 0.025], rpy_deg=[0, 0, 0], pos_tol=0.02, rot_tol_deg=14.0)
     with SimBackend(scene) as b:
-        arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex = Executor(b)
+        arm = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=5.0), OBS_DIM)
+        ex.drive(arm.start())
         assert arm.tcp_xy()[1] < -0.1                  # behind the object, away from the goal
         a = arm.observer.R_g.T @ np.array([0.0, -1.0])  # on, away from the object (goal frame)
         for _ in range(50):
-            arm.command(a)
+            ex.drive(arm.command(a))
         r = float(np.linalg.norm(arm.tcp_xy()))
         assert ARM_REACH - 0.03 < r < ARM_REACH + 0.01
 

@@ -10,6 +10,7 @@ from extretarget.formats import GoalBall, Scene
 from extretarget.primitives import REGISTRY
 from extretarget.primitives.base import Task
 from extretarget.evaluate.primitives import run_one, table
+from extretarget.execute import Executor
 
 
 @pytest.mark.parametrize("primitive,obj,seed", [("pivot", "cracker", 0), ("grasp", "cocoa", 0),
@@ -25,9 +26,9 @@ def test_primitive_reaches_its_goal(primitive, obj, seed):
         assert 0.08 < r.pos_err < 0.12 and r.rot_err_deg < 10.0
 
 
-def test_primitives_declare_controllers():
+def test_primitives_declare_policies():
     for p in REGISTRY.values():
-        assert callable(p.controller)
+        assert callable(p.policy)
 
 
 def _flat_scene(wall=None) -> Scene:
@@ -42,8 +43,8 @@ def _goal(xyz) -> GoalBall:
 def test_grasp_fails_on_an_ungraspable_pose_without_touching_it():
     sc = _flat_scene()
     with SimBackend(sc) as b:
-        out = REGISTRY["grasp"].controller()(b, Task(goal=_goal([0.5, 0, 0.08]), scene=sc))
-        assert not out.success and "does not fit" in out.reason
+        out = Executor(b).run(REGISTRY["grasp"].policy(), Task(goal=_goal([0.5, 0, 0.08]), scene=sc))
+        assert not out.succeeded and "does not fit" in out.reason
         assert np.linalg.norm(b.object_pose().translation - sc.initial_pose.X.translation) < 1e-3
 
 
@@ -53,22 +54,22 @@ def test_grasp_verifies_and_reports_a_miss():
         # The tracker says the (standing) object is 30 cm away from where it really lies.
         fake = pin.SE3(pin.utils.rotate("y", np.pi / 2), np.array([0.45, 0.3, 0.079]))
         b.observe_object = lambda: fake
-        out = REGISTRY["grasp"].controller()(b, Task(goal=_goal([0.45, 0.3, 0.18]), scene=sc))
-        assert not out.success and "missed" in out.reason
+        out = Executor(b).run(REGISTRY["grasp"].policy(), Task(goal=_goal([0.45, 0.3, 0.18]), scene=sc))
+        assert not out.succeeded and "missed" in out.reason
 
 
 def test_pivot_needs_a_wall():
     sc = _flat_scene()
     with SimBackend(sc) as b:
-        out = REGISTRY["pivot"].controller()(b, Task(goal=_goal([0.5, 0, 0.1]), scene=sc))
-        assert not out.success and "wall" in out.reason
+        out = Executor(b).run(REGISTRY["pivot"].policy(), Task(goal=_goal([0.5, 0, 0.1]), scene=sc))
+        assert not out.succeeded and "wall" in out.reason
 
 
 def test_push_to_an_unreachable_goal_times_out():
     sc = _flat_scene()
     with SimBackend(sc) as b:
-        out = REGISTRY["push"].controller()(b, Task(goal=_goal([0.5, 2.0, 0.03]), scene=sc, time_limit=3.0))
-        assert not out.success and "did not reach" in out.reason
+        out = Executor(b).run(REGISTRY["push"].policy(), Task(goal=_goal([0.5, 2.0, 0.03]), scene=sc, time_limit=3.0))
+        assert not out.succeeded and "did not reach" in out.reason
 
 
 def test_table_counts():
@@ -115,7 +116,7 @@ def test_pose_filter_averages_tracker_noise_and_follows_a_move():
 
 
 def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
-    from extretarget.primitives.push import PushController
+    from extretarget.primitives.push import PushPolicy
     from extretarget.primitives.hand_clearance import HandClearance
 
     # Pushing the -x face of a box near its end, 6.5 cm from a 16 cm high obstacle: with the
@@ -125,11 +126,11 @@ def test_push_keeps_the_hand_body_off_an_obstacle_beside_the_face():
         {"name": "ob", "size": [0.2, 0.2, 0.16], "xy": [0.5, -0.25]}],
         initial_pose={"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]}))
     X = sc.initial_pose.X
-    faces = PushController._faces(X, np.asarray(sc.object.extents), sc.object.center_O)
+    faces = PushPolicy._faces(X, np.asarray(sc.object.extents), sc.object.center_O)
     f = min(faces, key=lambda f: f["n"] @ np.array([1.0, 0.0]))           # the -x face
     p_c = f["c"] + 0.8 * f["b"] * np.sign(f["t"][1]) * -f["t"]          # its end near the obstacle
     z = 0.03
-    push = PushController()
+    push = PushPolicy()
     push._clear = HandClearance(sc)
     thin, turned = push._hands(f)
     assert push._clear.distance(push._touch(f, p_c, z, thin)) < 0.0     # would overlap the obstacle
@@ -154,10 +155,10 @@ def test_push_never_comes_down_on_an_obstacle_behind_the_face():
         initial_pose={"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]}))
     goal = GoalBall(xyz=[0.58, 0.0, 0.03], quat_xyzw=[0, 0, 0, 1], pos_tol=0.02, rot_tol_deg=15.0)
     with SimBackend(sc, collision_force=None) as b:
-        out = REGISTRY["push"].controller()(b, Task(goal=goal, scene=sc, time_limit=25.0))
+        out = Executor(b).run(REGISTRY["push"].policy(), Task(goal=goal, scene=sc, time_limit=25.0))
         on_obstacle = [c for c in b.contacts.summary()["robot_env"] if c["b"] == "ob"]
     assert all(c["peak_force"] < COLLISION_FORCE for c in on_obstacle), on_obstacle
-    assert out.success, out.reason
+    assert out.succeeded, out.reason
 
 
 def test_push_to_the_wall_past_an_obstacle_corner():
@@ -169,8 +170,8 @@ def test_push_to_the_wall_past_an_obstacle_corner():
     goal_x = 0.80 - 0.5 * sc.object.extents[0]
     goal = _goal([goal_x, -0.07, float(sc.initial_pose.X.translation[2])])
     with SimBackend(sc) as b:
-        out = REGISTRY["push"].controller()(b, Task(goal=goal, scene=sc, time_limit=40.0))
-        assert out.success, out.reason
+        out = Executor(b).run(REGISTRY["push"].policy(), Task(goal=goal, scene=sc, time_limit=40.0))
+        assert out.succeeded, out.reason
         X = b.object_pose()
         assert np.linalg.norm(X.translation[:2] - goal.X.translation[:2]) < 0.02
 
@@ -180,7 +181,7 @@ def test_push_drags_an_object_off_the_wall_by_its_top():
     # toward the wall, and no hand fits in a 2 cm gap. The push times out (8 cm left, max_drags=0
     # as before the recovery) unless it drags the object from its top face; no robot link may
     # touch the wall either way.
-    from extretarget.primitives.push import PushController
+    from extretarget.primitives.push import PushPolicy
 
     half = 0.5 * 0.158                                   # the cracker lying flat, along x
     sc = Scene.model_validate(dict(name="t", object="cracker", wall={"x": 0.70, "yaw_deg": 0},
@@ -188,9 +189,9 @@ def test_push_drags_an_object_off_the_wall_by_its_top():
     assert abs(sc.object.extents[0] - 2 * half) < 1e-9
     goal = _goal([0.70 - 0.02 - half - 0.06, 0.0, 0.03])
     with SimBackend(sc, collision_force=None) as b:
-        out = PushController()(b, Task(goal=goal, scene=sc, time_limit=30.0))
+        out = Executor(b).run(PushPolicy(), Task(goal=goal, scene=sc, time_limit=30.0))
         assert b.contacts.summary()["robot_env"] == []
-        assert out.success, out.reason
+        assert out.succeeded, out.reason
         assert goal.contains(b.object_pose())
 
 

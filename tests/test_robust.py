@@ -10,17 +10,18 @@ from extretarget.backends.sim import SimBackend
 from extretarget.evaluate import primitives as ev
 from extretarget.primitives.base import (TOUCH_FORCE, Task, ik_posture, move_robot_to, observe_mean,
                                          pre_contact)
-from extretarget.primitives.pull import PullController
+from extretarget.execute import Executor
+from extretarget.primitives.pull import PullPolicy
 from extretarget.retarget.robot_ik import RobotIK
 
 
 def _relocate(b, scene, requirement, seed):
-    ik = RobotIK(scene)
-    X = observe_mean(b)
+    ik, ex = RobotIK(scene), Executor(b)
+    X = ex.drive(observe_mean(ex.io))
     r = ik.solve(requirement, X, seed=seed)
     assert r.success
-    return r.q, move_robot_to(b, r.q, q_pre=pre_contact(ik, r.q, X, seed=seed), home_q=scene.robot.home_q,
-                              scene=scene)
+    return r.q, ex.drive(move_robot_to(ex.io, r.q, q_pre=pre_contact(ik, r.q, X, seed=seed),
+                                       home_q=scene.robot.home_q, scene=scene))
 
 
 def test_move_robot_to_a_grasp_around_a_box_5mm_wider_than_planned():
@@ -54,11 +55,11 @@ def test_pull_keeps_its_contact_on_a_heavier_box_with_slippery_fingers():
     sc = ev.pull_scenario("cereal", np.random.default_rng(1))
     pert = Perturbation.parse("friction_fingers=0.7,friction_ground=1.3,mass=1.3")
     with SimBackend(sc.scene, seed=1, perturb=pert) as b:
-        ik = RobotIK(sc.scene)
-        q = ev.relocate(b, ik, sc.scene, "top", 1)
-        out = PullController()(b, Task(goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
-                                       posture_at=ik_posture(ik, 1)))
-        assert out.success, out.reason
+        ik, ex = RobotIK(sc.scene), Executor(b)
+        q = ev.relocate(ex, ik, sc.scene, "top", 1)
+        out = ex.run(PullPolicy(), Task(goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
+                                        posture_at=ik_posture(ik, 1)))
+        assert out.succeeded, out.reason
         assert sc.goal.contains(b.object_pose())
 
 
@@ -84,11 +85,11 @@ def test_pull_of_a_tall_box_that_tips_presses_again_nearer_its_trailing_edge():
     # the top ("pull: lost the top contact while dragging").
     scene, goal = _standing_pull("cracker", 0)
     with SimBackend(scene, seed=0, perturb=Perturbation.parse("friction_ground=1.3,friction_fingers=0.75")) as b:
-        ik = RobotIK(scene)
-        q = ev.relocate(b, ik, scene, "top", 0)
-        out = PullController()(b, Task(goal=goal, scene=scene, robot_q=q, time_limit=20.0,
-                                       posture_at=ik_posture(ik, 0)))
-        assert out.success, out.reason
+        ik, ex = RobotIK(scene), Executor(b)
+        q = ev.relocate(ex, ik, scene, "top", 0)
+        out = ex.run(PullPolicy(), Task(goal=goal, scene=scene, robot_q=q, time_limit=20.0,
+                                        posture_at=ik_posture(ik, 0)))
+        assert out.succeeded, out.reason
         assert goal.contains(b.object_pose())
 
 
@@ -126,6 +127,6 @@ def test_pull_never_targets_the_tcp_below_the_ground():
         b.command_cartesian = lambda X, **kw: (zs.append(float(X.translation[2])), command(X, **kw))[1]
         X = b.robot_state().X_WE
         down = type(X)(X.rotation, np.append(X.translation[:2] + 0.3, -0.05))   # away from the box
-        ctl = PullController()
-        assert ctl._press_down(b, Task(goal=sc.goal, scene=sc.scene), down, np.full(6, 1500.0)) is None
+        ctl, ex = PullPolicy(), Executor(b)
+        assert ex.drive(ctl._press_down(ex.io, Task(goal=sc.goal, scene=sc.scene), down, np.full(6, 1500.0))) is None
         assert zs and min(zs) >= ctl.min_target_z - 1e-12

@@ -25,7 +25,8 @@ from extretarget.cli import app as main_app
 from extretarget.families import SceneFamily, apply_variant, start_clear
 from extretarget.formats import FormatError, StepResult, TrialResult, load_scene
 from extretarget.primitives import REGISTRY
-from extretarget.primitives.base import Outcome, hand_down
+from extretarget.primitives.base import hand_down
+from extretarget.primitives.policy import RUNNING, Command, CoroutinePolicy, Outcome, Status
 from extretarget.report.runner import run_suite
 from extretarget.report.suite import load_suite, plan_trials
 from extretarget.report.tables import collect, show
@@ -117,22 +118,33 @@ def test_hand_pressing_an_obstacle_is_a_named_collision():
         assert b.contacts.summary() == {"robot_env": [], "object_obstacle": []}
 
 
+class _Instant:
+    """A policy that ends at its first tick (the `policy.Policy` protocol without a coroutine)."""
+
+    def __init__(self, success: bool = True):
+        self.success, self.status = success, RUNNING
+
+    def reset(self, task, obs) -> None:
+        self.status = RUNNING
+
+    def act(self, obs) -> Command:
+        self.status = Status("succeeded") if self.success else Status("failed", "test")
+        return Command()
+
+
 def _instant(success: bool = True):
-    def controller():
-        return lambda backend, task: Outcome(success, None if success else "test")
-    return controller
+    return lambda **options: _Instant(success)
 
 
 def test_collision_fails_the_trial_naming_link_and_body(monkeypatch):
-    def into_the_ground():
-        def run(backend, task):
-            X = backend.robot_state().X_WE
+    class IntoTheGround(CoroutinePolicy):
+        def run(self, io, task):
+            X = io.robot_state().X_WE
             for _ in range(240):
-                backend.command_cartesian(pin.SE3(X.rotation, X.translation - np.array([0, 0, 0.2])))
-                backend.step()
+                io.command_cartesian(pin.SE3(X.rotation, X.translation - np.array([0, 0, 0.2])))
+                yield
             return Outcome(True)
-        return run
-    monkeypatch.setitem(REGISTRY, "pivot", replace(REGISTRY["pivot"], controller=into_the_ground))
+    monkeypatch.setitem(REGISTRY, "pivot", replace(REGISTRY["pivot"], policy=IntoTheGround))
     r = execute.run_trial(PIVOT_DEMO, PIVOT_SCENE)
     assert not r.success and r.failed_primitive == "pivot" and r.failure_reason.startswith("collision:")
     assert r.collision is not None and r.collision.peak_force > 20
@@ -141,21 +153,29 @@ def test_collision_fails_the_trial_naming_link_and_body(monkeypatch):
 
 
 def test_move_robot_to_missing_a_waypoint_fails_with_its_reason(monkeypatch):
-    monkeypatch.setattr(execute, "move_robot_to", lambda *a, **k: "contact not reached (9.0 mm off)")
+    def missing(*a, **k):           # a move_robot_to coroutine that ends at once, a waypoint missed
+        return "contact not reached (9.0 mm off)"
+        yield
+    monkeypatch.setattr(execute, "move_robot_to", missing)
     r = execute.run_trial(PIVOT_DEMO, PIVOT_SCENE)
     assert not r.success and r.failed_primitive == "pivot"
     assert r.failure_reason == "move_robot_to: contact not reached (9.0 mm off)" and r.steps == []
 
 
 def test_task_goal_failure_after_every_step_is_the_task_goals(monkeypatch):
-    def teleport():             # the pivot's goal reached at once; the grasp "succeeds" lifting nothing
-        def run(backend, task):
-            backend.set_object_pose(task.goal.X)
-            backend.step()
-            return Outcome(True)
-        return run
-    monkeypatch.setitem(REGISTRY, "pivot", replace(REGISTRY["pivot"], controller=teleport))
-    monkeypatch.setitem(REGISTRY, "grasp", replace(REGISTRY["grasp"], controller=_instant()))
+    # the pivot "succeeds" at once, the object put where it was to end up (teleported: the test
+    # plays the world); the grasp "succeeds" lifting nothing
+    relocate = execute.relocate
+
+    def teleport_then_relocate(ex, ik, step, X_obs, seed, home):
+        if step.primitive == "grasp":
+            ex.backend.set_object_pose(step.start.X)
+            ex.drive(execute.hold(ex.io, 0.1))
+            X_obs = execute.on_ground(ex.obs.object.X_WO, ik.scene)
+        return relocate(ex, ik, step, X_obs, seed, home)
+    monkeypatch.setattr(execute, "relocate", teleport_then_relocate)
+    monkeypatch.setitem(REGISTRY, "pivot", replace(REGISTRY["pivot"], policy=_instant()))
+    monkeypatch.setitem(REGISTRY, "grasp", replace(REGISTRY["grasp"], policy=_instant()))
     r = execute.run_trial(PIVOT_DEMO, PIVOT_SCENE)
     assert [s.success for s in r.steps] == [True, True]
     assert not r.success and r.failed_primitive == "task_goal" and "lifted" in r.failure_reason

@@ -259,6 +259,13 @@ class SimBackend:
         self._last_obs = (t, X)
         return X
 
+    def object_status(self) -> tuple[bool, float]:
+        """(seen, age) of the last tracker frame `observe_object` gave: always seen here (a dropped
+        frame repeats the last); its age is the time since it was made plus the tracker latency."""
+        if self._last_obs is None:
+            return True, math.nan
+        return True, self.time() - self._last_obs[0] + self.latency
+
     def _inertia(self) -> None:
         """M and J once per control tick (they change slowly), however often they are asked for."""
         if self._inertia_at != self.steps:

@@ -17,7 +17,7 @@ from ..formats import GoalBall, Pose, Scene
 from ..learn.env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushTask, heldout_tasks, sample_object, sample_task,
                         training_scene)
 from ..learn.rollout import floating_success, policy_effector, summarise
-from ..primitives.push_policy import Policy
+from ..primitives.push_policy import PushNetwork
 from .outcome import TrialOutcome, judged
 from .tables import success_table
 
@@ -56,18 +56,18 @@ def panda_trial(name: str, task: PushTask, controller: str, index: int = 0, seed
     from ..backends.sim import SimBackend
     from ..primitives.base import Task, ik_posture
     from ..retarget.robot_ik import RobotIK
-    from ..primitives.push import PushController
-    from ..primitives.push_learned import LearnedPushController
+    from ..execute import Executor
+    from ..primitives.push import push_policy
 
     scene = Scene(name="push-eval", wall=training_scene().wall, object=name,
                   initial_pose=Pose.from_se3(task.X_start))
     goal = GoalBall(**Pose.from_se3(task.X_goal).model_dump(), pos_tol=POS_TOL, rot_tol_deg=math.degrees(ROT_TOL))
-    ctrl = LearnedPushController(policy) if controller == "learned" else PushController()
+    pol = push_policy(controller, policy)
     t0 = time.perf_counter()
     with SimBackend(scene, seed=seed, pose_noise=pose_noise) as backend:
         push_task = Task(goal=goal, scene=scene, time_limit=30.0, posture_at=ik_posture(RobotIK(scene), seed))
         return PandaResult(name, controller, index, task.at_wall,
-                           **judged(backend, goal, lambda: ctrl(backend, push_task), t0))
+                           **judged(backend, goal, lambda: Executor(backend).run(pol, push_task), t0))
 
 
 def _panda_job(args) -> PandaResult:
@@ -133,7 +133,7 @@ def main(argv=None) -> None:
     a = ap.parse_args(argv)
     console = Console()
     from ..primitives.push_learned import DEFAULT_POLICY
-    policy = Policy.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
+    policy = PushNetwork.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
     if a.what == "floating":
         tasks = heldout_tasks(obstacles=a.obstacles, open_x_max=a.open_x_max)
         results = floating_success(policy, tasks, obstacles=a.obstacles, reach=a.reach, settle=a.settle)

@@ -22,7 +22,7 @@ class TrialOutcome:
 
 
 def judged(backend, goal, run, t0: float, check_goal: bool = True) -> dict:
-    """`run()` (a controller's run: its `primitives.base.Outcome`) judged on the backend's true
+    """`run()` (a policy's run: its final `primitives.policy.Status`) judged on the backend's true
     object pose: a knocked-off object or a failed primitive is a failure with its reason, and with
     `check_goal` a success whose true pose is outside G_i (the controller saw a noisy one) too.
     The `TrialOutcome` fields; `t0` is the trial's `time.perf_counter()` start."""
@@ -31,7 +31,7 @@ def judged(backend, goal, run, t0: float, check_goal: bool = True) -> dict:
 
     try:
         out = run()
-        ok, reason = out.success, out.reason
+        ok, reason = out.succeeded, out.reason
     except (ObjectKnockedOff, PrimitiveFailed) as e:
         ok, reason = False, str(e)
     X = backend.object_pose()

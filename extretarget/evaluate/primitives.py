@@ -156,20 +156,22 @@ class TrialRecord(TrialOutcome):
     seed: int
 
 
-def relocate(backend, ik, scene: Scene, requirement: str, seed: int) -> np.ndarray:
-    """retarget_q at the observed pose, then move_robot_to it (raises PrimitiveFailed)."""
-    X_WO = backend.observe_object()
+def relocate(ex, ik, scene: Scene, requirement: str, seed: int) -> np.ndarray:
+    """retarget_q at the observed pose, then move_robot_to it (`ex`: the `execute.Executor`;
+    raises PrimitiveFailed)."""
+    X_WO = ex.obs.object.X_WO
     r = ik.solve(requirement, X_WO, seed=seed)
     if not r.success:
         raise PrimitiveFailed(f"retarget_q found no '{requirement}' configuration "
                               f"({r.failed}: {r.best_residual:.1f})")
-    move_robot_to(backend, r.q, q_pre=pre_contact(ik, r.q, X_WO, seed=seed),
-                  home_q=scene.robot.home_q, scene=scene)
+    ex.drive(move_robot_to(ex.io, r.q, q_pre=pre_contact(ik, r.q, X_WO, seed=seed),
+                           home_q=scene.robot.home_q, scene=scene))
     return r.q
 
 
 def run_one(primitive: str, obj: str, seed: int, pose_noise=(0.0, 0.0), gui: bool = False) -> TrialRecord:
     from ..backends.sim import SimBackend
+    from ..execute import Executor
     from ..retarget.robot_ik import RobotIK
 
     rng = np.random.default_rng(seed)
@@ -178,11 +180,11 @@ def run_one(primitive: str, obj: str, seed: int, pose_noise=(0.0, 0.0), gui: boo
     ik = RobotIK(sc.scene)
     with SimBackend(sc.scene, seed=seed, pose_noise=pose_noise, gui=gui) as backend:
         def run():
-            q = None
+            q, ex = None, Executor(backend)
             requirement = REGISTRY[primitive].robot_object
             if requirement is not None:
-                q = relocate(backend, ik, sc.scene, requirement, seed)
-            return REGISTRY[primitive].controller()(backend, Task(
+                q = relocate(ex, ik, sc.scene, requirement, seed)
+            return ex.run(REGISTRY[primitive].policy(), Task(
                 goal=sc.goal, scene=sc.scene, robot_q=q, time_limit=sc.time_limit,
                 posture_at=ik_posture(ik, seed)))
 

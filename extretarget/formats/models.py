@@ -6,6 +6,7 @@ robot base frame (x forward, z up, ground at z = 0).
 
 from __future__ import annotations
 
+
 import math
 from functools import lru_cache
 from importlib import resources
@@ -372,15 +373,41 @@ class Source(Strict):
     notes: str | None = None
 
 
-#: The primitive labels of demos and plans (FORMATS.md), the keys of `primitives.REGISTRY` in order:
-#: the formats sit below the primitives, so they hold the labels and tests/test_layers.py checks the
-#: two agree (a new primitive adds its label here).
+#: The built-in primitive labels of demos and plans (FORMATS.md), the keys of
+#: `primitives.BUILT_IN` in order: the formats sit below the primitives, so they hold the labels and
+#: tests/test_layers.py checks the two agree.
 PRIMITIVE_LABELS = ("push", "pull", "pivot", "grasp")
+#: The Python entry-point group in which plugin distributions declare their primitives (an entry
+#: point named after the primitive, pointing at its `primitives.base.Primitive`).
+PLUGIN_GROUP = "extretarget.primitives"
+
+
+class UnknownPrimitive(KeyError):
+    """A primitive label that is neither built in nor provided by an installed plugin."""
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+@lru_cache(maxsize=None)
+def plugin_labels() -> tuple[str, ...]:
+    """The primitive names installed plugins declare (entry-point names: nothing is imported; read
+    once per process)."""
+    from importlib.metadata import entry_points
+
+    return tuple(ep.name for ep in entry_points(group=PLUGIN_GROUP) if ep.name not in PRIMITIVE_LABELS)
+
+
+def unknown_primitive_message(name: str) -> str:
+    plugins = plugin_labels()
+    return (f"unknown primitive {name!r} (built in: {', '.join(PRIMITIVE_LABELS)}; from plugins: "
+            f"{', '.join(plugins) or 'none installed'}; a plugin package declares its primitives in "
+            f"the Python entry-point group '{PLUGIN_GROUP}')")
 
 
 def _known_primitive(name: str) -> str:
-    if name not in PRIMITIVE_LABELS:
-        raise ValueError(f"unknown primitive {name!r} (known: {', '.join(PRIMITIVE_LABELS)})")
+    if name not in PRIMITIVE_LABELS and name not in plugin_labels():
+        raise ValueError(unknown_primitive_message(name))
     return name
 
 

@@ -27,12 +27,14 @@ class PandaPushEnv:
     def __init__(self, seed: int = 0, scene=None, max_dist: float = 0.30, open_x_max: float = OPEN_X_MAX,
                  settle: bool = False):
         from ..backends.sim import SimBackend
+        from ..execute import Executor
         from ..retarget.robot_ik import RobotIK
 
         self.scene = training_scene() if scene is None else scene
         self.max_dist, self.open_x_max, self.settle = max_dist, open_x_max, settle
         self.rng = np.random.default_rng(seed)
         self.backend = SimBackend(self.scene, seed=seed)
+        self.executor = Executor(self.backend)
         self.posture_at = ik_posture(RobotIK(self.scene), seed)      # one IK (and collision world) per env
         self.task: PushTask | None = None
 
@@ -54,11 +56,14 @@ class PandaPushEnv:
         b = self.backend
         b.world.replace_object(task.obj)
         b.reset(X_WO=task.X_start, width=0.0)
+        ex = self.executor
+        ex.resync()
         scene = self.scene.model_copy(update={"object": task.obj})
         goal = GoalBall(**Pose.from_se3(task.X_goal).model_dump(), pos_tol=POS_TOL,
                         rot_tol_deg=float(np.degrees(ROT_TOL)))
-        self.arm = ArmPusher(b, Task(goal=goal, scene=scene, time_limit=EPISODE_STEPS / 10.0,
-                                     posture_at=self.posture_at), obs_dim(self.effector))
+        self.arm = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=EPISODE_STEPS / 10.0,
+                                         posture_at=self.posture_at), obs_dim(self.effector))
+        ex.drive(self.arm.start())
         self.t = 0
         self.action = np.zeros(2)
         X = b.object_pose()
@@ -70,7 +75,7 @@ class PandaPushEnv:
 
         a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
         try:
-            self.arm.command(a)
+            self.executor.drive(self.arm.command(a))
         except ObjectKnockedOff:
             e, dyaw = self.arm.observer.errors(self.task.X_start)
             return self.arm.observe(self.task.X_start, a), -5.0, True, False, {

@@ -96,7 +96,7 @@ class ActorCritic(nn.Module):
         return a.numpy(), d.log_prob(a).sum(-1).numpy(), self.value(o).numpy()
 
     def actor_arrays(self) -> dict[str, np.ndarray]:
-        """The actor's weights as float32 arrays W0, b0, W1, b1, W2, b2 (for `policy.Policy`)."""
+        """The actor's weights as float32 arrays W0, b0, W1, b1, W2, b2 (for `push_policy.PushNetwork`)."""
         lin = [m for m in self.actor if isinstance(m, nn.Linear)]
         out = {}
         for i, m in enumerate(lin):

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..primitives.push_policy import Policy
+from ..primitives.push_policy import PushNetwork
 from .env import EFFECTORS, OPEN_X_MAX, PushEnv, PushTask, heldout_tasks, obs_layout
 
 
@@ -51,12 +51,12 @@ def run_episode(env: PushEnv, policy, task: PushTask) -> EpisodeResult:
     return EpisodeResult(bool(info["success"]), task.at_wall, info["pos_err"], info["rot_err"], env.t, dist)
 
 
-def policy_effector(policy: Policy) -> str:
+def policy_effector(policy: PushNetwork) -> str:
     """The effector a policy was trained on (policies from before the hand: the fingertip)."""
     return policy.meta.get("observation", {}).get("effector", "fingertip")
 
 
-def floating_success(policy: Policy, tasks: list[PushTask] | None = None, env: PushEnv | None = None,
+def floating_success(policy: PushNetwork, tasks: list[PushTask] | None = None, env: PushEnv | None = None,
                      obstacles: bool = False, reach: bool = False, settle: bool = False) -> list[EpisodeResult]:
     """The policy on its floating effector (default: the 200 fixed held-out tasks, with `obstacles`
     the same with an obstacle beside the path in 60% of them; `reach`: a fingertip kept within the

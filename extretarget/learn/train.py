@@ -63,13 +63,13 @@ def _worker(conn, seed: int, n_envs: int, effector: str, task_space: dict) -> No
                     out.append((o, r, term, trunc, final, info["success"] if done else None))
                 conn.send(out)
             elif cmd == "eval":
-                from ..primitives.push_policy import Policy
+                from ..primitives.push_policy import PushNetwork
                 weights, mean, var, seed_, n, part, parts = arg
                 key = (seed_, n)
                 if key not in tasks:
                     tasks[key] = heldout_tasks(n, seed_, obstacles=obstacles, open_x_max=open_x_max,
                                                wall_x=wall_x)[part::parts]
-                policy = Policy(weights, mean, var)
+                policy = PushNetwork(weights, mean, var)
                 conn.send([run_episode(eval_env, policy, t) for t in tasks[key]])
             elif cmd == "close":
                 break
@@ -221,8 +221,8 @@ def load_policy(path, model, obs_rms, std: float, names: tuple[str, ...]) -> int
     Returns the number of inputs the policy had."""
     import torch
 
-    from ..primitives.push_policy import Policy
-    pol = Policy.load(path)
+    from ..primitives.push_policy import PushNetwork
+    pol = PushNetwork.load(path)
     _check_inputs(path, tuple(pol.meta.get("observation", {}).get("names", OBS_NAMES)), names)
     lin = [m for m in model.actor if isinstance(m, torch.nn.Linear)]
     with torch.no_grad():

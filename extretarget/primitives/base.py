@@ -1,35 +1,45 @@
-"""What a primitive declares: its contact configuration σ and its controller."""
+"""What a primitive declares (its contact configuration σ, its policy π_σ and default tolerances),
+the task its policy is given, and the motion coroutines the policies share (`servo`, `hold`,
+`move_robot_to`, ...: `policy.CoroutinePolicy`; each yields at the end of every tick)."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from ..formats import GoalBall, Scene
+from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, MAX_WIDTH
+from ..robot import arm_kinematics
+from .hand_clearance import HandClearance
+from .policy import Coroutine, Outcome, Policy, PrimitiveFailed  # noqa: F401  (re-exported)
 
 
 @dataclass(frozen=True)
 class Primitive:
+    """A primitive of the library (paper Sec. IV-A): σ = (σ^x, σ^q) and a factory of its policy.
+
+    σ^x (`object_env`) names the object-environment contact requirements of `contacts` that the
+    object must meet at the primitive's start and goal (retarget_x); σ^q (`robot_object`) the
+    robot-object contact retarget_q solves for at its start (None: the policy makes its own
+    contact, as the push does). `after_grasp`: the primitive starts from the previous primitive's
+    hand contact (it keeps holding the object): no relocation and no retreat before it, and
+    retarget_q is not asked. `policy(**options)` builds a fresh `policy.Policy` for one run.
+    """
     name: str
-    object_env: tuple[str, ...]          # σ^x: object-environment contact requirements
-    robot_object: str | None             # σ^q: robot-object contact requirement (None: decided by π)
+    object_env: tuple[str, ...]
+    robot_object: str | None
+    policy: Callable[..., Policy] = field(compare=False)
     description: str = ""
     # Default ε-ball of the goal G_i this primitive is asked to reach (m, deg).
     pos_tol: float = 0.02
     rot_tol_deg: float = 15.0
-    # Factory of the closed-loop controller run by `execute`; set by the primitive's file.
-    controller: Callable[..., Any] | None = field(default=None, compare=False)
-
-
-# ----------------------------------------------------------------------------------- controllers
-# What `execute` hands a primitive's controller, and what the controller hands back. Controllers
-# talk only to a `backends.base.Backend`; the helpers below are the motions they share.
-import numpy as np  # noqa: E402
-import pinocchio as pin  # noqa: E402
-
-from ..formats import GoalBall, Scene  # noqa: E402
-from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, MAX_WIDTH  # noqa: E402
-from ..robot import arm_kinematics  # noqa: E402
-from .hand_clearance import HandClearance  # noqa: E402
+    time_limit: float = 20.0            # s of (simulated) time its policy gets
+    after_grasp: bool = False
+    source: str = "built-in"            # or the plugin distribution that provides it
 
 
 def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
@@ -47,14 +57,9 @@ def ik_posture(ik, seed: int = 0) -> Callable[[pin.SE3], np.ndarray | None]:
     return posture
 
 
-
-class PrimitiveFailed(RuntimeError):
-    """A primitive could not reach its goal; the message says why."""
-
-
 @dataclass
 class Task:
-    """One step of a plan as its controller sees it."""
+    """One step of a plan as its policy sees it."""
 
     goal: GoalBall                      # G_i
     scene: Scene                        # environment E and object O (geometry only)
@@ -69,13 +74,6 @@ class Task:
         """Arm posture for the null space of Cartesian moves: the retargeted q, else home."""
         q = self.robot_q if self.robot_q is not None else self.scene.robot.home_q
         return np.asarray(q, dtype=float)[:7]
-
-
-@dataclass
-class Outcome:
-    success: bool
-    reason: str | None = None
-    detail: dict = field(default_factory=dict)
 
 
 def hand_down(x_axis_W) -> np.ndarray:
@@ -109,50 +107,50 @@ def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray, q7: float | None =
     return near
 
 
-def servo(backend, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
-          speed: float = 0.25, stiffness=None, q_null=None, until=None) -> bool:
+def servo(io, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
+          speed: float = 0.25, stiffness=None, q_null=None, until=None) -> Coroutine:
     """Move the TCP to `X_target` along a straight line at `speed` m/s (Cartesian impedance), then
     wait until within `tol`. Returns whether it arrived (or `until(state)` fired) in `max_time`."""
-    X0 = backend.robot_state().X_WE
+    X0 = io.robot_state().X_WE
     dist = float(np.linalg.norm(X_target.translation - X0.translation))
     ang = float(np.linalg.norm(pin.log3(X0.rotation.T @ X_target.rotation)))
-    duration = max(dist / speed, ang / 1.5, backend.control_dt)
-    t0 = backend.time()
+    duration = max(dist / speed, ang / 1.5, io.control_dt)
+    t0 = io.time()
     # per tick: loop invariants hoisted, math.dist (numpy's norm wrapper costs ~3 us here)
     K = CARTESIAN_STIFFNESS if stiffness is None else stiffness
     p_target = X_target.translation
     at_end = False                                  # the end of the line commanded: held from then on
     while True:
-        t = backend.time() - t0
+        t = io.time() - t0
         s = min(t / duration, 1.0)
         s = s * s * (3.0 - 2.0 * s)                 # smooth start and stop
         if not at_end:
-            backend.command_cartesian(pin.SE3.Interpolate(X0, X_target, s), stiffness=K, q_null=q_null)
+            io.command_cartesian(pin.SE3.Interpolate(X0, X_target, s), stiffness=K, q_null=q_null)
             at_end = s >= 1.0
-        backend.step()
-        if until is not None and until(backend.robot_state()):
+        yield
+        if until is not None and until(io.robot_state()):
             return True
-        if s >= 1.0 and math.dist(backend.robot_state().X_WE.translation, p_target) < tol:
+        if s >= 1.0 and math.dist(io.robot_state().X_WE.translation, p_target) < tol:
             return True
         if t > duration + max_time:
             return False
 
 
-def hold(backend, seconds: float) -> None:
+def hold(io, seconds: float) -> Coroutine:
     """Keep the current commands for a while (settling)."""
-    for _ in range(max(1, round(seconds / backend.control_dt))):
-        backend.step()
+    for _ in range(max(1, round(seconds / io.control_dt))):
+        yield
 
 
-def gripper_to(backend, width: float, force: float = GRIP_FORCE, max_time: float = 1.5) -> float:
+def gripper_to(io, width: float, force: float = GRIP_FORCE, max_time: float = 1.5) -> Coroutine:
     """Command the gripper and wait until the fingers stop moving; returns the width reached."""
-    backend.command_gripper(width, force)
-    last = backend.robot_state().width
-    t0 = backend.time()
+    io.command_gripper(width, force)
+    last = io.robot_state().width
+    t0 = io.time()
     still = 0
-    while backend.time() - t0 < max_time:
-        backend.step()
-        w = backend.robot_state().width
+    while io.time() - t0 < max_time:
+        yield
+        w = io.robot_state().width
         still = still + 1 if abs(w - last) < 2e-4 else 0
         last = w
         if still >= 5:
@@ -160,31 +158,31 @@ def gripper_to(backend, width: float, force: float = GRIP_FORCE, max_time: float
     return last
 
 
-def retreat(backend, up: float = 0.08, back_W=None, speed: float = 0.2, q_null=None) -> None:
+def retreat(io, up: float = 0.08, back_W=None, speed: float = 0.2, q_null=None) -> Coroutine:
     """Lift the TCP off the object (and back along `back_W`), keeping the hand orientation."""
-    X = backend.robot_state().X_WE
+    X = io.robot_state().X_WE
     p = X.translation + np.array([0.0, 0.0, up])
     if back_W is not None:
         p = p + np.asarray(back_W, dtype=float)
-    servo(backend, pin.SE3(X.rotation, p), tol=0.02, max_time=1.0, speed=speed, q_null=q_null)
+    yield from servo(io, pin.SE3(X.rotation, p), tol=0.02, max_time=1.0, speed=speed, q_null=q_null)
 
 
-def move_joints(backend, q_target, *, speed: float = 1.2, tol: float = 0.02, max_time: float = 3.0) -> bool:
+def move_joints(io, q_target, *, speed: float = 1.2, tol: float = 0.02, max_time: float = 3.0) -> Coroutine:
     """Joint-impedance move along a straight joint-space line (peak joint speed `speed` rad/s)."""
-    q0 = backend.robot_state().q
+    q0 = io.robot_state().q
     q_target = np.asarray(q_target, dtype=float)[:7]
     dq = q_target - q0
-    duration = max(float(np.max(np.abs(dq))) * 1.5 / speed, backend.control_dt)
-    t0 = backend.time()
+    duration = max(float(np.max(np.abs(dq))) * 1.5 / speed, io.control_dt)
+    t0 = io.time()
     at_end = False                                  # q_target commanded: held from then on
     while True:
-        t = backend.time() - t0
+        t = io.time() - t0
         s = min(t / duration, 1.0)
         if not at_end:
-            backend.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * dq)
+            io.command_joint(q0 + (s * s * (3.0 - 2.0 * s)) * dq)
             at_end = s >= 1.0
-        backend.step()
-        if s >= 1.0 and np.max(np.abs(backend.robot_state().q - q_target)) < tol:
+        yield
+        if s >= 1.0 and np.max(np.abs(io.robot_state().q - q_target)) < tol:
             return True
         if t > duration + max_time:
             return False
@@ -223,7 +221,7 @@ TOUCH_FORCE = 2.0
 REOPEN = 0.02
 
 
-def move_robot_to(backend, q_goal, *, q_pre, home_q, scene: Scene, drop: float = 0.10) -> str | None:
+def move_robot_to(io, q_goal, *, q_pre, home_q, scene: Scene, drop: float = 0.10) -> Coroutine:
     """Collision-free relocation to a contact configuration (the paper's move_robot_to).
 
     Joint impedance along joint-space lines, as the authors do, to the home configuration and to
@@ -246,15 +244,15 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, scene: Scene, drop: float =
     tcp_pose = arm_kinematics(scene.robot.model).tcp_pose
     q_goal = np.asarray(q_goal, dtype=float)
     width = float(q_goal[7]) if len(q_goal) > 7 else MAX_WIDTH
-    backend.command_gripper(width)
+    io.command_gripper(width)
     missed = []
 
     def joints(name, q):
-        if not move_joints(backend, q):
-            err = float(np.max(np.abs(backend.robot_state().q - np.asarray(q)[:7])))
+        if not (yield from move_joints(io, q)):
+            err = float(np.max(np.abs(io.robot_state().q - np.asarray(q)[:7])))
             missed.append(f"{name} not reached ({np.degrees(err):.1f} deg off)")
 
-    joints("home", home_q)
+    yield from joints("home", home_q)
     X_goal = tcp_pose(q_goal[:7])
     if q_pre is not None:
         q_pre = np.asarray(q_pre, dtype=float)[:7]
@@ -266,25 +264,25 @@ def move_robot_to(backend, q_goal, *, q_pre, home_q, scene: Scene, drop: float =
         samples = max(12, int(np.ceil(np.linalg.norm(X_from.translation - X_home.translation) / 0.02)))
         if clear.joint_line_clear(home_q, q_pre, RELOCATION_CLEARANCE, samples) or \
                 min(clear.path_distance(X_home, X_over), clear.path_distance(X_over, X_from)) < RELOCATION_CLEARANCE:
-            joints("pre-contact waypoint", q_pre)
+            yield from joints("pre-contact waypoint", q_pre)
         else:
-            servo(backend, X_over, q_null=q_pre, tol=0.02, speed=0.3)
-            if not servo(backend, X_from, q_null=q_pre, tol=0.01, speed=0.3):
-                err = float(np.linalg.norm(backend.robot_state().X_WE.translation - X_from.translation))
+            yield from servo(io, X_over, q_null=q_pre, tol=0.02, speed=0.3)
+            if not (yield from servo(io, X_from, q_null=q_pre, tol=0.01, speed=0.3)):
+                err = float(np.linalg.norm(io.robot_state().X_WE.translation - X_from.translation))
                 missed.append(f"pre-contact waypoint not reached from above ({err * 1e3:.1f} mm off)")
     else:
         X_from = pin.SE3(X_goal.rotation, X_goal.translation + np.array([0.0, 0.0, drop]))
-        if not servo(backend, X_from, q_null=q_goal[:7], tol=0.01, speed=0.3):
-            err = float(np.linalg.norm(backend.robot_state().X_WE.translation - X_from.translation))
+        if not (yield from servo(io, X_from, q_null=q_goal[:7], tol=0.01, speed=0.3)):
+            err = float(np.linalg.norm(io.robot_state().X_WE.translation - X_from.translation))
             missed.append(f"point above the contact not reached ({err * 1e3:.1f} mm off)")
-    miss = approach_contact(backend, X_from, X_goal, q_goal[:7], width)
+    miss = yield from approach_contact(io, X_from, X_goal, q_goal[:7], width)
     if miss is not None:
         missed.append(miss)
     return "; ".join(missed) or None
 
 
-def approach_contact(backend, X_from: pin.SE3, X_goal: pin.SE3, q_null, width: float, *,
-                     tol: float = 0.004, speed: float = 0.08) -> str | None:
+def approach_contact(io, X_from: pin.SE3, X_goal: pin.SE3, q_null, width: float, *,
+                     tol: float = 0.004, speed: float = 0.08) -> Coroutine:
     """The last, guarded stretch of move_robot_to: from X_from in to the contact pose X_goal along
     the straight line, stopping where the fingers feel the object (`contact_force("object")`).
 
@@ -296,21 +294,21 @@ def approach_contact(backend, X_from: pin.SE3, X_goal: pin.SE3, q_null, width: f
     the way (a wider true object, a pose estimate off by millimetres) backs off to X_from, opens
     REOPEN wider and comes down again, once (the grasp then re-centres on the observed object).
     Returns None when the contact is made, else why not."""
-    touching = lambda s: backend.contact_force("object") > TOUCH_FORCE
+    touching = lambda s: io.contact_force("object") > TOUCH_FORCE
     for attempt in range(2):
-        servo(backend, X_goal, tol=tol, speed=speed, max_time=1.0, q_null=q_null, until=touching)
-        X = backend.robot_state().X_WE
+        yield from servo(io, X_goal, tol=tol, speed=speed, max_time=1.0, q_null=q_null, until=touching)
+        X = io.robot_state().X_WE
         err = float(np.linalg.norm(X.translation - X_goal.translation))
         touched = touching(None)
         if err < tol or (touched and width < 0.005):
             if touched:
-                backend.command_cartesian(X, stiffness=CARTESIAN_STIFFNESS, q_null=q_null)   # stop on it
+                io.command_cartesian(X, stiffness=CARTESIAN_STIFFNESS, q_null=q_null)   # stop on it
             return None
         if not touched or attempt or width >= MAX_WIDTH:
             break
-        servo(backend, X_from, tol=0.01, speed=speed, max_time=1.0, q_null=q_null)
+        yield from servo(io, X_from, tol=0.01, speed=speed, max_time=1.0, q_null=q_null)
         width = min(MAX_WIDTH, width + REOPEN)
-        gripper_to(backend, width)
+        yield from gripper_to(io, width)
     what = "a finger on the object" if touched else "no touch"
     return f"contact not reached ({err * 1e3:.1f} mm off, {what})"
 
@@ -341,8 +339,8 @@ class PoseFilter:
         self._X: pin.SE3 | None = None
         self._t = 0.0
 
-    def __call__(self, backend) -> pin.SE3:
-        X, t = backend.observe_object(), backend.time()
+    def __call__(self, io) -> pin.SE3:
+        X, t = io.observe_object(), io.time()
         if self._X is None:
             self._X = X
         else:
@@ -351,12 +349,12 @@ class PoseFilter:
         return self._X
 
 
-def observe_frames(backend, seconds: float = 0.3) -> list[pin.SE3]:
+def observe_frames(io, seconds: float = 0.3) -> Coroutine:
     """The tracker's object poses over the next `seconds` (commands held), one per new frame."""
-    frames = [backend.observe_object()]
-    for _ in range(max(1, round(seconds / backend.control_dt))):
-        backend.step()
-        X = backend.observe_object()
+    frames = [io.observe_object()]
+    for _ in range(max(1, round(seconds / io.control_dt))):
+        yield
+        X = io.observe_object()
         if X is not frames[-1]:
             frames.append(X)
     return frames
@@ -371,10 +369,10 @@ def mean_pose(frames: list[pin.SE3]) -> pin.SE3:
     return pin.SE3(R, p)
 
 
-def observe_mean(backend, seconds: float = 0.3) -> pin.SE3:
+def observe_mean(io, seconds: float = 0.3) -> Coroutine:
     """The object pose averaged over the tracker frames of the next `seconds` (commands held):
     a still object's estimate with the tracker's frame-to-frame noise averaged out."""
-    return mean_pose(observe_frames(backend, seconds))
+    return mean_pose((yield from observe_frames(io, seconds)))
 
 
 def surely_within(goal: GoalBall, frames: list[pin.SE3], z: float = 2.0) -> bool:
@@ -392,11 +390,11 @@ def surely_within(goal: GoalBall, frames: list[pin.SE3], z: float = 2.0) -> bool
             math.degrees(rotation_angle(X.rotation, goal.X.rotation)) <= goal.rot_tol_deg - z * sem_r)
 
 
-def confirmed_in(backend, goal: GoalBall, X_hold: pin.SE3, stiffness, posture) -> bool:
+def confirmed_in(io, goal: GoalBall, X_hold: pin.SE3, stiffness, posture) -> Coroutine:
     """Hold the hand still at X_hold and confirm on an averaged estimate (the object at rest) that
     it is inside the goal with a margin for tracker noise: how push and pull decide they are done."""
-    backend.command_cartesian(X_hold, stiffness=stiffness, q_null=posture)
-    return within(goal, observe_mean(backend, 0.25), 0.85)
+    io.command_cartesian(X_hold, stiffness=stiffness, q_null=posture)
+    return within(goal, (yield from observe_mean(io, 0.25)), 0.85)
 
 
 def within(goal: GoalBall, X: pin.SE3, fraction: float = 1.0) -> bool:

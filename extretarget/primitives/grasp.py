@@ -18,8 +18,9 @@ import pinocchio as pin
 
 from .. import geometry
 from ..hardware import GRIP_FORCE
-from .base import (MAX_WIDTH, Outcome, Primitive, Task, gripper_to, hand_down, hold,
-                   nearest_hand_yaw, observe_mean, servo)
+from .base import (MAX_WIDTH, Primitive, Task, gripper_to, hand_down, hold, nearest_hand_yaw,
+                   observe_mean, servo)
+from .policy import Coroutine, CoroutinePolicy, Outcome
 
 #: Fingertip below the TCP (`panda_grasptarget`), m: the pads end ~1.2 cm lower.
 TIP_BELOW_TCP = 0.012
@@ -75,45 +76,45 @@ def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035
 
 
 @dataclass
-class GraspController:
+class GraspPolicy(CoroutinePolicy):
     depth: float = 0.035            # fingertips this far below the top face
     force: float = GRIP_FORCE       # N per finger
     lift: float = 0.10              # m
     lift_speed: float = 0.05        # m/s
     min_lift: float = 0.08          # the object must rise at least this much
 
-    def __call__(self, backend, task: Task) -> Outcome:
+    def run(self, io, task: Task) -> Coroutine:
         obj, wall = task.scene.object, task.scene.wall
-        X_WO = observe_mean(backend)
+        X_WO = yield from observe_mean(io)
         try:
-            g = grasp_pose(X_WO, obj, wall, backend.robot_state().X_WE.rotation, self.depth)
+            g = grasp_pose(X_WO, obj, wall, io.robot_state().X_WE.rotation, self.depth)
         except ValueError as e:
             return Outcome(False, str(e))
-        gripper_to(backend, g.open_width)
+        yield from gripper_to(io, g.open_width)
         above = pin.SE3(g.X_WE.rotation, g.X_WE.translation + np.array([0.0, 0.0, 0.08]))
-        if not servo(backend, above, tol=0.01, speed=0.3, q_null=task.posture):
+        if not (yield from servo(io, above, tol=0.01, speed=0.3, q_null=task.posture)):
             return Outcome(False, "grasp: could not reach above the object")
         # Descend, re-centring on the observed top face (closed loop on x).
         for z_off in (0.04, 0.0):
-            X_WO = observe_mean(backend)
+            X_WO = yield from observe_mean(io)
             try:
                 g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth)
             except ValueError as e:
                 return Outcome(False, str(e))
-            servo(backend, pin.SE3(g.X_WE.rotation, g.X_WE.translation + [0.0, 0.0, z_off]),
+            yield from servo(io, pin.SE3(g.X_WE.rotation, g.X_WE.translation + [0.0, 0.0, z_off]),
                   tol=0.004, speed=0.08, max_time=1.0, q_null=task.posture)
-        z0 = observe_mean(backend, 0.15).translation[2]
-        width = gripper_to(backend, 0.0, self.force)
+        z0 = (yield from observe_mean(io, 0.15)).translation[2]
+        width = yield from gripper_to(io, 0.0, self.force)
         detail = {"width_m": width, "extent_m": g.extent}
         if width < 0.005 or abs(width - g.extent) > 0.02:
             return Outcome(False, f"grasp: fingers closed to {width * 100:.1f} cm on a "
                                   f"{g.extent * 100:.1f} cm object (missed it)", detail)
-        X = backend.robot_state().X_WE
-        servo(backend, pin.SE3(X.rotation, X.translation + [0.0, 0.0, self.lift]), tol=0.01,
+        X = io.robot_state().X_WE
+        yield from servo(io, pin.SE3(X.rotation, X.translation + [0.0, 0.0, self.lift]), tol=0.01,
               speed=self.lift_speed, max_time=1.0, q_null=task.posture)
-        hold(backend, 0.5)
-        rise = observe_mean(backend).translation[2] - z0
-        width = backend.robot_state().width
+        yield from hold(io, 0.5)
+        rise = (yield from observe_mean(io)).translation[2] - z0
+        width = io.robot_state().width
         detail.update(rise_m=rise, width_m=width)
         if rise < self.min_lift or width < 0.005:
             return Outcome(False, f"grasp: object rose {rise * 100:.1f} cm with the hand "
@@ -126,5 +127,6 @@ GRASP = Primitive(
     object_env=("ground",),
     robot_object="grasp",
     description="Top-down grasp across the short horizontal extent",
-    controller=GraspController,
+    policy=GraspPolicy,
+    time_limit=15.0,
 )

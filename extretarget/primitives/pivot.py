@@ -26,7 +26,8 @@ import pinocchio as pin
 
 from .. import geometry
 from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE
-from .base import (Outcome, Primitive, Task, hand_down, hold, observe_mean, retreat, servo)
+from .base import Primitive, Task, hand_down, hold, observe_mean, retreat, servo
+from .policy import Coroutine, CoroutinePolicy, Outcome
 
 
 @dataclass(frozen=True)
@@ -78,7 +79,7 @@ class PivotGeometry:
 
 
 @dataclass
-class PivotController:
+class PivotPolicy(CoroutinePolicy):
     lead: float = 0.03              # m along the arc ahead of the face centre
     push: float = 0.012             # m into the face (includes the finger's half thickness)
     stiffness: float = float(CARTESIAN_STIFFNESS[0])   # N/m, translational Cartesian stiffness while pivoting
@@ -86,30 +87,30 @@ class PivotController:
     success_deg: float = 15.0       # upright within this after settling
     settle_s: float = 1.0
 
-    def __call__(self, backend, task: Task) -> Outcome:
+    def run(self, io, task: Task) -> Coroutine:
         scene = task.scene
         if scene.wall is None:
             return Outcome(False, "pivot needs a wall (contact requirement 'wall')")
         n = scene.wall.normal_W
-        X_WO = observe_mean(backend)
+        X_WO = yield from observe_mean(io)
         geo = PivotGeometry.of(X_WO, scene.object.extents, scene.object.center_O, n)
         R_hand = hand_down(-n)
-        backend.command_gripper(0.0, GRIP_FORCE)
-        t0 = backend.time()
+        io.command_gripper(0.0, GRIP_FORCE)
+        t0 = io.time()
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
         q_null = task.posture
         theta_max = 0.0
         # Press: approach the face centre until touching (the start may be only near σ^q).
         P = geo.face_point(X_WO)
-        servo(backend, pin.SE3(R_hand, P + 0.01 * n), tol=0.006, max_time=1.0, speed=0.05,
+        yield from servo(io, pin.SE3(R_hand, P + 0.01 * n), tol=0.006, max_time=1.0, speed=0.05,
               stiffness=K, q_null=q_null)
         while True:
-            X_WO = backend.observe_object()
+            X_WO = io.observe_object()
             theta = geo.tilt(X_WO)
             theta_max = max(theta_max, theta)
             if theta >= math.radians(self.stop_deg):
                 break
-            if backend.time() - t0 > task.time_limit:
+            if io.time() - t0 > task.time_limit:
                 return Outcome(False, f"pivot stalled at {math.degrees(theta):.0f} deg "
                                       f"(time limit {task.time_limit:.0f} s)",
                                {"tilt_deg": math.degrees(theta)})
@@ -120,15 +121,15 @@ class PivotController:
             du, dz = geo.arc(min(theta + dtheta, math.pi / 2)) - geo.arc(theta)
             d_W = X_WO.rotation @ geo.axis_O           # outward normal of the pushed face
             target = P + du * n + np.array([0.0, 0.0, dz]) - self.push * d_W
-            backend.command_cartesian(pin.SE3(R_hand, target), stiffness=K, q_null=q_null)
-            backend.step()
+            io.command_cartesian(pin.SE3(R_hand, target), stiffness=K, q_null=q_null)
+            yield
         # Withdraw up and away from the wall, then let the object settle on its own.
-        retreat(backend, up=0.06, back_W=0.06 * n, q_null=q_null)
-        hold(backend, self.settle_s)
-        return self.judge(backend, task, geo)
+        yield from retreat(io, up=0.06, back_W=0.06 * n, q_null=q_null)
+        yield from hold(io, self.settle_s)
+        return (yield from self.judge(io, task, geo))
 
-    def judge(self, backend, task: Task, geo: PivotGeometry) -> Outcome:
-        X_WO = observe_mean(backend)
+    def judge(self, io, task: Task, geo: PivotGeometry) -> Coroutine:
+        X_WO = yield from observe_mean(io)
         tilt = math.degrees(geo.tilt(X_WO))
         wall = task.scene.wall
         corners = geometry.transform_points(X_WO, task.scene.object.corners_O)
@@ -146,5 +147,5 @@ PIVOT = Primitive(
     object_env=("ground", "wall"),
     robot_object="antipodal",
     description="Pivot against the wall: stand the object up about its wall-side bottom edge",
-    controller=PivotController,
+    policy=PivotPolicy,
 )

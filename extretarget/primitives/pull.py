@@ -35,12 +35,13 @@ import pinocchio as pin
 
 from .. import geometry
 from ..hardware import CARTESIAN_STIFFNESS
-from .base import (TOUCH_FORCE, Outcome, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean,
-                   retreat, servo)
+from .base import (TOUCH_FORCE, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
+                   servo)
+from .policy import Coroutine, CoroutinePolicy, Outcome
 
 
 @dataclass
-class PullController:
+class PullPolicy(CoroutinePolicy):
     press: float = 0.015            # m below the contact height (force ~ stiffness * press)
     press_step: float = 0.01        # m deeper each time the hand has slid `slip` over the top face
     max_press: float = 0.04         # m: the deepest press (60 N)
@@ -61,20 +62,20 @@ class PullController:
     guard_s: float = 0.1
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
 
-    def __call__(self, backend, task: Task) -> Outcome:
+    def run(self, io, task: Task) -> Coroutine:
         goal = task.goal
         X_G = goal.X
         K = np.array([self.stiffness] * 3 + [80.0] * 3)
-        backend.command_gripper(0.0)
-        X = backend.observe_object()
+        io.command_gripper(0.0)
+        X = io.observe_object()
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
-        tcp = backend.robot_state().X_WE
-        z_contact = self._press_down(backend, task,
+        tcp = io.robot_state().X_WE
+        z_contact = yield from self._press_down(io, task,
                                      pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)), K)
         if z_contact is None:
             return Outcome(False, "pull: no contact with the top face (contact requirement 'top')")
-        t0 = backend.time()
-        target = backend.robot_state().X_WE.copy()
+        t0 = io.time()
+        target = io.robot_state().X_WE.copy()
         depth = self.press
         X_f = PoseFilter()
         p_OE = None                         # where on the top face the hand presses (object frame)
@@ -85,10 +86,10 @@ class PullController:
         against_wall, window = False, _Window(t0)
         guard_at = -np.inf
         while True:
-            X = backend.observe_object()
+            X = io.observe_object()
             e = X_G.translation[:2] - X.translation[:2]
             if n_W is not None:
-                moved = window.add(backend.time(), X.translation[:2], self.wall_stall_s)
+                moved = window.add(io.time(), X.translation[:2], self.wall_stall_s)
                 if moved is not None and not against_wall:
                     against_wall = self._stopped_at_wall(task, X, e, n_W, moved)
                 if against_wall and e @ n_W < 0.0:
@@ -97,22 +98,22 @@ class PullController:
             yaw_err = float(pin.log3(X_G.rotation @ X.rotation.T)[2])
             if (dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg
                     and not (tipping or lost)):     # a tipping or let-go object is not at rest there
-                if confirmed_in(backend, goal, target, K, task.posture):
+                if (yield from confirmed_in(io, goal, target, K, task.posture)):
                     break
                 continue
-            if backend.time() - t0 > task.time_limit:
+            if io.time() - t0 > task.time_limit:
                 return Outcome(False, f"pull did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)")
             # Contact points flicker for a tick or two; a lost contact is one that stays lost.
-            lost = lost + 1 if backend.contact_force("object") < 0.5 else 0
-            if lost * backend.control_dt > 0.3:
+            lost = lost + 1 if io.contact_force("object") < 0.5 else 0
+            if lost * io.control_dt > 0.3:
                 return Outcome(False, "pull: lost the top contact while dragging")
-            tcp = backend.robot_state().X_WE
-            if self.guard is not None and backend.time() - guard_at >= self.guard_s:
-                guard_at = backend.time()
+            tcp = io.robot_state().X_WE
+            if self.guard is not None and io.time() - guard_at >= self.guard_s:
+                guard_at = io.time()
                 if self.guard(tcp):
                     return Outcome(False, f"pull: the hand came close to a fixture ({dist * 100:.1f} cm from G_i)")
-            X_smooth = X_f(backend)
+            X_smooth = X_f(io)
             p_now = X_smooth.actInv(tcp.translation)
             p_OE = p_now if p_OE is None else p_OE
             # A tall box dragged by its top tips over its leading bottom edge where ground friction
@@ -126,10 +127,10 @@ class PullController:
                 tipping = False
                 if regrips < self.regrips:      # press again nearer the trailing edge
                     regrips += 1
-                    z = self.regrip(backend, task, observe_mean(backend, 0.2), e / max(dist, 1e-6), K)
+                    z = yield from self.regrip(io, task, (yield from observe_mean(io, 0.2)), e / max(dist, 1e-6), K)
                     if z is None:
                         return Outcome(False, "pull: lost the top contact while dragging")
-                    z_contact, target, p_OE, X_f = z, backend.robot_state().X_WE.copy(), None, PoseFilter()
+                    z_contact, target, p_OE, X_f = z, io.robot_state().X_WE.copy(), None, PoseFilter()
                     continue
                 p_OE = p_now
             if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
@@ -139,7 +140,7 @@ class PullController:
                     return Outcome(False, f"pull: the object stays put under the deepest press "
                                           f"({dist * 100:.1f} cm from G_i)")
                 p_OE, depth = p_now, min(depth + self.press_step, self.max_press)
-            step = 0.0 if tipping else min(speed * backend.control_dt, dist)
+            step = 0.0 if tipping else min(speed * io.control_dt, dist)
             p = target.translation.copy()
             if tipping:
                 p[:2] = tcp.translation[:2]
@@ -151,16 +152,16 @@ class PullController:
             # A press target, not a place: yet never below the ground, where a robot's workspace
             # fence ends (robot-sim refused a drag of a flung box at z = 0).
             p[2] = max(z_contact - depth, self.min_target_z)
-            dyaw = float(np.clip(yaw_err, -0.5 * backend.control_dt, 0.5 * backend.control_dt))
+            dyaw = float(np.clip(yaw_err, -0.5 * io.control_dt, 0.5 * io.control_dt))
             R = geometry.yaw_rotation(dyaw) @ target.rotation
             target = pin.SE3(R, p)
-            backend.command_cartesian(target, stiffness=K, q_null=task.posture)
-            backend.step()
-        backend.command_cartesian(pin.SE3(target.rotation, np.append(target.translation[:2], z_contact)),
+            io.command_cartesian(target, stiffness=K, q_null=task.posture)
+            yield
+        io.command_cartesian(pin.SE3(target.rotation, np.append(target.translation[:2], z_contact)),
                                   stiffness=K, q_null=task.posture)
-        hold(backend, 0.2)
-        retreat(backend, up=0.06, q_null=task.posture)
-        X = observe_mean(backend, 0.3)
+        yield from hold(io, 0.2)
+        yield from retreat(io, up=0.06, q_null=task.posture)
+        X = yield from observe_mean(io, 0.3)
         pos = float(np.linalg.norm(X.translation - X_G.translation))
         rot = math.degrees(geometry.rotation_angle(X.rotation, X_G.rotation))
         if not goal.contains(X):
@@ -180,34 +181,34 @@ class PullController:
             return False
         return -float(moved @ n_W) < self.wall_stall
 
-    def regrip(self, backend, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K) -> float | None:
+    def regrip(self, io, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K) -> Coroutine:
         """Lift the fingers off the top face, move them `regrip_back` against the drag direction
         (kept 1.5 cm inside the catalogue's top face) and press again; the new contact height, or
         None if the fingers found no top face."""
         obj = task.scene.object
-        tcp = backend.robot_state().X_WE
+        tcp = io.robot_state().X_WE
         p_O = X_WO.actInv(tcp.translation) - self.regrip_back * (X_WO.rotation.T @ np.append(drag_W, 0.0))
         half = 0.5 * np.asarray(obj.extents, dtype=float) - 0.015
         c_O = np.asarray(obj.center_O, dtype=float)
         p_O = np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0))
         p_W = X_WO.act(p_O)
         lift = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], tcp.translation[2] + 0.01))
-        servo(backend, lift, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
+        yield from servo(io, lift, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
         over = pin.SE3(tcp.rotation, np.append(p_W[:2], lift.translation[2]))
-        servo(backend, over, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
+        yield from servo(io, over, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
         down = pin.SE3(tcp.rotation, np.append(p_W[:2], tcp.translation[2] - 0.03))
-        return self._press_down(backend, task, down, K)
+        return (yield from self._press_down(io, task, down, K))
 
-    def _press_down(self, backend, task: Task, X_down: pin.SE3, K) -> float | None:
+    def _press_down(self, io, task: Task, X_down: pin.SE3, K) -> Coroutine:
         """Down toward X_down until the fingers feel the object: the TCP height of the contact, or
         None if they found none."""
         X_down = pin.SE3(X_down.rotation, np.append(X_down.translation[:2],
                                                     max(float(X_down.translation[2]), self.min_target_z)))
-        touched = servo(backend, X_down, tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
-                        until=lambda s: backend.contact_force("object") > self.touch_force)
-        if not touched or backend.contact_force("object") <= self.touch_force:
+        touched = yield from servo(io, X_down, tol=0.001, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture,
+                        until=lambda s: io.contact_force("object") > self.touch_force)
+        if not touched or io.contact_force("object") <= self.touch_force:
             return None
-        return float(backend.robot_state().X_WE.translation[2])
+        return float(io.robot_state().X_WE.translation[2])
 
 
 class _Window:
@@ -234,5 +235,5 @@ PULL = Primitive(
     object_env=("ground",),
     robot_object="top",
     description="Pull from the top: press down on the top face and drag",
-    controller=PullController,
+    policy=PullPolicy,
 )

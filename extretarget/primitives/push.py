@@ -39,43 +39,15 @@ import pinocchio as pin
 
 from .. import geometry
 from ..robot import operating_limits
-from .pull import PullController
+from .pull import PullPolicy
 from .hand_clearance import HandClearance
-from .base import (Outcome, PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
+from .base import (PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
                    nearest_hand_yaw, observe_mean, retreat, servo, within)
+from .policy import Coroutine, CoroutinePolicy, Outcome
 
 
 def _cross2(a, b) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
-
-
-#: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
-#: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis). The
-#: learned push's quick 2-D check (primitives/push_learned.py); the designed push uses coal distances
-#: of the real hand geometry (hand_clearance.HandClearance).
-FINGERS = (np.array([0.011, 0.022]), -0.012)
-HAND_BODY = (np.array([0.03, 0.105]), 0.045)
-
-
-def footprint_blocked(part, c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
-    """Would `part` (FINGERS or HAND_BODY), TCP at (c, z) with hand rotation R, land on the wall or an
-    obstacle?"""
-    half, above = part
-    g = np.array([(x, y) for x in (-1.0, 0.0, 1.0) for y in (-1.0, -0.5, 0.0, 0.5, 1.0)]) * half
-    pts = c + g @ R[:2, :2].T
-    bottom = z + above
-    wall = scene.wall
-    if wall is not None and bottom < wall.height + margin and \
-            np.min((pts - wall.p_WF[:2]) @ wall.normal_W[:2]) < margin:
-        return True
-    for ob in scene.obstacles:
-        if bottom >= ob.size[2] + margin:
-            continue
-        X = ob.X_WB
-        local = (pts - X.translation[:2]) @ X.rotation[:2, :2]
-        if np.any(np.all(np.abs(local) < 0.5 * np.asarray(ob.size[:2]) + margin, axis=1)):
-            return True
-    return False
 
 
 def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
@@ -83,7 +55,7 @@ def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
 
 
 @dataclass
-class PushController:
+class PushPolicy(CoroutinePolicy):
     margin: float = 0.7             # stop when the error is this fraction of the G_i tolerances
     hysteresis: float = 0.35        # alignment gain a new face needs over the current one
     lead: float = 0.012             # m the TCP target runs ahead of the contact point
@@ -111,14 +83,14 @@ class PushController:
     drag_min_s: float = 6.0         # s left at least to start a drag
     drag_align: float = 0.7         # cos of the angle between a face's push and the way to G_i for a drag
 
-    def __call__(self, backend, task: Task) -> Outcome:
+    def run(self, io, task: Task) -> Coroutine:
         obj, goal = task.scene.object, task.goal
         X_G = goal.X
         p_G = X_G.translation[:2].copy()
         ext = np.asarray(obj.extents, dtype=float)
         center_O = np.asarray(obj.center_O, dtype=float)     # a computed model property: once
         K = np.array([self.stiffness] * 3 + [60.0] * 3)
-        t0 = backend.time()
+        t0 = io.time()
         face = None
         blocked: set[int] = set()
         blocked_at = np.zeros(2)
@@ -126,7 +98,7 @@ class PushController:
         s_held = None                   # contact offset along the face pushed
         progress = Progress(self.stall_s, t0)
         self._posture, self._first = task.posture, True
-        backend.command_gripper(0.0)
+        io.command_gripper(0.0)
         observe = PoseFilter(self.filter_tau)
         # the hand geometry against this scene's fixtures, built once per push
         self._clear = HandClearance(task.scene)
@@ -138,16 +110,16 @@ class PushController:
         self._drags = 0                 # top-contact drags so far
         paused_at = None                # (face, least error) when the stall clock was last paused
         while True:
-            X = observe(backend)
+            X = observe(io)
             e = p_G - X.translation[:2]
             dist = math.sqrt(e.dot(e))      # np.linalg.norm's value, without its wrapper (per tick)
             yaw_err = _yaw_error(X.rotation, X_G.rotation)
             if dist < self.margin * goal.pos_tol and abs(math.degrees(yaw_err)) < self.margin * goal.rot_tol_deg:
                 # done only if the object stays inside once it stops
-                if confirmed_in(backend, goal, backend.robot_state().X_WE, K, self._posture):
+                if (yield from confirmed_in(io, goal, io.robot_state().X_WE, K, self._posture)):
                     break
                 continue
-            now = backend.time()            # until the next step (or a motion: re-contact, retreat)
+            now = io.time()            # until the next step (or a motion: re-contact, retreat)
             if now - t0 > task.time_limit:
                 return Outcome(False, f"push did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)",
@@ -201,7 +173,7 @@ class PushController:
                 tilt = min(max(heading, -math.radians(self.max_tilt_deg)), math.radians(self.max_tilt_deg))
                 d = geometry.yaw_rotation(tilt)[:2, :2] @ d
             p_c = f["c"] + s * f["t"]
-            tcp = backend.robot_state().X_WE
+            tcp = io.robot_state().X_WE
             p_tcp = tcp.translation
             off = p_c - p_tcp[:2]
             # sideways |off x n| (n a unit vector), out from the face -off.n, above the push height
@@ -210,21 +182,21 @@ class PushController:
                 cmd, guard_at = None, -np.inf
                 k = self._free_hand(f, p_c, z, travel=float(np.clip(e @ -f["n"], 0.0, self.max_travel)))
                 t_recontact = now
-                if k is not None and self._recontact(backend, task, X, f, p_c, z,
+                if k is not None and (yield from self._recontact(io, task, X, f, p_c, z,
                                                      nearest_hand_yaw(self._hands(f)[k], tcp.rotation,
-                                                                      float(backend.robot_state().q[6]), q7_range)):
+                                                                      float(io.robot_state().q[6]), q7_range))):
                     # The stall clock counts pushing, not the way to a face (on robot-sim's FR3 a
                     # re-contact took 3.5-6 s of the 4 s stall_s: the face was given up as the
                     # fingers arrived); but a re-contact again on the same face, with no progress
                     # since the last, is a push that is not working (it looped for 60 s).
                     hand_k = k
                     if (face, progress.least) != paused_at:
-                        progress.since += backend.time() - t_recontact
+                        progress.since += io.time() - t_recontact
                         paused_at = (face, progress.least)
                     continue
-                if within(goal, observe_mean(backend, 0.2), 0.85):
+                if within(goal, (yield from observe_mean(io, 0.2)), 0.85):
                     break               # in G_i already, and no room to push any closer
-                drag, face, cmd, blocked, blocked_at = self._give_up_face(backend, task, X, f, u, dist, t0, face,
+                drag, face, cmd, blocked, blocked_at = yield from self._give_up_face(io, task, X, f, u, dist, t0, face,
                                                                           blocked, progress)
                 if drag:
                     break
@@ -242,7 +214,7 @@ class PushController:
             if cmd is None:
                 cmd = tcp.translation.copy()
             delta = target - cmd
-            reach = self.max_speed * backend.control_dt
+            reach = self.max_speed * io.control_dt
             cmd = cmd + delta * min(1.0, reach / max(math.sqrt(delta.dot(delta)), 1e-9))
             # Every `guard_s`: is the hand (where it is, and moved a little ahead) still clear of the
             # wall and the obstacles? If not, stop short: this face is done (or G_i reached).
@@ -251,23 +223,23 @@ class PushController:
                 ahead = pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z))
                 if min(self._clear.distance(tcp), self._clear.distance(ahead)) < self.push_clearance:
                     cmd = None
-                    if within(goal, observe_mean(backend, 0.2), 0.85):
+                    if within(goal, (yield from observe_mean(io, 0.2)), 0.85):
                         break
-                    retreat(backend, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
+                    yield from retreat(io, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
                             q_null=self._posture)
-                    drag, face, cmd, blocked, blocked_at = self._give_up_face(backend, task, X, f, u, dist, t0, face,
+                    drag, face, cmd, blocked, blocked_at = yield from self._give_up_face(io, task, X, f, u, dist, t0, face,
                                                                               blocked, progress)
                     if drag:
                         break
                     continue
-            backend.command_cartesian(pin.SE3(R, cmd), stiffness=K, q_null=self._posture)
-            backend.step()
+            io.command_cartesian(pin.SE3(R, cmd), stiffness=K, q_null=self._posture)
+            yield
         # Off the face last pushed (if any) horizontally first, so lifting cannot drag the object.
         if face is not None:
-            retreat(backend, up=0.0, back_W=np.append(0.02 * faces[face]["n"], 0.0), speed=0.05,
+            yield from retreat(io, up=0.0, back_W=np.append(0.02 * faces[face]["n"], 0.0), speed=0.05,
                     q_null=self._posture)
-        retreat(backend, up=0.06, q_null=self._posture)
-        X = observe_mean(backend, 0.3)
+        yield from retreat(io, up=0.06, q_null=self._posture)
+        X = yield from observe_mean(io, 0.3)
         pos = float(np.linalg.norm(X.translation[:2] - X_G.translation[:2]))
         rot = math.degrees(abs(_yaw_error(X.rotation, X_G.rotation)))
         detail = {"pos_err": pos, "rot_err_deg": rot}
@@ -302,7 +274,7 @@ class PushController:
     def _hands(f: dict) -> list[np.ndarray]:
         """The two hand orientations for pushing face f: the thin side of the closed fingers (1 cm
         half thickness) toward the face, and the hand turned 90 deg (closing axis along the normal)."""
-        return [PushController._hand(f, 0), PushController._hand(f, 1)]
+        return [PushPolicy._hand(f, 0), PushPolicy._hand(f, 1)]
 
     def _touch(self, f: dict, p_c, z: float, R: np.ndarray, standoff: float = 0.0) -> pin.SE3:
         """TCP pose with the fingers `standoff` m out from face f at p_c (hand at R)."""
@@ -346,7 +318,7 @@ class PushController:
         h = float(ext[up])
         return [{"n": N[k], "t": T[k], "c": C[k], "b": float(half[k]), "h": h} for k in range(4)]
 
-    def _recontact(self, backend, task: Task, X: pin.SE3, f: dict, p_c, z, R) -> bool:
+    def _recontact(self, io, task: Task, X: pin.SE3, f: dict, p_c, z, R) -> Coroutine:
         """Over the top of the object to a point a few cm out from the face, then down beside it,
         along a path the clearance check finds free. Returns whether the fingers got down there
         (False, without moving, if no standoff is free all the way down)."""
@@ -359,30 +331,30 @@ class PushController:
                     >= self.clearance), None)
         if pre is None:
             return False
-        high = self._traverse(backend, task, X, R, pre.translation[:2], high)
-        if not self._clear_descent(backend, pin.SE3(R, np.append(pre.translation[:2], high)), pre):
+        high = yield from self._traverse(io, task, X, R, pre.translation[:2], high)
+        if not (yield from self._clear_descent(io, pin.SE3(R, np.append(pre.translation[:2], high)), pre)):
             return False
-        servo(backend, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
-        servo(backend, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
+        yield from servo(io, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
+        yield from servo(io, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
               max_time=0.2, q_null=self._posture)
         # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
         # instead of beside the face.
-        p_E = backend.robot_state().X_WE.translation
+        p_E = io.robot_state().X_WE.translation
         d = p_E[:2] - p_c
         return p_E[2] < z + 0.015 and float(np.linalg.norm(d)) < 0.03 and abs(float(d @ f["t"])) < self.land_tol
 
-    def _give_up_face(self, backend, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float, face: int,
+    def _give_up_face(self, io, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float, face: int,
                       blocked: set, progress: Progress):
         """Face `face` cannot be pushed on: drag the object off by its top where that helps
         (`_recover`). Returns (drag, face, cmd, blocked, blocked_at): a drag clears the blocked faces
         and restarts the stall clock; without one the face stays blocked until the object has moved."""
-        drag = self._recover(backend, task, X, f, u, dist, t0)
+        drag = yield from self._recover(io, task, X, f, u, dist, t0)
         if drag is not None:
-            progress.since = backend.time()
+            progress.since = io.time()
             return drag, None, None, set(), X.translation[:2].copy()
         return drag, None, None, blocked | {face}, X.translation[:2].copy()
 
-    def _recover(self, backend, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float) -> bool | None:
+    def _recover(self, io, task: Task, X: pin.SE3, f: dict, u, dist: float, t0: float) -> Coroutine:
         """Face f has no room to be pushed (no hand fits beside it, or the push ran the hand up to a
         fixture): if f is the face that pushes toward G_i, drag the object from the top instead
         (`_drag`, at most `max_drags` times). Whether the drag ended in G_i; None if no drag."""
@@ -390,17 +362,17 @@ class PushController:
                 or self._drags >= self.max_drags:
             return None
         self._drags += 1
-        out = self._drag(backend, task, X, t0)
+        out = yield from self._drag(io, task, X, t0)
         return None if out is None else out.success
 
-    def _drag(self, backend, task: Task, X: pin.SE3, t0: float) -> Outcome | None:
+    def _drag(self, io, task: Task, X: pin.SE3, t0: float) -> Coroutine:
         """Recovery when the face that pushes toward G_i has no room beside it (the object within a
         hand's width of the wall or an obstacle, G_i away from it): a top contact needs no room
         beside a face, so press on the top face and drag the object toward G_i as the pull does
         (`PullController`). The hand orientation is the one the clearance check finds free over the
         top and along the drag. The pull's outcome, or None if no orientation is free (or too
         little time is left)."""
-        left = task.time_limit - (backend.time() - t0)
+        left = task.time_limit - (io.time() - t0)
         if left < self.drag_min_s:
             return None
         obj = task.scene.object
@@ -418,36 +390,36 @@ class PushController:
                 best, best_d = R, d
         if best_d < self.clearance:
             return None
-        high = self._traverse(backend, task, X, best, c, top + 0.04)
+        high = yield from self._traverse(io, task, X, best, c, top + 0.04)
         down = pin.SE3(best, np.append(c, top + 0.01))
-        if not self._clear_descent(backend, pin.SE3(best, np.append(c, high)), down):
+        if not (yield from self._clear_descent(io, pin.SE3(best, np.append(c, high)), down)):
             return None
-        servo(backend, down, tol=0.006, speed=0.2, max_time=0.5,
+        yield from servo(io, down, tol=0.006, speed=0.2, max_time=0.5,
               q_null=self._posture)
         sub = replace(task, robot_q=np.append(self._posture, 0.0), time_limit=min(left, self.drag_s))
         # the drag watches the hand as the push does: the object may stop short of G_i (against
         # an obstacle or the wall) while the hand slides on toward it (the wall at 90 N)
-        return PullController(guard=lambda X_WE: self._clear.distance(X_WE) < self.push_clearance)(backend, sub)
+        return (yield from PullPolicy(guard=lambda X_WE: self._clear.distance(X_WE) < self.push_clearance).run(io, sub))
 
-    def _clear_descent(self, backend, hover: pin.SE3, X_to: pin.SE3) -> bool:
+    def _clear_descent(self, io, hover: pin.SE3, X_to: pin.SE3) -> Coroutine:
         """Settle at `hover` (the traverse's servos may end 1.5 cm off it, lagging their turn: a
         hand body came down on an obstacle so, 1.8 cm of clearance checked at the hover pose),
         then: is the straight path from where the hand really is down to X_to clear, by
         `clearance` plus how far the hand stayed off `hover`? A hand that cannot get to its target
         does not follow the line down either (an arm at its limits stayed 3.7 cm off and came down
         on the wall at 107 N)."""
-        servo(backend, hover, tol=0.003, speed=0.2, max_time=1.0, q_null=self._posture)
-        X = backend.robot_state().X_WE
+        yield from servo(io, hover, tol=0.003, speed=0.2, max_time=1.0, q_null=self._posture)
+        X = io.robot_state().X_WE
         off = float(np.linalg.norm(X.translation - hover.translation))
         return self._clear.path_distance(X, X_to) >= self.clearance + off
 
-    def _traverse(self, backend, task: Task, X: pin.SE3, R, xy, high: float) -> float:
+    def _traverse(self, io, task: Task, X: pin.SE3, R, xy, high: float) -> Coroutine:
         """Up to `high` (or higher, until clear of every fixture), turned to R, and across to
         hover over `xy`; the hover height."""
-        tcp = backend.robot_state().X_WE
+        tcp = io.robot_state().X_WE
         if tcp.translation[2] < high:
-            servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
-                  speed=0.3, max_time=0.3, q_null=self._posture)
+            yield from servo(io, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
+                             speed=0.3, max_time=0.3, q_null=self._posture)
         # From far away (the first contact, or the arm far from the new face), joint space to a
         # posture hovering over the object: long Cartesian moves can stretch the arm into its joint
         # limits.
@@ -460,10 +432,10 @@ class PushController:
             # along a line the hand clears the fixtures on; the posture task follows the arm
             # (the null space pulling toward a posture the arm never moved to swung an FR3 round
             # its base).
-            if q is not None and self._clear.joint_line_clear(backend.robot_state().q, q, self.traverse_clearance):
+            if q is not None and self._clear.joint_line_clear(io.robot_state().q, q, self.traverse_clearance):
                 self._posture = q
-                move_joints(backend, q, speed=2.0)
-        tcp = backend.robot_state().X_WE
+                yield from move_joints(io, q, speed=2.0)
+        tcp = io.robot_state().X_WE
         high = max(high, tcp.translation[2])
         # The traverse: the hand turns first, where it is, then crosses (a turn while crossing
         # sweeps the hand out sideways), as high as it takes to clear every fixture.
@@ -474,25 +446,38 @@ class PushController:
                 pin.SE3(R, np.append(xy, high)))) < self.traverse_clearance:
             high += 0.02
         if tcp.translation[2] < high - 0.01:
-            servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
-                  speed=0.3, max_time=0.3, q_null=self._posture)
-        servo(backend, pin.SE3(R, np.append(tcp.translation[:2], high)), tol=0.015, speed=0.4, max_time=0.3,
-              q_null=self._posture)
-        servo(backend, pin.SE3(R, np.append(xy, high)), tol=0.015, speed=0.4, max_time=0.3,
-              q_null=self._posture)
+            yield from servo(io, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02,
+                             speed=0.3, max_time=0.3, q_null=self._posture)
+        yield from servo(io, pin.SE3(R, np.append(tcp.translation[:2], high)), tol=0.015, speed=0.4,
+                         max_time=0.3, q_null=self._posture)
+        yield from servo(io, pin.SE3(R, np.append(xy, high)), tol=0.015, speed=0.4, max_time=0.3,
+                         q_null=self._posture)
         return high
+
+
+#: The push policies by name: this file's designed one (the baseline), the learned one
+#: (`push_learned.py`, a PPO network: by default the shipped policies/push.npz).
+PUSH_KINDS = ("designed", "learned")
+
+
+def push_policy(kind: str = "designed", network=None) -> CoroutinePolicy:
+    """The push primitive's policy factory: `kind` one of PUSH_KINDS; `network`: the learned push's
+    network file (or a loaded `push_policy.PushNetwork`; None: the shipped one)."""
+    if kind == "learned":
+        from .push_learned import LearnedPushPolicy
+        return LearnedPushPolicy(network)
+    if kind == "designed":
+        return PushPolicy()
+    raise ValueError(f"push policy {kind!r} is not available (available: {', '.join(PUSH_KINDS)})")
 
 
 PUSH = Primitive(
     name="push",
     object_env=("ground",),
     robot_object=None,
+    policy=push_policy,
     description="Push from the side; the policy chooses its own contact",
-    controller=PushController,
+    # The designed push is slow near walls and obstacles (it re-contacts carefully) but keeps
+    # progressing: 30 s ended 2-4 cm short in a third of avoidance runs.
+    time_limit=60.0,
 )
-
-
-# ----------------------------------------------------------------------------- learned push (issue 6)
-#: The push controllers by name (`primitives.push_controller`): this file's designed one, the
-#: learned one (`push_learned.py`).
-PUSH_KINDS = ("designed", "learned")

@@ -1,4 +1,4 @@
-"""The learned push behind the push primitive's interface: `LearnedPushController()(backend, task)`.
+"""The learned push behind the push primitive's interface: `LearnedPushPolicy` (a `policy.Policy`).
 
 The policy was trained on a floating end effector (`learn/env.py`: a fingertip, or the Panda's own hand
 and fingers); on the arm the same 10 Hz planar velocity commands move the TCP through the backend's
@@ -36,12 +36,41 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from .base import (Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, observe_frames,
-                               observe_mean, retreat, servo, surely_within)
-from .push import FINGERS, HAND_BODY, footprint_blocked
+from .base import (Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, observe_frames,
+                   observe_mean, retreat, servo, surely_within)
+from .policy import Coroutine, CoroutinePolicy, Outcome
 from .push_observation import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
                   within_reach, wrap)
-from .push_policy import Policy
+from .push_policy import PushNetwork
+
+#: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
+#: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis). The
+#: learned push's quick 2-D check of its starts; the designed push uses coal distances of the real
+#: hand geometry (hand_clearance.HandClearance).
+FINGERS = (np.array([0.011, 0.022]), -0.012)
+HAND_BODY = (np.array([0.03, 0.105]), 0.045)
+
+
+def footprint_blocked(part, c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
+    """Would `part` (FINGERS or HAND_BODY), TCP at (c, z) with hand rotation R, land on the wall or an
+    obstacle?"""
+    half, above = part
+    g = np.array([(x, y) for x in (-1.0, 0.0, 1.0) for y in (-1.0, -0.5, 0.0, 0.5, 1.0)]) * half
+    pts = c + g @ R[:2, :2].T
+    bottom = z + above
+    wall = scene.wall
+    if wall is not None and bottom < wall.height + margin and \
+            np.min((pts - wall.p_WF[:2]) @ wall.normal_W[:2]) < margin:
+        return True
+    for ob in scene.obstacles:
+        if bottom >= ob.size[2] + margin:
+            continue
+        X = ob.X_WB
+        local = (pts - X.translation[:2]) @ X.rotation[:2, :2]
+        if np.any(np.all(np.abs(local) < 0.5 * np.asarray(ob.size[:2]) + margin, axis=1)):
+            return True
+    return False
+
 
 def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
     """TCP height while pushing: the training height (mid-height of the object), raised so the hand
@@ -193,38 +222,39 @@ class ArmPusher:
     env: the approach, then 10 Hz planar TCP velocity commands through Cartesian impedance, and the
     policy's observation there."""
 
-    def __init__(self, backend, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
+    def __init__(self, io, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
                  start_gap: float = 0.04, lookahead: float | None = None, goal_stop: bool = False,
                  short: float = 0.0):
-        self.backend, self.task, self.leash, self.start_gap = backend, task, leash, start_gap
+        """`io`: the `policy.PolicyIO` of the tick being run (kept: it always shows the current
+        tick). The episode starts with the coroutine `start()`."""
+        self.io, self.task, self.leash, self.start_gap = io, task, leash, start_gap
         self.lookahead, self.goal_stop = lookahead, goal_stop
         self.X_aim = aim_short(task.goal, task.scene, short, start_gap)
         self.K = np.array([stiffness] * 3 + [60.0] * 3)
         self.z = push_height(task.scene.object, task.scene)
-        backend.command_gripper(0.0)
-        self.ticks = max(1, round(CONTROL_DT / backend.control_dt))
+        io.command_gripper(0.0)
+        self.ticks = max(1, round(CONTROL_DT / io.control_dt))
         # A policy trained on the hand also sees the hand's yaw (held while pushing), one trained
         # with obstacles the scene's, one trained seeing the reach the training hand's (the more cautious).
         self.sees_hand, self.sees_obstacles, self.sees_reach = obs_layout(obs_dim)
         self.posture = task.posture
         self.turn = 0
-        self.start()
 
-    def start(self, turn: int = 0) -> None:
+    def start(self, turn: int = 0) -> Coroutine:
         """The policy's episode start: the approach (from the `turn`-th candidate side), a fresh
         observer (no velocity history yet) and the velocity target at the TCP."""
-        b, task = self.backend, self.task
+        b, task = self.io, self.task
         X = b.observe_object()
-        self.R, self.posture, squeezed = self._approach(X, self.posture, turn)
+        self.R, self.posture, squeezed = yield from self._approach(X, self.posture, turn)
         if squeezed is not None:
             # Started from there, between the object and a wall or obstacle, the policy (trained
             # from 4 cm starts with the hand free) pushed along the fixture, not out: a straight
             # stroke 5 cm toward the object's centre first, then the usual start.
-            servo(b, pin.SE3(self.R, np.append(self.tcp_xy() - (self.start_gap + 0.01) * squeezed, self.z)),
+            yield from servo(b, pin.SE3(self.R, np.append(self.tcp_xy() - (self.start_gap + 0.01) * squeezed, self.z)),
                   tol=0.01, speed=0.05, max_time=1.0, q_null=self.posture)
-            self.back_off(0.02, up=0.0)
+            yield from self.back_off(0.02, up=0.0)
             X = b.observe_object()
-            self.R, self.posture, _ = self._approach(X, self.posture, turn, squeeze=False)
+            self.R, self.posture, _ = yield from self._approach(X, self.posture, turn, squeeze=False)
         self.X_start = X
         hand = math.atan2(self.R[1, 0], self.R[0, 0]) if self.sees_hand else None
         self.observer = Observer(self.X_aim, task.scene.object, task.scene.wall, dt=CONTROL_DT, hand_yaw=hand,
@@ -234,36 +264,36 @@ class ArmPusher:
         self.target[2] = self.z
         self.reach = goal_stop_reach(X, task.goal, task.scene, self.start_gap) if self.goal_stop else ARM_REACH
 
-    def back_off(self, distance: float, up: float) -> None:
+    def back_off(self, distance: float, up: float) -> Coroutine:
         """The TCP `distance` straight away from the object's centre, then `up`."""
-        p_obj, _ = planar(self.backend.observe_object())
+        p_obj, _ = planar(self.io.observe_object())
         away = self.tcp_xy() - p_obj
         away = distance * away / max(float(np.linalg.norm(away)), 1e-6)
-        retreat(self.backend, up=up, back_W=np.append(away, 0.0), q_null=self.posture)
+        yield from retreat(self.io, up=up, back_W=np.append(away, 0.0), q_null=self.posture)
 
-    def restart(self) -> None:
+    def restart(self) -> Coroutine:
         """Off the object (2 cm away from its centre, then up) and a new start behind it, as at the
         beginning: a push that stalled gets another episode from where the object now is. If the
         object has not moved since the last start (1 cm, 5 deg), the same start would repeat the
         same push: the start is then the next candidate around the object."""
-        self.back_off(0.02, up=0.0)
-        X = self.backend.observe_object()
+        yield from self.back_off(0.02, up=0.0)
+        X = self.io.observe_object()
         moved = float(np.linalg.norm(X.translation - self.X_start.translation)) > 0.01 or \
             geometry.rotation_angle(X.rotation, self.X_start.rotation) > math.radians(5.0)
         self.turn = 0 if moved else self.turn + 1
-        self.start(self.turn)
+        yield from self.start(self.turn)
 
     def tcp_xy(self) -> np.ndarray:
-        return self.backend.robot_state().X_WE.translation[:2].copy()
+        return self.io.robot_state().X_WE.translation[:2].copy()
 
     def observe(self, X_WO: pin.SE3, action: np.ndarray) -> np.ndarray:
         if self.lookahead is not None:
             self.observer.retarget(sub_goal(X_WO, self.X_start, self.X_aim, self.lookahead))
         return self.observer(X_WO, self.tcp_xy(), action)
 
-    def command(self, action: np.ndarray) -> None:
+    def command(self, action: np.ndarray) -> Coroutine:
         """One control step: the target advances at the commanded velocity, leashed to the TCP."""
-        b = self.backend
+        b = self.io
         tcp = b.robot_state().X_WE.translation
         # Not out past the arm's reach (there the elbow hits its limit and the arm snaps back), nor
         # past where the object would be pushed beyond an unreachable G_i (`goal_stop_reach`).
@@ -281,20 +311,20 @@ class ArmPusher:
             if n > self.leash:
                 self.target[:2] = tcp[:2] + ahead * (self.leash / n)
             b.command_cartesian(pin.SE3(self.R, self.target), stiffness=self.K, q_null=self.posture)
-            b.step()
+            yield
 
-    def hold_still(self, seconds: float) -> None:
+    def hold_still(self, seconds: float) -> Coroutine:
         """Hold the TCP where it is (the velocity target stays where it was)."""
-        self.backend.command_cartesian(pin.SE3(self.R, np.append(self.tcp_xy(), self.z)), stiffness=self.K,
-                                       q_null=self.posture)
-        hold(self.backend, seconds)
+        self.io.command_cartesian(pin.SE3(self.R, np.append(self.tcp_xy(), self.z)), stiffness=self.K,
+                                  q_null=self.posture)
+        yield from hold(self.io, seconds)
 
     def _approach(self, X: pin.SE3, posture, turn: int = 0, squeeze: bool = True):
         """TCP down beside the object, on the side away from the goal (clear of the wall); returns
         the hand's rotation, the posture and, for a start squeezed in between the object and a
         wall or obstacle (`_squeeze_in`, only with `squeeze`), the direction from the object to it
         (else None)."""
-        backend, task, z = self.backend, self.task, self.z
+        io, task, z = self.io, self.task, self.z
         p, yaw = planar(X)
         half = 0.5 * np.asarray(task.scene.object.extents[:2], dtype=float)
         to_goal = task.goal.X.translation[:2] - p
@@ -331,29 +361,29 @@ class ArmPusher:
             options = [(p + (face(d) + self.start_gap) * d, hand_down(np.append(-d, 0.0)), None)]
         reach = [o for o in options if np.linalg.norm(o[0]) <= ARM_REACH] or options
         pre, R, squeezed = reach[turn % len(reach)]
-        R = nearest_hand_yaw(R, backend.robot_state().X_WE.rotation)
+        R = nearest_hand_yaw(R, io.robot_state().X_WE.rotation)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
-        tcp = backend.robot_state().X_WE
+        tcp = io.robot_state().X_WE
         high = max(top + 0.06, tcp.translation[2])
-        servo(backend, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02, speed=0.3,
+        yield from servo(io, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02, speed=0.3,
               max_time=0.5, q_null=posture)
         if task.posture_at is not None:
             q = task.posture_at(X)
             if q is not None:
                 posture = q
-                move_joints(backend, q)
+                yield from move_joints(io, q)
                 # From over the object, not from as high as the TCP was before: the move out to a
                 # start near the reach, from up there, straightened the elbow (joint 4 at its
                 # limit), where the impedance cannot bend it again and the push stalled.
-                high = max(top + 0.06, backend.robot_state().X_WE.translation[2])
-        servo(backend, pin.SE3(R, np.append(pre, high)), tol=0.015, speed=0.3, max_time=0.5, q_null=posture)
-        servo(backend, pin.SE3(R, np.append(pre, z)), tol=0.006, speed=0.2, max_time=0.5, q_null=posture)
+                high = max(top + 0.06, io.robot_state().X_WE.translation[2])
+        yield from servo(io, pin.SE3(R, np.append(pre, high)), tol=0.015, speed=0.3, max_time=0.5, q_null=posture)
+        yield from servo(io, pin.SE3(R, np.append(pre, z)), tol=0.006, speed=0.2, max_time=0.5, q_null=posture)
         return R, posture, squeezed
 
 
 @dataclass
-class LearnedPushController:
-    policy: Policy | str | Path | None = None
+class LearnedPushPolicy(CoroutinePolicy):
+    policy: PushNetwork | str | Path | None = None
     stiffness: float = 1500.0
     leash: float = 0.02             # m the TCP target may run ahead of the TCP
     start_gap: float = 0.04         # m from the object's outline where the policy takes over
@@ -364,50 +394,51 @@ class LearnedPushController:
     # (lookahead and short chosen on validation sets: docs/experiments/push_policy/README.md)
 
     def __post_init__(self):
-        if not isinstance(self.policy, Policy):
-            self.policy = Policy.load(DEFAULT_POLICY if self.policy is None else self.policy)
+        if not isinstance(self.policy, PushNetwork):
+            self.policy = PushNetwork.load(DEFAULT_POLICY if self.policy is None else self.policy)
 
-    def __call__(self, backend, task: Task) -> Outcome:
+    def run(self, io, task: Task) -> Coroutine:
         goal = task.goal
-        arm = ArmPusher(backend, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap,
+        arm = ArmPusher(io, task, self.policy.obs_dim, self.stiffness, self.leash, self.start_gap,
                         self.lookahead, self.goal_stop, self.short)
+        yield from arm.start()
         p_g, yaw_g = planar(goal.X)
         action = np.zeros(2)
-        t0 = backend.time()
+        t0 = io.time()
         progress = Progress(self.stall_s or math.inf, t0)
         restarts = 0
         confirm_after = t0          # a failed confirmation lets the policy act for a while first
         while True:
-            X = backend.observe_object()
+            X = io.observe_object()
             p, yaw = planar(X)
             e, dyaw = float(np.linalg.norm(p - p_g)), wrap(yaw - yaw_g)
             if progress.stalled(e / goal.pos_tol + math.degrees(abs(dyaw)) / goal.rot_tol_deg,
-                                backend.time()):
-                arm.restart()
+                                io.time()):
+                yield from arm.restart()
                 restarts += 1
                 action = np.zeros(2)
-                progress = Progress(self.stall_s or math.inf, backend.time())
+                progress = Progress(self.stall_s or math.inf, io.time())
                 continue
             obs = arm.observe(X, action)
-            if backend.time() - t0 > task.time_limit:
+            if io.time() - t0 > task.time_limit:
                 return Outcome(False, f"learned push did not reach G_i in {task.time_limit:.0f} s "
                                       f"({e * 100:.1f} cm, {math.degrees(dyaw):.0f} deg left, "
                                       f"{restarts} restarts)",
                                {"pos_err": e, "rot_err_deg": math.degrees(abs(dyaw)),
                                 "restarts": restarts})
-            if goal.contains(X) and backend.time() >= confirm_after:
+            if goal.contains(X) and io.time() >= confirm_after:
                 # Hold still: done only if the object, stopped, is inside on the frames of 0.25 s
                 # (one frame of a noisy tracker passed objects 2-3 cm off).
-                arm.hold_still(0.25)
-                if surely_within(goal, observe_frames(backend, 0.25)):
+                yield from arm.hold_still(0.25)
+                if surely_within(goal, (yield from observe_frames(io, 0.25))):
                     break
                 arm.observer.prev = None
-                confirm_after = backend.time() + 0.5
+                confirm_after = io.time() + 0.5
                 continue
             action = self.policy(obs)
-            arm.command(action)
-        arm.back_off(0.03, up=0.06)
-        X = observe_mean(backend, 0.3)
+            yield from arm.command(action)
+        yield from arm.back_off(0.03, up=0.06)
+        X = yield from observe_mean(io, 0.3)
         pos = float(np.linalg.norm(X.translation - goal.X.translation))
         rot = math.degrees(geometry.rotation_angle(goal.X.rotation, X.rotation))
         detail = {"pos_err": pos, "rot_err_deg": rot, "restarts": restarts}

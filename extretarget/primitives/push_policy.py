@@ -15,7 +15,7 @@ class PolicyError(ValueError):
     """A policy file that cannot be used."""
 
 
-class Policy:
+class PushNetwork:
     def __init__(self, weights: dict[str, np.ndarray], obs_mean: np.ndarray, obs_var: np.ndarray,
                  meta: dict | None = None):
         n = sum(1 for k in weights if k.startswith("W"))
@@ -32,7 +32,7 @@ class Policy:
         return self.W[0].shape[0]
 
     @classmethod
-    def load(cls, path: str | Path) -> "Policy":
+    def load(cls, path: str | Path) -> "PushNetwork":
         path = Path(path)
         if not path.is_file():
             raise PolicyError(f"push policy not found: {path}")
