@@ -335,7 +335,7 @@ def _execute(ex: Executor, scene: Scene, plan, seed: int, result: TrialResult, p
             before_step(i, step)
         t0 = ex.obs.t
         ex.label, ex.step_index = "move_robot_to", -1
-        if not prim.after_grasp:
+        if not prim.from_previous_contact:
             # robot still: averaged tracker frames
             X_obs = on_ground(ex.drive(observe_mean(ex.io)), scene)
             q = relocate(ex, ik, step, X_obs, seed, home)
@@ -354,7 +354,7 @@ def _execute(ex: Executor, scene: Scene, plan, seed: int, result: TrialResult, p
                                        final_pos_err=pos_err, final_rot_err_deg=rot_err))
         if not ok:
             raise _Failed(step.primitive, reason or "primitive failed")
-        holding = i + 1 < len(plan.steps) and REGISTRY[plan.steps[i + 1].primitive].after_grasp
+        holding = i + 1 < len(plan.steps) and REGISTRY[plan.steps[i + 1].primitive].from_previous_contact
         if step.primitive != "grasp" and not holding:
             ex.label, ex.step_index = "move_robot_to", -1
             ex.drive(retreat(ex.io, up=0.05))

@@ -25,9 +25,10 @@ class Primitive:
     σ^x (`object_env`) names the object-environment contact requirements of `contacts` that the
     object must meet at the primitive's start and goal (retarget_x); σ^q (`robot_object`) the
     robot-object contact retarget_q solves for at its start (None: the policy makes its own
-    contact, as the push does). `after_grasp`: the primitive starts from the previous primitive's
-    hand contact (it keeps holding the object): no relocation and no retreat before it, and
-    retarget_q is not asked. `policy(**options)` builds a fresh `policy.Policy` for one run.
+    contact, as the push does). `from_previous_contact`: the primitive starts from the previous
+    primitive's hand contact (e.g. it keeps holding the object): no retreat and no relocation
+    before it, and retarget_q is not asked for its start (σ^q then names the contact it keeps).
+    `policy(**options)` builds a fresh `policy.Policy` for one run.
     """
     name: str
     object_env: tuple[str, ...]
@@ -38,7 +39,7 @@ class Primitive:
     pos_tol: float = 0.02
     rot_tol_deg: float = 15.0
     time_limit: float = 20.0            # s of (simulated) time its policy gets
-    after_grasp: bool = False
+    from_previous_contact: bool = False
     source: str = "built-in"            # or the plugin distribution that provides it
 
 

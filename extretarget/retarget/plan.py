@@ -169,7 +169,8 @@ class Retargeter:
             q = None
             res = dict(residuals[i])
             ms = times[i]
-            if req is not None:
+            # a primitive that starts holding the object keeps the previous step's hand contact
+            if req is not None and not REGISTRY[prim].from_previous_contact:
                 qr = self.robot_ik.solve(req, starts[i], seed=seed)
                 ms += qr.solve_ms
                 restarts += qr.restarts
