@@ -103,6 +103,28 @@ def _print_plan(plan, output: Path) -> None:
     console.print(f"total solve {plan.diagnostics.total_solve_ms:.1f} ms, restarts {plan.diagnostics.restarts}")
 
 
+@app.command()
+def primitives():
+    """List the primitives: built in and from installed plugins, with their contact configuration σ."""
+    from rich.table import Table
+
+    from .primitives import REGISTRY, PluginError
+
+    table = Table(title="primitives")
+    for col in ("name", "σ^x object-env", "σ^q robot-object", "from", "description"):
+        table.add_column(col, overflow="fold")
+    try:
+        prims = list(REGISTRY.values())
+    except PluginError as e:
+        fail(str(e))
+    for p in prims:
+        sigma_q = p.robot_object or "none (the policy makes its contact)"
+        if p.from_previous_contact:
+            sigma_q += ", kept from the previous step"
+        table.add_row(p.name, ", ".join(p.object_env) or "none", sigma_q, p.source, p.description)
+    console.print(table)
+
+
 # ----------------------------------------------------------------------------- demos (issue 4)
 # record-demo and segment live in extretarget/demos/cli.py.
 from .demos.cli import record_demo as _record_demo, segment as _segment  # noqa: E402

@@ -1,5 +1,6 @@
 """The command line as a user sees it: no PyBullet build banner, a --version."""
 
+import os
 import subprocess
 import sys
 from importlib.metadata import version
@@ -54,3 +55,17 @@ def test_a_video_that_cannot_be_written_fails_before_the_trial(tmp_path):
         r = _run("execute", "demos/grasping_pivot.yaml", "scenes/grasping_pivot_test.yaml", "--video",
                  str(tmp_path / "rollout.mp4"))
         assert r.returncode == 2 and "imageio[ffmpeg]" in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+def test_primitives_lists_each_with_its_contact_configuration_and_origin():
+    from extretarget.primitives import BUILT_IN
+
+    r = subprocess.run([sys.executable, "-m", "extretarget.cli", "primitives"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=120, env={**os.environ, "COLUMNS": "200"})
+    assert r.returncode == 0, r.stderr
+    rows = {line.split("│")[1].strip(): [c.strip() for c in line.split("│")[2:5]]
+            for line in r.stdout.splitlines() if line.startswith("│") and line.split("│")[1].strip()}
+    for p in BUILT_IN.values():
+        assert rows[p.name][0] == ", ".join(p.object_env)
+        assert rows[p.name][1].startswith(p.robot_object or "none")
+        assert rows[p.name][2] == "built-in"
