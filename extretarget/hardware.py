@@ -23,11 +23,28 @@ MAX_WIDTH = 0.08
 #: the datasheet's 70 N continuous grasping force.
 GRIP_FORCE = 40.0
 
-#: m, half thickness of the closed fingers' thin side, along the hand x axis: the Panda finger
-#: collision hull is 1.05 cm there at its base (`contacts.antipodal.FINGER_FRONT` keeps the exact
-#: hull value), rounded up to 1.1 cm; the shipped push policies were trained with this value as
-#: their fingertip's radius, so it is fixed by them.
+#: m, the Panda finger collision hull's half width along the hand x axis at its base (the closed
+#: fingers' thin side): the antipodal contact keeps the pads this far plus 2 mm off the object.
+#: tests/test_hardware.py checks it against the robot model's hulls.
+FINGER_HULL_HALF_THICKNESS = 0.0105
+
+#: m, FINGER_HULL_HALF_THICKNESS rounded up: the shipped push policies were trained with this
+#: value as their fingertip's radius, so it is fixed by them.
 FINGER_HALF_THICKNESS = 0.011
+
+#: m from the TCP up to the hand body's underside (the hand hull, 10.5 cm TCP): how high the
+#: fingers reach below anything the hand body passes over. tests/test_hardware.py checks it
+#: against the robot model's hulls.
+HAND_UNDERSIDE_ABOVE_TCP = 0.039
+
+#: m from the robot's base axis: the TCP tracks a slow target at the push height out to 0.80-0.82 m
+#: (bearings -30..30 deg, either hand yaw); pushing, with the target ahead, the arm snapped back at
+#: 0.80 m: the learned push cuts its commands here.
+ARM_REACH = 0.78
+
+#: m, the more cautious reach of the learned push's training hand: 4 cm inside ARM_REACH, where the
+#: elbow does not reach its limit.
+TRAINING_REACH = ARM_REACH - 0.04
 
 #: Joint impedance stiffness of joint-space moves in sim, Nm/rad: the authors' sim gains kp_sim
 #: (600, 600, 600, 600, 250, 150, 150).
@@ -37,6 +54,13 @@ JOINT_STIFFNESS = np.array([600.0] * 4 + [250.0, 150.0, 150.0])
 #: value since the sim backend (af0b04a), a real stiffness (the force pressed is K times the
 #: commanded offset). The authors' OSC gains (300, 30) are accelerations, not comparable.
 CARTESIAN_STIFFNESS = np.array([1500.0] * 3 + [60.0] * 3)
+
+
+def cartesian_stiffness(translational: float = float(CARTESIAN_STIFFNESS[0]),
+                        rotational: float = float(CARTESIAN_STIFFNESS[3])) -> np.ndarray:
+    """A Cartesian stiffness (3 translational N/m, then 3 rotational Nm/rad): CARTESIAN_STIFFNESS
+    with one or both parts changed (a primitive that presses harder, a stiffer turn)."""
+    return np.array([translational] * 3 + [rotational] * 3)
 
 #: Nm/rad, the posture (null-space) stiffness: the authors' kp_null = 10.
 POSTURE_STIFFNESS = 10.0

@@ -60,6 +60,7 @@ ARM_DOF = 7
 NX = 8                      # user configuration: 7 arm joints + gripper width
 WIDTH_MAX = MAX_WIDTH       # m, full opening (each finger joint 0..0.04)
 TCP_Z_H = 0.105             # TCP along the hand z (the Panda URDF's panda_grasptarget)
+FINGER_Z_H = 0.0584         # finger joint frames along the hand z (the Panda URDF)
 PAD_Z_F = 0.045             # pad centre along the finger frame z (pad spans 0.036..0.054)
 FINGERTIP_Z_F = 0.0538      # lowest point of the Panda finger hull along the finger frame z
 

@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from .formats import Scene, TrialResult, load_demo, load_plan, load_scene
+from .hardware import GRIP_FORCE
 from .formats.robot_config import RobotConfig, load_robot_config
 
 log = logging.getLogger(__name__)
@@ -99,7 +100,7 @@ class DryRunBackend:
                      np.round(X_WE_target.translation, 4).tolist())
         self._X = X_WE_target.copy()
 
-    def command_gripper(self, width: float, force: float = 40.0) -> None:
+    def command_gripper(self, width: float, force: float = GRIP_FORCE) -> None:
         if abs(width - self._width) > 1e-4:
             self.motions.append(Motion("gripper", [round(self._width, 4)], [round(float(width), 4)], 0.0))
             self._width = float(width)

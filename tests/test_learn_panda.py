@@ -133,12 +133,16 @@ def test_approach_out_near_the_reach_from_up_high_keeps_the_elbow_bent():
 
 
 def test_squeeze_in_between_the_object_and_a_wall_close_behind_it():
-    """Cereal with its far face 3.2 cm from the wall: the 4 cm start behind it is blocked, a start
-    nearer the face has the fingers between object and wall, clear of both; 2 cm from the wall the
-    fingers (2.2 cm thick) do not fit and there is none; 10 cm off the 4 cm start is clear."""
+    """Cereal with its far face 5 cm from the wall: the 4 cm start behind it is blocked (the hand's
+    hulls would press the wall), a start nearer the face has the hand between object and wall,
+    clear of both; 3.2 cm from the wall the hand body does not fit above the fingers (its hull
+    would press the wall 3 mm at the nearest start: the box model this replaced let it graze) and
+    there is none; 10 cm off the 4 cm start is clear."""
     from extretarget.formats import Scene
+    import pinocchio as pin
+
+    from extretarget.primitives.hand_clearance import HandClearance
     from extretarget.primitives.push_learned import _comes_down_clear, _hand_options, _squeeze_in, push_height
-    from extretarget.primitives.push_learned import FINGERS, footprint_blocked
 
     d = np.array([1.0, 0.0])                                   # from the object toward the wall
 
@@ -147,17 +151,17 @@ def test_squeeze_in_between_the_object_and_a_wall_close_behind_it():
                                       "initial_pose": {"xyz": [0.75 - free - 0.095, 0.0, 0.035],
                                                        "rpy_deg": [0, 0, 180.0]}})
         face = np.array([0.75 - free, 0.0])
-        return scene, face, push_height(scene.object, scene)
+        return HandClearance(scene), face, push_height(scene.object, scene)
 
-    scene, face, z = case(0.032)
-    assert not any(_comes_down_clear(face + 0.04 * d, R, z, scene) for R in _hand_options(-d))
-    pre, R = _squeeze_in(face, d, _hand_options(-d), z, scene)
-    assert 0.011 < (pre - face) @ d < 0.032 - 0.011
-    assert not footprint_blocked(FINGERS, pre, R, z, scene, margin=0.0)
-    scene, face, z = case(0.02)
-    assert _squeeze_in(face, d, _hand_options(-d), z, scene) is None
-    scene, face, z = case(0.10)
-    assert any(_comes_down_clear(face + 0.04 * d, R, z, scene) for R in _hand_options(-d))
+    clear, face, z = case(0.05)
+    assert not any(_comes_down_clear(face + 0.04 * d, R, z, clear) for R in _hand_options(-d))
+    pre, R = _squeeze_in(face, d, _hand_options(-d), z, clear)
+    assert 0.011 < (pre - face) @ d < 0.05 - 0.011
+    assert clear.distance(pin.SE3(R, np.append(pre, z))) > 0.0       # the real hand clear of the wall
+    clear, face, z = case(0.032)
+    assert _squeeze_in(face, d, _hand_options(-d), z, clear) is None
+    clear, face, z = case(0.10)
+    assert any(_comes_down_clear(face + 0.04 * d, R, z, clear) for R in _hand_options(-d))
 
 
 def test_learned_push_brings_an_object_out_from_close_to_the_wall():

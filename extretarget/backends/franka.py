@@ -55,6 +55,7 @@ import pinocchio as pin
 
 from ..formats import Scene
 from ..formats.robot_config import RobotConfig
+from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, POSTURE_STIFFNESS
 from .base import RobotState
 from .pose_stream import PoseSample, ZmqPoseSource
 from ..robot import ArmKinematics
@@ -74,9 +75,6 @@ log = logging.getLogger(__name__)
 #: the same move settled to 5 mrad, the TCP dipping 6-19 mm below the line at the switch (29 mm
 #: and diverging at 600).
 JOINT_STIFFNESS = np.array([300.0, 300.0, 300.0, 300.0, 125.0, 75.0, 25.0])
-#: Cartesian stiffness when a command gives none (the primitives' free-motion stiffness).
-CARTESIAN_STIFFNESS = np.array([1500.0, 1500.0, 1500.0, 60.0, 60.0, 60.0])
-POSTURE_STIFFNESS = 10.0           # Nm/rad, null space
 GRIPPER_SPEED = 0.05               # m/s
 #: A grasp that ends wider than this holds something: its weight becomes the payload.
 HOLDS_OBJECT_WIDTH = 0.005
@@ -284,7 +282,7 @@ class FrankaBackend:
         self._cmd, self._kind_cmd = target, kind
         self._stiffness_cmd, self._posture_cmd = stiffness, posture
 
-    def command_gripper(self, width: float, force: float = 40.0) -> None:
+    def command_gripper(self, width: float, force: float = GRIP_FORCE) -> None:
         """Closing: franky's grasp (squeezes with `force` on whatever is between the fingers, any
         width from 0 to 8 cm accepted); opening: a move. Asynchronous (a blocking gripper call would
         stall the 60 Hz loop and its watchdog); a command is sent once, not every tick."""

@@ -20,12 +20,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..hardware import FINGER_HULL_HALF_THICKNESS
 from ..robot import hand_rotation, tcp_pose_for_pads
 
 CONE_ANGLE = np.pi / 6
 DOWN_ANGLE = np.pi / 6
 TILT = np.deg2rad(10.0)
-FINGER_FRONT = 0.0105        # m, finger hull's half-width along the hand x axis at its base
 _Z = np.array([0.0, 0.0, 1.0])
 
 
@@ -46,7 +46,7 @@ class Antipodal:
     def target(self, flip: bool = False):
         z_H = -np.cos(TILT) * _Z - np.sin(TILT) * self.n
         R = hand_rotation(-self.n, z_H)
-        p = self.c + (self.reach + FINGER_FRONT + 0.002) * self.n
+        p = self.c + (self.reach + FINGER_HULL_HALF_THICKNESS + 0.002) * self.n
         return tcp_pose_for_pads(self.robot, R, p), 0.0
 
     def _cone(self, world, frame):

@@ -46,7 +46,7 @@ from ..formats.catalogue import catalogue_entry, objects_of_class
 from ..primitives.push_observation import (ACT_DIM, CONTROL_DT, CONTROL_HZ, FINGER_RADIUS, MAX_SPEED, OBS_DIM,
                                            OBS_NAMES, REACH, Observer, obs_dim, obs_layout, obs_names, planar, rot2,
                                            surface_distance, tip_height, within_reach, wrap)
-from ..robot import PANDA_DIR
+from ..robot import FINGER_Z_H, PANDA_DIR, TCP_Z_H
 
 PHYSICS = Physics(dt=1.0 / 120.0, solver_iterations=50, control_hz=CONTROL_HZ)
 EPISODE_STEPS = 100                  # 10 s
@@ -287,7 +287,7 @@ def _hand_shapes(c: int) -> tuple[int, int]:
     meshes = [str(PANDA_DIR / "meshes" / "collision" / f) for f in ("hand.obj", "finger.obj", "finger.obj")]
     kw = dict(shapeTypes=[pb.GEOM_MESH] * 3, fileNames=meshes, meshScales=[[1, 1, 1]] * 3,
               physicsClientId=c)
-    frames = dict(framePositions=[[0, 0, 0.105], [0, 0, 0.105 - 0.0584], [0, 0, 0.105 - 0.0584]],
+    frames = dict(framePositions=[[0, 0, TCP_Z_H], [0, 0, TCP_Z_H - FINGER_Z_H], [0, 0, TCP_Z_H - FINGER_Z_H]],
                   frameOrientations=[down, down, right])
     col = pb.createCollisionShapeArray(collisionFramePositions=frames["framePositions"],
                                        collisionFrameOrientations=frames["frameOrientations"], **kw)

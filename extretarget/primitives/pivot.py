@@ -25,7 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE
+from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, cartesian_stiffness
 from .base import Primitive, Task, hand_down, hold, observe_mean, retreat, servo
 from .policy import Coroutine, CoroutinePolicy, Outcome
 
@@ -97,7 +97,7 @@ class PivotPolicy(CoroutinePolicy):
         R_hand = hand_down(-n)
         io.command_gripper(0.0, GRIP_FORCE)
         t0 = io.time()
-        K = np.array([self.stiffness] * 3 + [60.0] * 3)
+        K = cartesian_stiffness(self.stiffness)
         q_null = task.posture
         theta_max = 0.0
         # Press: approach the face centre until touching (the start may be only near σ^q).

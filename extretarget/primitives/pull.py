@@ -34,7 +34,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..hardware import CARTESIAN_STIFFNESS
+from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness
 from .base import (TOUCH_FORCE, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
                    servo)
 from .policy import Coroutine, CoroutinePolicy, Outcome
@@ -61,11 +61,12 @@ class PullPolicy(CoroutinePolicy):
     guard: Callable[[pin.SE3], bool] | None = None
     guard_s: float = 0.1
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
+    rot_stiffness: float = 80.0     # Nm/rad: stiffer than free motion, the pressed patch carries the yaw
 
     def run(self, io, task: Task) -> Coroutine:
         goal = task.goal
         X_G = goal.X
-        K = np.array([self.stiffness] * 3 + [80.0] * 3)
+        K = cartesian_stiffness(self.stiffness, self.rot_stiffness)
         io.command_gripper(0.0)
         X = io.observe_object()
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())

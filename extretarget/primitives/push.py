@@ -38,6 +38,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness
 from ..robot import operating_limits
 from .pull import PullPolicy
 from .hand_clearance import HandClearance
@@ -67,7 +68,7 @@ class PushPolicy(CoroutinePolicy):
     regrip: float = 0.04            # m the wanted contact offset may move before the fingers re-contact
     filter_tau: float = 0.08        # s, smoothing of the tracked pose (a noisy yaw flips the offset)
     stall_s: float = 4.0            # s without progress on one face before trying another
-    stiffness: float = 1500.0
+    stiffness: float = float(CARTESIAN_STIFFNESS[0])
     clearance: float = 0.012        # m the hand keeps from fixtures at the poses it comes down to
     traverse_clearance: float = 0.03  # m over fixtures while crossing over the object
     far_side: float = 0.03          # m sideways from the contact point at which the hand re-contacts
@@ -89,7 +90,7 @@ class PushPolicy(CoroutinePolicy):
         p_G = X_G.translation[:2].copy()
         ext = np.asarray(obj.extents, dtype=float)
         center_O = np.asarray(obj.center_O, dtype=float)     # a computed model property: once
-        K = np.array([self.stiffness] * 3 + [60.0] * 3)
+        K = cartesian_stiffness(self.stiffness)
         t0 = io.time()
         face = None
         blocked: set[int] = set()

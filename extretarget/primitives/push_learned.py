@@ -10,10 +10,11 @@ observation is built by the same `Observer` from the tracker's pose, the TCP pos
 policy) the hand's yaw, (for a policy trained with obstacles) the scene's obstacles and (for one
 trained seeing the reach) the training hand's reach, `REACH`, 4 cm inside the cut here. The
 controller first brings the TCP down 4 cm behind the object (over the top, as the designed push
-re-contacts), where fingers and hand body clear the wall and obstacles, within the arm's reach
-(`ARM_REACH`) where it can; where a wall or obstacle close behind the object leaves room there for
-the fingers only, it comes down nearer the face and first pushes the object out with a straight
-stroke (`_squeeze_in`); the policy then chooses its own contacts. The policy was trained on 10 s
+re-contacts), where the hand's hulls clear the wall and obstacles (`HandClearance`, the designed
+push's check), within the arm's reach (`ARM_REACH`) where it can; where a wall or obstacle close
+behind the object leaves no room there, it comes down nearer the face, if the hand fits there, and
+first pushes the object out with a straight stroke (`_squeeze_in`); the policy then chooses its
+own contacts. The policy was trained on 10 s
 episodes from such starts; a push that makes no progress for `stall_s` (the hand held off by the
 wall, the arm at its reach, the object against an obstacle) gets a new start from where the object
 now is (from the next side if it has not moved), as the designed push gives up a face that makes no
@@ -41,35 +42,17 @@ from .base import (Progress, Task, hand_down, hold, move_joints, nearest_hand_ya
 from .policy import Coroutine, CoroutinePolicy, Outcome
 from .push_observation import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
                   within_reach, wrap)
+from .hand_clearance import HandClearance
 from .push_policy import PushNetwork
+from ..hardware import ARM_REACH, CARTESIAN_STIFFNESS, cartesian_stiffness
 
-#: Boxes around the TCP, as (half extents along hand x, hand y) and how far their bottom is above
-#: the TCP: the closed fingers, and the hand body above them (+-10 cm along the closing axis). The
-#: learned push's quick 2-D check of its starts; the designed push uses coal distances of the real
-#: hand geometry (hand_clearance.HandClearance).
-FINGERS = (np.array([0.011, 0.022]), -0.012)
-HAND_BODY = (np.array([0.03, 0.105]), 0.045)
-
-
-def footprint_blocked(part, c, R: np.ndarray, z: float, scene, margin: float = 0.008) -> bool:
-    """Would `part` (FINGERS or HAND_BODY), TCP at (c, z) with hand rotation R, land on the wall or an
-    obstacle?"""
-    half, above = part
-    g = np.array([(x, y) for x in (-1.0, 0.0, 1.0) for y in (-1.0, -0.5, 0.0, 0.5, 1.0)]) * half
-    pts = c + g @ R[:2, :2].T
-    bottom = z + above
-    wall = scene.wall
-    if wall is not None and bottom < wall.height + margin and \
-            np.min((pts - wall.p_WF[:2]) @ wall.normal_W[:2]) < margin:
-        return True
-    for ob in scene.obstacles:
-        if bottom >= ob.size[2] + margin:
-            continue
-        X = ob.X_WB
-        local = (pts - X.translation[:2]) @ X.rotation[:2, :2]
-        if np.any(np.all(np.abs(local) < 0.5 * np.asarray(ob.size[:2]) + margin, axis=1)):
-            return True
-    return False
+#: m the hand (hull of the hand body and closed fingers) keeps from the wall and obstacles where the
+#: learned push's start comes down beside the object; SQUEEZE_CLEARANCE where it squeezes in
+#: between the object and a fixture close behind it (the real hand's underside grazes there: the
+#: designed push comes down 1 cm off a face 3 cm from the wall and pushes the object out with 0.2 N
+#: on the wall).
+START_CLEARANCE = 0.008
+SQUEEZE_CLEARANCE = 0.002
 
 
 def push_height(obj, scene, margin: float = 0.01, finger_depth: float = 0.012) -> float:
@@ -102,10 +85,6 @@ def sub_goal(X_WO: pin.SE3, X_WS: pin.SE3, X_WG: pin.SE3, lookahead: float) -> p
     return pin.SE3(geometry.yaw_rotation(yaw), np.append(a + s / L * d, X_WG.translation[2]))
 
 
-#: m from the robot's base: the TCP tracks a slow target at the push height out to 0.80-0.82 m
-#: (bearings -30..30 deg, either hand yaw); pushing, with the target ahead, the arm snapped back
-#: at 0.80 m. (The training hand stops at the more cautious REACH.)
-ARM_REACH = 0.78
 
 def goal_stop_reach(X_WS: pin.SE3, goal, scene, start_gap: float = 0.04) -> float:
     """How far out (m from the robot's base) the TCP may go in a push from X_WS (the object at the
@@ -146,11 +125,12 @@ def _hand_options(d: np.ndarray) -> list[np.ndarray]:
     return [hand_down(np.append(d, 0.0)), hand_down(np.array([d[1], -d[0], 0.0]))]
 
 
-def _comes_down_clear(pre: np.ndarray, R: np.ndarray, z: float, scene) -> bool:
-    """Can fingers and hand body (rotation R) come down at `pre` to height z, clear of the wall and
-    obstacles (the body with a 2 cm margin)?"""
-    return not footprint_blocked(FINGERS, pre, R, z, scene) and \
-        not footprint_blocked(HAND_BODY, pre, R, z, scene, margin=0.02)
+def _comes_down_clear(pre: np.ndarray, R: np.ndarray, z: float, clear: HandClearance,
+                      clearance: float = START_CLEARANCE) -> bool:
+    """Can the hand (rotation R) come straight down at `pre` to TCP height z, `clearance` clear of
+    the wall and obstacles? The fixtures are boxes standing on the ground and the hand widens
+    upward, so the lowest pose of the descent is the one to check."""
+    return clear.distance(pin.SE3(R, np.append(pre, z))) >= clearance
 
 
 #: m from the object's face: starts nearer than the 4 cm one where a wall or obstacle behind the
@@ -159,17 +139,14 @@ def _comes_down_clear(pre: np.ndarray, R: np.ndarray, z: float, scene) -> bool:
 SQUEEZE_GAPS = (0.03, 0.024, 0.018, 0.012)
 
 
-def _squeeze_in(p_face: np.ndarray, d: np.ndarray, hands, z: float, scene):
+def _squeeze_in(p_face: np.ndarray, d: np.ndarray, hands, z: float, clear: HandClearance):
     """A start (pre, R) `SQUEEZE_GAPS` off the object's face at p_face (outward direction d), the
-    farthest where the fingers fit between it and a wall or obstacle (3 mm clear) and the hand
-    body overlaps those by at most 1.2 cm (the hand model is a box; the real hand's underside
-    grazes there: the designed push comes down 1 cm off a face 3 cm from the wall and pushes the
-    object out with 0.2 N on the wall); else None."""
+    farthest where the hand comes down between it and a wall or obstacle SQUEEZE_CLEARANCE clear
+    of them; else None."""
     for gap in SQUEEZE_GAPS:
         pre = p_face + gap * d
         for R in hands:
-            if not footprint_blocked(FINGERS, pre, R, z, scene, margin=0.003) and \
-                    not footprint_blocked(HAND_BODY, pre, R, z, scene, margin=-0.012):
+            if _comes_down_clear(pre, R, z, clear, SQUEEZE_CLEARANCE):
                 return pre, R
     return None
 
@@ -209,8 +186,8 @@ def push_back_blocked(X_WG: pin.SE3, d: np.ndarray, scene, overshoot: float, sta
         return True
     if not fixtures:
         return False
-    z = push_height(scene.object, scene)
-    return not any(_comes_down_clear(pre, R, z, scene) for R in _hand_options(-d))
+    z, clear = push_height(scene.object, scene), HandClearance(scene)
+    return not any(_comes_down_clear(pre, R, z, clear) for R in _hand_options(-d))
 
 
 #: The shipped policy (trained by `extretarget train-push`).
@@ -222,7 +199,7 @@ class ArmPusher:
     env: the approach, then 10 Hz planar TCP velocity commands through Cartesian impedance, and the
     policy's observation there."""
 
-    def __init__(self, io, task: Task, obs_dim: int, stiffness: float = 1500.0, leash: float = 0.02,
+    def __init__(self, io, task: Task, obs_dim: int, stiffness: float = float(CARTESIAN_STIFFNESS[0]), leash: float = 0.02,
                  start_gap: float = 0.04, lookahead: float | None = None, goal_stop: bool = False,
                  short: float = 0.0):
         """`io`: the `policy.PolicyIO` of the tick being run (kept: it always shows the current
@@ -230,8 +207,10 @@ class ArmPusher:
         self.io, self.task, self.leash, self.start_gap = io, task, leash, start_gap
         self.lookahead, self.goal_stop = lookahead, goal_stop
         self.X_aim = aim_short(task.goal, task.scene, short, start_gap)
-        self.K = np.array([stiffness] * 3 + [60.0] * 3)
+        self.K = cartesian_stiffness(stiffness)
         self.z = push_height(task.scene.object, task.scene)
+        # the hand's hulls against this scene's fixtures (the designed push's check), once per push
+        self.clear = HandClearance(task.scene)
         io.command_gripper(0.0)
         self.ticks = max(1, round(CONTROL_DT / io.control_dt))
         # A policy trained on the hand also sees the hand's yaw (held while pushing), one trained
@@ -349,11 +328,11 @@ class ArmPusher:
             if wall is not None:        # the hand body's long side along the wall, nearer to it
                 hands.sort(key=lambda R: abs(float(R[:2, 1] @ wall.normal_W[:2])))
             for R in hands:
-                if _comes_down_clear(pre, R, z, task.scene):
+                if _comes_down_clear(pre, R, z, self.clear):
                     options.append((pre, R, None))
                     break
             else:
-                near = _squeeze_in(p + face(d) * d, d, hands, z, task.scene) if squeeze else None
+                near = _squeeze_in(p + face(d) * d, d, hands, z, self.clear) if squeeze else None
                 if near is not None:
                     options.append((*near, d))
         if not options:
@@ -384,7 +363,7 @@ class ArmPusher:
 @dataclass
 class LearnedPushPolicy(CoroutinePolicy):
     policy: PushNetwork | str | Path | None = None
-    stiffness: float = 1500.0
+    stiffness: float = float(CARTESIAN_STIFFNESS[0])
     leash: float = 0.02             # m the TCP target may run ahead of the TCP
     start_gap: float = 0.04         # m from the object's outline where the policy takes over
     stall_s: float | None = 3.0     # s without progress toward G_i before a fresh start (None: never)

@@ -10,14 +10,14 @@ import numpy as np
 import pinocchio as pin
 
 from ..formats import ObjectSpec, Wall
-from ..hardware import FINGER_HALF_THICKNESS
+from ..hardware import FINGER_HALF_THICKNESS, HAND_UNDERSIDE_ABOVE_TCP, TRAINING_REACH
 
 CONTROL_HZ = 10.0
 CONTROL_DT = 1.0 / CONTROL_HZ
 MAX_SPEED = 0.15                     # m/s of the fingertip at |action| = 1
 FINGER_RADIUS = FINGER_HALF_THICKNESS    # the closed Panda fingers' thin side: the trained fingertip's radius
-HAND_CLEARANCE = 0.039               # m from the TCP up to the hand body's underside (hand.obj, 10.5 cm TCP)
-REACH = 0.74                         # m from the Panda's base axis: farther out the elbow hits its limit
+HAND_CLEARANCE = HAND_UNDERSIDE_ABOVE_TCP
+REACH = TRAINING_REACH               # m from the Panda's base axis: farther out the elbow hits its limit
 WALL_RANGE = 0.4                     # m; a wall farther from the goal is reported as absent
 OBS_DIM, ACT_DIM = 21, 2
 
