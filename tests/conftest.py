@@ -26,3 +26,43 @@ PAIRS = [
 @pytest.fixture
 def root() -> Path:
     return ROOT
+
+
+def synthetic_trace(n: int = 300, seed: int = 0, scene: str = "grasping_test"):
+    """A `Trace` of `n` ticks at 60 Hz shaped like a push-pivot-grasp trial's (relocation, then
+    the three steps), its values drawn from `seed`; the header as the executor writes it. For
+    the trace, dataset and viewer tests, which need no physics."""
+    import numpy as np
+
+    from extretarget.formats import load_scene
+    from extretarget.trace import Trace
+
+    rng = np.random.default_rng(seed)
+    scene_m = load_scene(SCENES / f"{scene}.yaml")
+    prims = ["push", "pivot", "grasp"]
+    goals = [{"primitive": p, "xyz": [0.5 + 0.02 * i, 0.0, 0.05], "quat_xyzw": [0.0, 0.0, 0.0, 1.0],
+              "pos_tol": 0.02, "rot_tol_deg": 15.0} for i, p in enumerate(prims)]
+    contacts = [{"object_env": ["ground"], "robot_object": "none"},
+                {"object_env": ["ground", "wall"], "robot_object": "top"},
+                {"object_env": [], "robot_object": "grasp"}]
+    trace = Trace({"scene": scene_m.model_dump(mode="json", by_alias=True), "goals": goals,
+                   "robot_model": "panda", "seed": seed, "demo": "grasping", "primitives": prims,
+                   "contacts": contacts})
+    # the steps' boundaries: a relocation (step -1) before each step
+    bounds = np.linspace(0, n, 2 * len(prims) + 1).astype(int)
+    for k in range(n):
+        phase = int(np.searchsorted(bounds, k, side="right")) - 1
+        step = phase // 2 if phase % 2 else -1
+        quat = rng.normal(size=4)
+        quat /= np.linalg.norm(quat)
+        kind = ("joint", "cartesian", "hold")[k % 3]
+        trace.record(
+            t=k / 60.0, step=step, primitive=prims[step] if step >= 0 else "move_robot_to",
+            q=rng.normal(size=7), dq=rng.normal(size=7), width=float(rng.uniform(0, 0.08)),
+            tcp_xyz=rng.normal(size=3), tcp_quat_xyzw=quat,
+            obj_xyz=np.array([0.5, 0.0, 0.05]) + 0.001 * k, obj_quat_xyzw=quat, obj_seen=bool(k % 7),
+            obj_age=float(rng.uniform(0, 0.05)), true_obj_xyz=rng.normal(size=3), true_obj_quat_xyzw=quat,
+            cmd_kind=kind, cmd_xyz=rng.normal(size=3), cmd_quat_xyzw=quat,
+            cmd_q=rng.normal(size=7) if kind == "joint" else np.full(7, np.nan),
+            cmd_width=0.08, cmd_force=70.0, f_object=float(rng.uniform(0, 5)), f_env=float("nan"))
+    return trace
