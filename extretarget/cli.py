@@ -176,6 +176,8 @@ def execute(
     video: Optional[Path] = typer.Option(None, "--video", help="Render the rollout headless (.gif or .mp4)."),
     gui: bool = typer.Option(False, "--gui", help="Show the PyBullet GUI."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Trial JSON to write."),
+    trace: Optional[Path] = typer.Option(None, "--trace", help="Write every control tick's observation and "
+                                         "command (.npz, or .parquet with the dataset extra)."),
     robot: Optional[Path] = typer.Option(None, "--robot", help="robot.yaml (--backend franka): FCI, pose stream, limits."),
     dry_run: bool = typer.Option(False, "--dry-run", help="franka: connect, plan, print every motion; move nothing."),
     confirm: bool = typer.Option(False, "--confirm", help="franka: wait for Enter before each primitive."),
@@ -189,12 +191,24 @@ def execute(
 
     if backend not in ("sim", "franka"):
         fail(f"unknown backend {backend!r} (available: sim, franka)")
+    recorder = None
+    if trace is not None:
+        from .trace import Trace, check_trace_path
+        try:
+            check_trace_path(trace)
+        except ValueError as e:
+            fail(str(e))
+        recorder = Trace()
     if backend == "franka":
         from .franka_cli import execute_franka
-        execute_franka(demo, scene, robot, plan=plan, object_name=object_name, seed=seed,
-                       retarget_x=not no_retarget_x, push=push, push_policy=push_policy, dry_run=dry_run,
-                       confirm=confirm, output=output, pose_noise=pose_noise, start_jitter=start_jitter,
-                       video=video, gui=gui)
+        try:
+            execute_franka(demo, scene, robot, plan=plan, object_name=object_name, seed=seed,
+                           retarget_x=not no_retarget_x, push=push, push_policy=push_policy, dry_run=dry_run,
+                           confirm=confirm, output=output, pose_noise=pose_noise, start_jitter=start_jitter,
+                           video=video, gui=gui, trace=recorder)
+        finally:
+            if recorder is not None and len(recorder):
+                recorder.save(trace)      # also the ticks of a trial a failure or stop ended early
         return
     if robot is not None or dry_run or confirm:
         fail("--robot, --dry-run and --confirm need --backend franka")
@@ -216,7 +230,7 @@ def execute(
             check_video_path(video)
         except ValueError as e:
             fail(str(e))
-    for path in (output, video):
+    for path in (output, video, trace):
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
     logging.basicConfig(level=logging.INFO, format="%(message)s", handlers=[
@@ -225,11 +239,13 @@ def execute(
         with err_console.status("executing..."):
             result = run_trial(demo, scene, object=object_name, seed=seed, retarget_x=not no_retarget_x,
                                pose_noise=noise, push=push, plan=plan, video=video, gui=gui,
-                               start_jitter=jitter, push_policy=push_policy, perturb=perturb)
+                               start_jitter=jitter, push_policy=push_policy, perturb=perturb, trace=recorder)
     except (FormatError, ValueError) as e:
         fail(str(e))
     if output is not None:
         output.write_text(result.model_dump_json(indent=1))
+    if recorder is not None:
+        recorder.save(trace)
     for st in result.steps:
         mark = "[green]ok[/]" if st.success else f"[red]failed[/] {st.failure_reason}"
         console.print(f"  {st.primitive:6s} {mark}  ({st.sim_time:.1f} s, goal error "
@@ -245,6 +261,8 @@ def execute(
                   f"{result.sim_time / max(result.wall_time, 1e-9):.0f}x real time)", highlight=False)
     if video is not None:
         console.print(f"video: {video}")
+    if trace is not None:
+        console.print(f"trace: {trace} ({len(recorder)} ticks)")
     if not result.success:
         raise typer.Exit(1)
 

@@ -64,7 +64,7 @@ class Executor:
         self.label, self.step_index = "move_robot_to", -1
         # for the trace: forward kinematics of joint targets, and what the arm and gripper hold
         self._tcp_pose, self._arm, self._grip = tcp_pose, None, None
-        self._seen = None
+        self._seen, self._kind = None, "hold"
 
     @property
     def obs(self) -> Observation:
@@ -114,16 +114,20 @@ class Executor:
         if grip is not None:
             b.command_gripper(grip.width, grip.force)
             self._grip = grip
-        if self.trace is not None:
-            self._record(cmd.kind)
+        if arm is not None:
+            self._kind = cmd.kind
 
     def _advance(self) -> None:
+        if self.trace is not None:
+            self._record(self._kind)
+        self._kind = "hold"
         self.backend.step()
         self.io.obs = Observation.of_backend(self.backend)
 
     def _record(self, kind: str) -> None:
-        """One trace row: this tick's observation as the policy saw it (the object as last read by
-        a policy: the recorder never asks the tracker itself) and the command held from now on."""
+        """One trace row per control tick, before the step: the tick's observation as the policy saw
+        it (the object as last read by a policy: the recorder never asks the tracker itself), and
+        the commands the step applies (`kind`: whether this tick sent a new arm target)."""
         obs, nan3, nan4, nan7 = self.io.obs, [math.nan] * 3, [math.nan] * 4, [math.nan] * 7
         r = obs.robot
         self._seen = obs.object_seen or self._seen

@@ -13,7 +13,9 @@ from .formats import FormatError
 
 def execute_franka(demo: Path, scene: Path, robot: Path | None, *, plan, object_name, seed: int,
                    retarget_x: bool, push: str, push_policy, dry_run: bool, confirm: bool,
-                   output: Path | None, pose_noise: str, start_jitter: str, video, gui: bool) -> None:
+                   output: Path | None, pose_noise: str, start_jitter: str, video, gui: bool,
+                   trace=None) -> None:
+    """`trace`: the `trace.Trace` to record into (its path is the caller's to save)."""
     from rich.logging import RichHandler
 
     from .formats.robot_config import load_robot_config
@@ -50,7 +52,8 @@ def execute_franka(demo: Path, scene: Path, robot: Path | None, *, plan, object_
         result = run_robot_trial(demo, scene, cfg, object=object_name, seed=seed, retarget_x=retarget_x,
                                  push=push, plan=plan, push_policy=push_policy, dry_run_only=dry_run,
                                  confirm=ask if confirm else None,
-                                 say=lambda line: console.print(line, highlight=False, soft_wrap=True))
+                                 say=lambda line: console.print(line, highlight=False, soft_wrap=True),
+                                 trace=trace)
     except (FormatError, ValueError) as e:
         fail(str(e))
     if output is not None:

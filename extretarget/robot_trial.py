@@ -155,9 +155,10 @@ def run_robot_trial(demo: Path, scene: Path, robot: Path | RobotConfig, *, objec
                     seed: int = 0, retarget_x: bool = True, push: str = "designed",
                     plan: Path | None = None, push_policy: Path | None = None, dry_run_only: bool = False,
                     confirm: Callable[[int, object], None] | None = None,
-                    say: Callable[[str], None] = print) -> TrialResult:
+                    say: Callable[[str], None] = print, trace=None) -> TrialResult:
     """One trial of `demo` retargeted onto `scene` on the robot robot.yaml names (module docstring).
-    Bad input (files, options) raises FormatError / ValueError; everything else is a TrialResult."""
+    Bad input (files, options) raises FormatError / ValueError; everything else is a TrialResult.
+    trace: a `trace.Trace` recording every control tick (the sim's columns; true poses NaN)."""
     from .backends.franka import FrankaBackend
     from .backends.safety import SafetyStop
     from .execute import run_plan
@@ -198,7 +199,7 @@ def run_robot_trial(demo: Path, scene: Path, robot: Path | RobotConfig, *, objec
                                          else "dry run: nothing executed")
                 return result
             try:
-                run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, before_step)
+                run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, before_step, trace=trace)
             finally:
                 result.sim_time = backend.steps * backend.control_dt   # s of control ticks
     except SafetyStop as e:

@@ -79,9 +79,7 @@ class Trace:
 
     def save(self, path) -> None:
         path = Path(path)
-        suffix = path.suffix.lower()
-        if suffix not in (".npz", ".parquet"):
-            raise TraceError(f"{path}: a trace is saved as .npz or .parquet, not {suffix or 'no suffix'!r}")
+        suffix = check_trace_path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         cols = self.columns()
         meta = json.dumps(self.meta)
@@ -186,3 +184,15 @@ def _numpy(col) -> np.ndarray:
         return col.flatten().to_numpy(zero_copy_only=False).reshape(len(col), col.type.list_size)
     a = col.to_numpy(zero_copy_only=False)
     return a.astype(np.str_) if a.dtype == object else a
+
+
+def check_trace_path(path) -> str:
+    """The suffix of a trace file to be written (".npz" | ".parquet"), or a one-line TraceError: a
+    command checks it before the trial, not after minutes of running it."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".npz", ".parquet"):
+        raise TraceError(f"{path}: a trace is saved as .npz or .parquet, not {suffix or 'no suffix'!r}")
+    if suffix == ".parquet":
+        _pyarrow("saving a trace as .parquet")
+    return suffix

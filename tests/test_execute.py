@@ -89,3 +89,34 @@ def test_execute_push_policy_bad_options_exit_2_in_one_line(args, says, tmp_path
     res = CliRunner().invoke(app, ["execute", str(DEMO), str(SCENE), *args, "-o", str(out)])
     assert res.exit_code == 2 and says in " ".join(res.output.split()) and "Traceback" not in res.output, res.output
     assert not out.exists()
+
+
+def test_a_trials_trace_has_a_row_per_tick_from_the_executor(tmp_path):
+    """`run_trial(trace=)`: one row per control tick (the sim time's), labelled with the step that
+    ran it, the object as the policy saw it, and a header a viewer needs no other file for."""
+    import numpy as np
+
+    from extretarget.trace import Trace, load_trace
+
+    trace = Trace()
+    r = execute.run_trial(DEMO, SCENE, seed=3, pose_noise=(0.005, 2.0), trace=trace)
+    assert r.success, r.failure_reason
+    trace.save(tmp_path / "t.npz")
+    cols = load_trace(tmp_path / "t.npz").columns()
+    dt = 1.0 / 60.0
+    assert len(cols["t"]) == round(r.sim_time / dt)
+    assert np.allclose(np.diff(cols["t"]), dt)
+    # the steps in order, each preceded by its relocation, then the task goal's hold
+    runs = [p for i, p in enumerate(cols["primitive"]) if i == 0 or p != cols["primitive"][i - 1]]
+    assert runs == ["move_robot_to", "pivot", "move_robot_to", "grasp", "task_goal"]
+    for k, st in enumerate(r.steps):
+        assert np.sum(cols["step"] == k) * dt <= st.sim_time + 1e-9
+    # noisy observations: the observed pose is not the true one, but near it
+    err = np.linalg.norm(cols["obj_xyz"] - cols["true_obj_xyz"], axis=1)
+    assert 0.0 < np.median(err) < 0.02
+    assert set(cols["cmd_kind"]) == {"cartesian", "joint", "hold"}
+    joint = cols["cmd_kind"] == "joint"
+    assert np.isfinite(cols["cmd_q"][joint]).all() and np.isfinite(cols["cmd_xyz"][joint]).all()
+    meta = load_trace(tmp_path / "t.npz").meta
+    assert [g["primitive"] for g in meta["goals"]] == ["pivot", "grasp"] and meta["seed"] == 3
+    assert meta["scene"]["name"] and meta["robot_model"] == "panda"

@@ -18,9 +18,10 @@ ROOT = Path(__file__).resolve().parents[1] / "extretarget"
 #: units sharing a layer do not import each other. A unit is a top-level module or package of
 #: extretarget; every command-line module (`*/cli.py`, `*_cli.py`) belongs to the CLI layers.
 LAYERS: list[tuple[str, ...]] = [
-    ("geometry", "console", "hardware"),  # leaves: rigid transforms, console output, arm/hand facts
+    ("geometry", "console", "hardware", "extras"),  # leaves: rigid transforms, console output, arm/hand
+                                          # facts, optional imports
     ("robot",),                           # the arm model: kinematics, collision geometry (arrays in)
-    ("formats",),                         # pydantic models of the files (FORMATS.md)
+    ("formats", "trace"),                 # pydantic models of the files (FORMATS.md); the per-tick trace
     ("contacts",),                        # one contact requirement per file (paper IV-B)
     ("backends", "families"),             # sim / franka backends; scene families
     ("primitives", "render"),             # controllers + σ (IV-A); pictures of a sim world / a plan
