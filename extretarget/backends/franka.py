@@ -137,6 +137,7 @@ class FrankaBackend:
         self._grip_pending_load = False
         self._load = 0.0
         self._last_seen: PoseSample | None = None
+        self._newest_seen = True          # whether the newest message saw the object
         self._stopped = False
         self.steps = 0
 
@@ -235,6 +236,8 @@ class FrankaBackend:
 
     def _poll_poses(self) -> None:
         s = self.poses.latest()
+        if s is not None:
+            self._newest_seen = s.seen
         if s is not None and s.seen and (self._last_seen is None or s.t > self._last_seen.t):
             self._last_seen = s
 
@@ -255,6 +258,12 @@ class FrankaBackend:
     def observe_object(self) -> pin.SE3:
         self._watch()
         return self._last_seen.X
+
+    def object_status(self) -> tuple[bool, float]:
+        """(seen, age) of the pose `observe_object` gave: whether the newest message saw the object
+        (a `seen: false` one leaves the last seen pose in use), and the time since its capture (s,
+        on the publisher's clock as stamped)."""
+        return self._newest_seen, _time.time() - self._last_seen.t
 
     # ------------------------------------------------------------------------------ commands
     def command_joint(self, q_target: Sequence[float], stiffness: Sequence[float] | None = None) -> None:
