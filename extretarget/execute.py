@@ -6,9 +6,13 @@
         q   = retarget_q(σ_i^q, x)                    (re-solved online from what is seen)
         move_robot_to(q)                              (home -> pre-contact waypoint -> contact)
         run π_σi until x ∈ G_i or its time limit      (the primitive's own success check)
-        withdraw
+        withdraw                                      (not before a primitive that keeps the contact)
     success = the scene's task goal 𝒢 (FORMATS.md `goal`) on the true object pose
               (on a robot, which has none: on the observed pose; `judged_pose`)
+
+`Executor` is the one control loop under all of it: each tick it observes the backend, lets the
+running policy (a primitive's π_σ, `primitives.policy.Policy`) or motion (relocation, withdrawal)
+act on that observation, sends the command and steps the backend; `--trace` records those ticks.
 
 Every outcome is a `formats.TrialResult`: infeasible plans, unreachable goals, an object knocked off
 the table or a primitive that times out give `success: false` with the reason and the failing
