@@ -186,3 +186,17 @@ def test_primitive_labels_are_the_registry():
     from extretarget.primitives import BUILT_IN
 
     assert tuple(BUILT_IN) == PRIMITIVE_LABELS
+
+
+def test_primitives_never_step_a_backend():
+    """A policy acts one tick at a time: only the executor advances a backend (no `.step(` call in
+    extretarget/primitives/, comments and docstrings aside)."""
+    import io
+    import tokenize
+
+    for path in sorted((ROOT / "primitives").rglob("*.py")):
+        tokens = [t for t in tokenize.generate_tokens(io.StringIO(path.read_text()).readline)
+                  if t.type not in (tokenize.COMMENT, tokenize.STRING, tokenize.NL, tokenize.NEWLINE)]
+        for a, b, c in zip(tokens, tokens[1:], tokens[2:]):
+            assert not (a.string == "." and b.string == "step" and c.string == "("), \
+                f"{path.relative_to(ROOT.parent)}:{b.start[0]}: a primitive steps a backend"
