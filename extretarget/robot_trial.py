@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from .formats import Scene, TrialResult, load_demo, load_plan, load_scene
+from .hardware import GRIP_FORCE
 from .formats.robot_config import RobotConfig, load_robot_config
 
 log = logging.getLogger(__name__)
@@ -45,8 +46,8 @@ class Motion:
 
 @dataclass
 class DryRunBackend:
-    """A kinematic stand-in that the motion helpers (move_robot_to, move_joints, servo, retreat)
-    drive instead of the robot: every target is checked by the robot backend's limits and then
+    """A kinematic stand-in that the executor drives the motion coroutines (move_robot_to,
+    move_joints, servo, retreat) on instead of the robot: every target is checked by the robot backend's limits and then
     reached at once; nothing is sent. Setpoints are grouped into motions (each helper starts from
     rest, so a zero-length setpoint step starts a new one)."""
 
@@ -99,7 +100,7 @@ class DryRunBackend:
                      np.round(X_WE_target.translation, 4).tolist())
         self._X = X_WE_target.copy()
 
-    def command_gripper(self, width: float, force: float = 40.0) -> None:
+    def command_gripper(self, width: float, force: float = GRIP_FORCE) -> None:
         if abs(width - self._width) > 1e-4:
             self.motions.append(Motion("gripper", [round(self._width, 4)], [round(float(width), 4)], 0.0))
             self._width = float(width)
@@ -114,19 +115,20 @@ def dry_run(backend, scene: Scene, plan, seed: int, say: Callable[[str], None]) 
     on the moving object, are not run), each checked by the limits; the robot's joints are read
     before and after to show that nothing moved."""
     from .backends.safety import SafetyStop
-    from .execute import on_ground, relocate
+    from .execute import Executor, on_ground, relocate
     from .primitives.base import observe_mean, retreat
     from .retarget.robot_ik import RobotIK
 
     q_before = np.asarray(backend.robot.state.q, dtype=float)
     dry = DryRunBackend(backend)
+    ex = Executor(dry)
     ik = RobotIK(scene)
     refused = None
     for i, step in enumerate(plan.steps):
-        X = on_ground(observe_mean(dry) if i == 0 else step.start.X, scene)
+        X = on_ground(ex.drive(observe_mean(ex.io)) if i == 0 else step.start.X, scene)
         n = len(dry.motions)
         try:
-            relocate(dry, ik, step, X, seed, scene.robot.home_q)
+            relocate(ex, ik, step, X, seed, scene.robot.home_q)
         except SafetyStop as e:
             refused = e.reason
         for m in dry.motions[n:]:
@@ -138,7 +140,7 @@ def dry_run(backend, scene: Scene, plan, seed: int, say: Callable[[str], None]) 
             break
         if step.primitive != "grasp":
             n = len(dry.motions)
-            retreat(dry, up=0.05)
+            ex.drive(retreat(ex.io, up=0.05))
             for m in dry.motions[n:]:
                 say(f"  step {i + 1} retreat:       {m.kind:9s} {m.start} -> {m.end}")
     q_after = np.asarray(backend.robot.state.q, dtype=float)
@@ -153,9 +155,10 @@ def run_robot_trial(demo: Path, scene: Path, robot: Path | RobotConfig, *, objec
                     seed: int = 0, retarget_x: bool = True, push: str = "designed",
                     plan: Path | None = None, push_policy: Path | None = None, dry_run_only: bool = False,
                     confirm: Callable[[int, object], None] | None = None,
-                    say: Callable[[str], None] = print) -> TrialResult:
+                    say: Callable[[str], None] = print, trace=None) -> TrialResult:
     """One trial of `demo` retargeted onto `scene` on the robot robot.yaml names (module docstring).
-    Bad input (files, options) raises FormatError / ValueError; everything else is a TrialResult."""
+    Bad input (files, options) raises FormatError / ValueError; everything else is a TrialResult.
+    trace: a `trace.Trace` recording every control tick (the sim's columns; true poses NaN)."""
     from .backends.franka import FrankaBackend
     from .backends.safety import SafetyStop
     from .execute import run_plan
@@ -196,7 +199,7 @@ def run_robot_trial(demo: Path, scene: Path, robot: Path | RobotConfig, *, objec
                                          else "dry run: nothing executed")
                 return result
             try:
-                run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, before_step)
+                run_plan(backend, scene_m, plan_m, seed, result, push, push_policy, before_step, trace=trace)
             finally:
                 result.sim_time = backend.steps * backend.control_dt   # s of control ticks
     except SafetyStop as e:

@@ -98,7 +98,7 @@ def synthetic_dataset(tmp_path_factory):
         cams = Cameras(("front",), 10, (32, 24))
         n_frames = len(range(0, n, 6))
         cams.frames["front"] = _frames_for(n_frames, shade=i)
-        result = TrialResult(scene="s", demo="d", object=f"obj{i}", seed=i, success=i != 1,
+        result = TrialResult(scene="s", demo="d", task="grasping", object=f"obj{i}", seed=i, success=i != 1,
                              failure_reason=None if i != 1 else "grasp: slipped")
         d = root / "episodes" / f"obj{i}-{i}"
         save_episode(d, trace, result, 10, cams)

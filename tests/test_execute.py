@@ -1,5 +1,6 @@
 """Algorithm 1 end to end on the sim backend, and its failure paths (failed trials, not crashes)."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -41,13 +42,11 @@ def test_object_knocked_off_is_a_failed_trial(monkeypatch):
     import pinocchio as pin
     from dataclasses import replace
 
-    def flinging_controller():
-        def run(backend, task):
-            backend.set_object_pose(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.03])))
-            backend.step()
-        return run
+    def fling(ex, *args):       # the world flings the object 3 m away as the pivot's relocation starts
+        ex.backend.set_object_pose(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.03])))
+        ex.drive(execute.hold(ex.io, 0.02))
 
-    monkeypatch.setitem(REGISTRY, "pivot", replace(REGISTRY["pivot"], controller=flinging_controller))
+    monkeypatch.setattr(execute, "relocate", fling)
     r = execute.run_trial(DEMO, SCENE)
     assert not r.success and r.failed_primitive == "pivot"
     assert "knocked off" in r.failure_reason
@@ -65,7 +64,7 @@ def test_unreachable_goal_fails_the_primitive(tmp_path, monkeypatch):
     plan.steps[0].goal.xyz = [0.3, 1.6, 0.03]          # 1.6 m to the side: out of reach
     path = tmp_path / "plan.yaml"
     dump_yaml(to_yaml_dict(plan), path)
-    monkeypatch.setitem(execute.TIME_LIMITS, "push", 5.0)
+    monkeypatch.setitem(REGISTRY, "push", replace(REGISTRY["push"], time_limit=5.0))
     r = execute.run_trial(demo, scene, plan=path)
     assert not r.success and r.failed_primitive == "push"
     assert "did not reach" in r.failure_reason
@@ -90,3 +89,34 @@ def test_execute_push_policy_bad_options_exit_2_in_one_line(args, says, tmp_path
     res = CliRunner().invoke(app, ["execute", str(DEMO), str(SCENE), *args, "-o", str(out)])
     assert res.exit_code == 2 and says in " ".join(res.output.split()) and "Traceback" not in res.output, res.output
     assert not out.exists()
+
+
+def test_a_trials_trace_has_a_row_per_tick_from_the_executor(tmp_path):
+    """`run_trial(trace=)`: one row per control tick (the sim time's), labelled with the step that
+    ran it, the object as the policy saw it, and a header a viewer needs no other file for."""
+    import numpy as np
+
+    from extretarget.trace import Trace, load_trace
+
+    trace = Trace()
+    r = execute.run_trial(DEMO, SCENE, seed=3, pose_noise=(0.005, 2.0), trace=trace)
+    assert r.success, r.failure_reason
+    trace.save(tmp_path / "t.npz")
+    cols = load_trace(tmp_path / "t.npz").columns()
+    dt = 1.0 / 60.0
+    assert len(cols["t"]) == round(r.sim_time / dt)
+    assert np.allclose(np.diff(cols["t"]), dt)
+    # the steps in order, each preceded by its relocation, then the task goal's hold
+    runs = [p for i, p in enumerate(cols["primitive"]) if i == 0 or p != cols["primitive"][i - 1]]
+    assert runs == ["move_robot_to", "pivot", "move_robot_to", "grasp", "task_goal"]
+    for k, st in enumerate(r.steps):
+        assert np.sum(cols["step"] == k) * dt <= st.sim_time + 1e-9
+    # noisy observations: the observed pose is not the true one, but near it
+    err = np.linalg.norm(cols["obj_xyz"] - cols["true_obj_xyz"], axis=1)
+    assert 0.0 < np.median(err) < 0.02
+    assert set(cols["cmd_kind"]) == {"cartesian", "joint", "hold"}
+    joint = cols["cmd_kind"] == "joint"
+    assert np.isfinite(cols["cmd_q"][joint]).all() and np.isfinite(cols["cmd_xyz"][joint]).all()
+    meta = load_trace(tmp_path / "t.npz").meta
+    assert [g["primitive"] for g in meta["goals"]] == ["pivot", "grasp"] and meta["seed"] == 3
+    assert meta["scene"]["name"] and meta["robot_model"] == "panda"

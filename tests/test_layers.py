@@ -18,17 +18,20 @@ ROOT = Path(__file__).resolve().parents[1] / "extretarget"
 #: units sharing a layer do not import each other. A unit is a top-level module or package of
 #: extretarget; every command-line module (`*/cli.py`, `*_cli.py`) belongs to the CLI layers.
 LAYERS: list[tuple[str, ...]] = [
-    ("geometry", "console", "hardware"),  # leaves: rigid transforms, console output, arm/hand facts
+    ("geometry", "console", "hardware", "extras"),  # leaves: rigid transforms, console output, arm/hand
+                                          # facts, optional imports
     ("robot",),                           # the arm model: kinematics, collision geometry (arrays in)
-    ("formats",),                         # pydantic models of the files (FORMATS.md)
+    ("formats", "trace"),                 # pydantic models of the files (FORMATS.md); the per-tick trace
     ("contacts",),                        # one contact requirement per file (paper IV-B)
     ("backends", "families"),             # sim / franka backends; scene families
     ("primitives", "render"),             # controllers + σ (IV-A); pictures of a sim world / a plan
     ("retarget",),                        # remap_x, retarget_x, retarget_q, the plan (IV-C)
     ("execute",),                         # Algorithm 1 (IV-E)
     ("robot_trial", "demos", "report"),   # a real-robot trial; demonstrations (IV-D); trial runner, tables
-    ("robot_sim", "perception"),          # robot-sim trials; pose tracking from video
-    ("learn",),                           # training only: environments, PPO, the training loop
+    ("robot_sim", "perception", "dataset"),  # robot-sim trials; pose tracking from video; LeRobot
+                                          # datasets of suite trials (generate, replay)
+    ("learn", "view"),                    # training only: environments, PPO, the training loop;
+                                          # a trace or dataset episode in rerun
     ("evaluate",),                        # suites and benchmarks (learned_push runs the training envs)
     ("subcli",),                          # the sub-commands' CLIs
     ("cli",),                             # the main Typer app that registers them
@@ -182,6 +185,20 @@ def test_the_check_can_fail(tmp_path):
 def test_primitive_labels_are_the_registry():
     """formats validates primitive labels without importing the primitives (it sits below them)."""
     from extretarget.formats.models import PRIMITIVE_LABELS
-    from extretarget.primitives import REGISTRY
+    from extretarget.primitives import BUILT_IN
 
-    assert tuple(REGISTRY) == PRIMITIVE_LABELS
+    assert tuple(BUILT_IN) == PRIMITIVE_LABELS
+
+
+def test_primitives_never_step_a_backend():
+    """A policy acts one tick at a time: only the executor advances a backend (no `.step(` call in
+    extretarget/primitives/, comments and docstrings aside)."""
+    import io
+    import tokenize
+
+    for path in sorted((ROOT / "primitives").rglob("*.py")):
+        tokens = [t for t in tokenize.generate_tokens(io.StringIO(path.read_text()).readline)
+                  if t.type not in (tokenize.COMMENT, tokenize.STRING, tokenize.NL, tokenize.NEWLINE)]
+        for a, b, c in zip(tokens, tokens[1:], tokens[2:]):
+            assert not (a.string == "." and b.string == "step" and c.string == "("), \
+                f"{path.relative_to(ROOT.parent)}:{b.start[0]}: a primitive steps a backend"

@@ -70,7 +70,7 @@ def test_view_of_a_dataset_episode(tmp_path):
     kept = []
     for i, tr in enumerate(traces):
         d = tmp_path / "ds" / "episodes" / f"o-{i}"
-        save_episode(d, tr, TrialResult(scene="s", demo="d", object="o", seed=i, success=True), 10, None)
+        save_episode(d, tr, TrialResult(scene="s", demo="d", task="grasping", object="o", seed=i, success=True), 10, None)
         kept.append((d, {"key": str(i), "trial_index": i}))
     write_dataset(tmp_path / "ds", kept, fps=10)
     view(tmp_path / "ds", episode=1, save=tmp_path / "ep.rrd")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..hardware import MAX_WIDTH
 from ..trace import Trace
 
 RELOCATING = "move_robot_to"     # the trace's primitive while relocating (step -1)
@@ -55,13 +56,19 @@ def episode_frames(trace: Trace, fps: int) -> dict[str, np.ndarray]:
         "observation.object_pose": np.column_stack([c["obj_xyz"][rows], c["obj_quat_xyzw"][rows]]),
         "action": np.column_stack([c["cmd_xyz"][rows], c["cmd_quat_xyzw"][rows], c["cmd_width"][rows]]),
     }
-    # Before the tracker's first report (the first tick) there is no observed pose: those frames
-    # get the first one reported, so no NaN reaches a learner's normalisation.
+    # No NaN reaches a learner's normalisation. Before the tracker's first report there is no
+    # observed pose: those frames get the first one reported. Before the first arm command the
+    # arm holds where it was reset (the action: its measured TCP pose), before the first gripper
+    # command the hand is open as reset left it (MAX_WIDTH).
     pose = frames["observation.object_pose"]
     seen = ~np.isnan(pose).any(axis=1)
     if seen.any() and not seen.all():
         first = int(np.argmax(seen))
         pose[:first] = pose[first]
+    action = frames["action"]
+    no_arm = np.isnan(action[:, :7]).any(axis=1)
+    action[no_arm, :7] = frames["observation.ee_pose"][no_arm]
+    action[np.isnan(action[:, 7]), 7] = MAX_WIDTH
     frames = {k: v.astype(np.float32) for k, v in frames.items()}
     frames["step_index"] = step.astype(np.int64)
     frames["primitive"] = c["primitive"][rows].astype(str)

@@ -60,7 +60,17 @@ def record_episode(demo, scene, *, recording: Recording, **trial) -> TrialResult
 
     trace = Trace()
     cams = Cameras(recording.cameras, recording.fps, recording.image_size) if recording.cameras else None
-    result = run_trial(demo, scene, trace=trace, attach=None if cams is None else cams.attach, **trial)
+
+    def attach(backend) -> None:
+        # what the executor's header (execute.trace_header) leaves out and a replay needs to
+        # rebuild the same world; the control period the frames are taken at
+        trace.meta.update(control_dt=backend.control_dt, perturb=None if backend.perturb.nominal else
+                          backend.perturb.as_dict(), pose_noise=[backend.pose_noise[0],
+                                                                 math.degrees(backend.pose_noise[1])])
+        if cams is not None:
+            cams.attach(backend)
+
+    result = run_trial(demo, scene, trace=trace, attach=attach, **trial)
     if len(trace):      # an infeasible plan never moves the robot: no frames to keep
         save_episode(episode_dir(recording.out, result.object, result.seed), trace, result, recording.fps, cams)
     return result
@@ -81,7 +91,7 @@ def save_episode(directory: Path, trace: Trace, result: TrialResult, fps: int, c
     m = trace.meta
     episode = {"object": result.object, "seed": result.seed, "success": result.success,
                "failure_reason": result.failure_reason, "failed_primitive": result.failed_primitive,
-               "demo": m["demo"], "primitives": m["primitives"], "scene": m["scene"], "perturb": m["perturb"],
+               "demo": result.task, "primitives": m["primitives"], "scene": m["scene"], "perturb": m["perturb"],
                "goals": m["goals"], "contacts": m["contacts"],
                "final_object_pose": np.concatenate([c["true_obj_xyz"][-1], c["true_obj_quat_xyzw"][-1]]).tolist()}
     (tmp / EPISODE_FILE).write_text(json.dumps(episode))
@@ -304,7 +314,7 @@ def replay_trace(trace: Trace) -> np.ndarray:
                 replayed = np.concatenate(geometry.xyz_quat(world.object_pose()))
             _command(world, c, i)
             g = (float(c["cmd_width"][i]), float(c["cmd_force"][i]))
-            if g != gripper:
+            if g != gripper and not math.isnan(g[0]):    # NaN: no gripper command yet
                 world.command_gripper(*g)
                 gripper = g
             world.step()
@@ -312,25 +322,21 @@ def replay_trace(trace: Trace) -> np.ndarray:
 
 
 def _command(world, c: dict, i: int) -> None:
-    """Tick i's arm command, with the impedance it ran with when the trace has it (a stiffness is
-    passed only when it differs from the law's: setting one re-tunes the damping, which the
-    original run did only when it changed)."""
-    stiff = c["cmd_stiffness"][i] if "cmd_stiffness" in c else None
-    if c["cmd_kind"][i] == "hold":          # the law and its target stay as they are
+    """Tick i's arm command, sent as the executor sent it: only on ticks that sent one (cmd_kind
+    "hold": the law keeps its target), with the stiffness and posture it was given (the trace's
+    optional cmd_stiffness, cmd_q_null, cmd_R; without them the backend's own and the target's
+    quaternion)."""
+    kind = c["cmd_kind"][i]
+    if kind == "hold":
         return
-    if c["cmd_kind"][i] == "joint":
-        world.command_joint(c["cmd_q"][i])
-        k = None if stiff is None else stiff[:7]
-    else:
-        q_null = c["cmd_q_null"][i] if "cmd_q_null" in c else None
-        q_null = None if q_null is None or np.isnan(q_null).any() else q_null
-        R = c["cmd_R"][i] if "cmd_R" in c else None
-        X = geometry.se3(c["cmd_xyz"][i], c["cmd_quat_xyzw"][i]) if R is None else pin.SE3(R.reshape(3, 3), c["cmd_xyz"][i])
-        world.command_cartesian(X, q_null=q_null)
-        k = None if stiff is None else stiff[:6]
-    law = world._law
-    if k is not None and not np.array_equal(np.asarray(law.stiffness), k):
-        if c["cmd_kind"][i] == "joint":
-            world.command_joint(c["cmd_q"][i], stiffness=k)
-        else:
-            world.command_cartesian(law.X_target, stiffness=k, q_null=law.q_null)
+    k = c["cmd_stiffness"][i] if "cmd_stiffness" in c else np.full(7, np.nan)
+    given = not np.isnan(k).all()
+    if kind == "joint":
+        world.command_joint(c["cmd_q"][i], stiffness=k[:7] if given else None)
+        return
+    R = c["cmd_R"][i] if "cmd_R" in c else None
+    X = (geometry.se3(c["cmd_xyz"][i], c["cmd_quat_xyzw"][i]) if R is None or np.isnan(R).any()
+         else pin.SE3(R.reshape(3, 3), c["cmd_xyz"][i]))
+    q_null = c["cmd_q_null"][i] if "cmd_q_null" in c else None
+    world.command_cartesian(X, stiffness=k[:6] if given else None,
+                            q_null=None if q_null is None or np.isnan(q_null).any() else q_null)
