@@ -23,8 +23,10 @@ SUITE = ROOT / "scenes" / "suites" / "generalization.yaml"
 def _rate(tmp_path, name: str, episodes: int, cameras: tuple) -> float:
     from extretarget.dataset.generate import generate
 
+    # $BENCH_GENERATE_OUT keeps the datasets (e.g. for the LeRobot layout tests: $EXTRETARGET_DATASET)
+    out = Path(os.environ.get("BENCH_GENERATE_OUT", tmp_path)) / name.replace(" ", "_")
     t0 = time.perf_counter()
-    s = generate(SUITE, "grasping", episodes, tmp_path / name, cameras=cameras, image_size=(128, 128),
+    s = generate(SUITE, "grasping", episodes, out, cameras=cameras, image_size=(128, 128),
                  fps=10, workers=2, progress=False)
     wall = time.perf_counter() - t0
     assert s.complete and s.episodes == episodes and not s.errors

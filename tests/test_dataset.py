@@ -131,13 +131,16 @@ def test_layout_matches_lerobot_source(dataset):
     version = module_constants(SOURCE["lerobot/datasets/lerobot_dataset.py"])["CODEBASE_VERSION"]
     assert info["codebase_version"] == version == "v3.0"
     assert set(info) >= info_keys(SOURCE["lerobot/datasets/utils.py"])
-    assert info["data_path"] == utils["DEFAULT_DATA_PATH"] and info["video_path"] == utils["DEFAULT_VIDEO_PATH"]
+    videos = [k for k, f in info["features"].items() if f["dtype"] == "video"]
+    # lerobot's create_empty_dataset_info: the video template, or None without videos
+    assert info["data_path"] == utils["DEFAULT_DATA_PATH"]
+    assert info["video_path"] == (utils["DEFAULT_VIDEO_PATH"] if videos else None)
     for name, ft in utils["DEFAULT_FEATURES"].items():
         assert info["features"][name]["dtype"] == ft["dtype"] and tuple(info["features"][name]["shape"]) == ft["shape"]
     for path in (utils["INFO_PATH"], utils["STATS_PATH"], utils["DEFAULT_TASKS_PATH"],
                  utils["DEFAULT_EPISODES_PATH"].format(chunk_index=0, file_index=0),
                  utils["DEFAULT_DATA_PATH"].format(chunk_index=0, file_index=0),
-                 utils["DEFAULT_VIDEO_PATH"].format(video_key="observation.images.front", chunk_index=0, file_index=0)):
+                 *(utils["DEFAULT_VIDEO_PATH"].format(video_key=k, chunk_index=0, file_index=0) for k in videos)):
         assert (root / path).is_file(), path
     assert json.loads((root / utils["INFO_PATH"]).read_text()) == info
 

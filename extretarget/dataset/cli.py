@@ -77,10 +77,13 @@ def _replay(root: Path, episodes: list[int]) -> None:
         results = replay(root, episodes)
     except (FormatError, ValueError) as e:
         fail(str(e))
+    near = sum(r.pos_err <= 0.01 for r in results)
     for k, r in zip(episodes, results):
         console.print(f"episode {k}: final object pose {_pose(r.replayed)} replayed, {_pose(r.recorded)} "
                       f"recorded: {r.pos_err * 100:.2f} cm, {r.rot_err_deg:.2f} deg apart ({r.ticks} ticks)",
                       highlight=False)
+    console.print(f"{near} of {len(results)} replays end within 1 cm of the recorded final pose "
+                  f"(largest difference {max(r.pos_err for r in results) * 100:.2g} cm)", highlight=False)
 
 
 def _pose(p) -> str:
