@@ -37,7 +37,6 @@ from .lerobot import EPISODE_FILE, FRAMES_FILE, TRACE_FILE, write_dataset
 
 EPISODES_DIR = "episodes"
 CONFIG_FILE = "generate.json"
-CONTROL_DT = 1.0 / 60.0      # the sim backend's control period (Physics: 60 Hz), for checking --fps early
 
 
 @dataclass(frozen=True)
@@ -152,7 +151,10 @@ def generate(suite_path, cell: str, episodes: int, out, *, fps: int = 10, camera
         raise ValueError(f"--episodes {episodes}: must be at least 1")
     if workers < 1:
         raise ValueError(f"--workers {workers}: must be at least 1")
-    check_fps(fps, CONTROL_DT)
+    from ..backends.sim import Physics
+
+    physics = Physics()
+    check_fps(fps, physics.substeps * physics.dt)     # the sim's control period, before any trial
     budget = max_trials if max_trials is not None else 3 * episodes + 10
     if budget < episodes:
         raise ValueError(f"--max-trials {budget}: fewer than the {episodes} episodes asked for")
@@ -166,6 +168,8 @@ def generate(suite_path, cell: str, episodes: int, out, *, fps: int = 10, camera
     lock = runner._lock(out)
     try:
         _check_config(out, config)
+        for stale in (out / EPISODES_DIR).glob("*.tmp"):   # a killed run's half-written episodes
+            shutil.rmtree(stale, ignore_errors=True)
         records, _ = runner.read_records(out / runner.TRIALS_FILE, repair=True)
         planned = {t.key for t in plan.trials}
         done = {r["key"]: r for r in records if r.get("key") in planned}
