@@ -116,7 +116,7 @@ def encode_video(frames: list[np.ndarray], path: Path, fps: int) -> None:
     av = import_extra("av", "dataset", "writing videos")
     h, w = frames[0].shape[:2]
     with av.open(str(path), "w") as out:
-        # lerobot's g and crf; preset veryfast: a third of libx264's default encoding time at this size
+        # lerobot's g and crf; preset veryfast: half libx264's default (medium) encoding time at 128x128
         stream = out.add_stream(CODEC, fps, options={"g": str(GOP), "crf": str(CRF), "preset": "veryfast"})
         stream.pix_fmt, stream.width, stream.height = PIX_FMT, w, h
         for img in frames:
