@@ -3,6 +3,8 @@
     x̃_i       = motion_i(G_{i-1}), G_0 = x_0     (remap_x; see remap.py for why G_{i-1}, not x̃_{i-1})
     G_i       = retarget_x(σ_i^x ∪ σ_{i+1}^x, x̃_i)        i = 1..N-1   (x̃_i itself with --no-retarget-x)
     G_N       = the task goal 𝒢
+    G_i       = x̃_i   where primitive i+1 starts from primitive i's hand contact (it holds the object:
+                        the switch is not at a freestanding state, no σ^x applies to retarget onto)
     q_i       = retarget_q(σ_i^q, start of step i)
 """
 
@@ -125,8 +127,11 @@ class Retargeter:
         contacts: list[list[str]] = []
         restarts = 0
         for i in range(1, N + 1):
-            names = list(REGISTRY[prims[i - 1]].object_env)
-            if i < N:
+            # a switch into a primitive that keeps the hand contact (e.g. place after grasp) has the
+            # object in the hand, touching nothing of the environment
+            held = i < N and REGISTRY[prims[i]].from_previous_contact
+            names = [] if held else list(REGISTRY[prims[i - 1]].object_env)
+            if i < N and not held:
                 names += [n for n in REGISTRY[prims[i]].object_env if n not in names]
             contacts.append(names)
             X_guess = apply_motion(starts[-1], motions[i - 1])
@@ -147,7 +152,7 @@ class Retargeter:
                     if retarget_x and overlap > 1e-3:
                         raise Infeasible(N, prims[-1], "clearance", overlap * 1e3,
                                          what="the task goal overlaps the environment")
-            elif retarget_x:
+            elif retarget_x and not held:
                 r = self.object_ik.solve(names, X_guess, seed=seed)
                 restarts += r.restarts
                 if not r.success:
