@@ -55,6 +55,22 @@ def yaw_between(R_from: np.ndarray, R_to: np.ndarray) -> float:
     return math.atan2(D[1, 0] - D[0, 1], D[0, 0] + D[1, 1])
 
 
+def settled_in_hand(io, tol: float, max_time: float, window: float = 0.2) -> Coroutine:
+    """Hold the hand still until the object stops moving in it (its pose in the hand frame, averaged
+    over successive `window`s, changes by less than `tol` m), at most `max_time` s; returns the
+    last averaged object pose X_WO (the object as held now, at rest or not)."""
+    X_WO = yield from observe_mean(io, window)
+    X_EO = io.robot_state().X_WE.actInv(X_WO)
+    t0 = io.time()
+    while io.time() - t0 < max_time:
+        X_WO = yield from observe_mean(io, window)
+        X_EO_next = io.robot_state().X_WE.actInv(X_WO)
+        if np.linalg.norm(X_EO_next.translation - X_EO.translation) < tol:
+            break
+        X_EO = X_EO_next
+    return X_WO
+
+
 def lowest_below_tcp(X_WE: pin.SE3, X_WO: pin.SE3, corners_O: np.ndarray, finger_points_T: np.ndarray) -> float:
     """How far (m) the lowest point of the held object's box or of the fingers hangs below the TCP."""
     z_obj = float(np.min(geometry.transform_points(X_WO, corners_O)[:, 2]))
@@ -66,7 +82,11 @@ def lowest_below_tcp(X_WE: pin.SE3, X_WO: pin.SE3, corners_O: np.ndarray, finger
 class PlacePolicy(CoroutinePolicy):
     clearance: float = 0.03         # m the lowest held point keeps above the highest fixture top
     carry_speed: float = 0.12       # m/s: up, across and down to the hover (gently: see settle)
-    settle: float = 0.5             # s held at the hover before the object is observed again
+    settle_tol: float = 0.001       # m the object may move in the hand over a window and be at rest
+    settle_time: float = 2.0        # s at most waited for that at the hover
+    recentre: int = 6               # re-centring moves at the hover at most
+    gain: float = 0.5               # share of the object's horizontal error each of them moves
+    centred: float = 0.004          # m: the object this near G_i horizontally needs no move
     hover: float = 0.03             # m above resting where the guarded descent starts
     lower_speed: float = 0.02       # m/s of the guarded descent: slow, the object lands, not drops
     press: float = 0.01             # m the descent may go below resting before it counts as lost
@@ -117,38 +137,45 @@ class PlacePolicy(CoroutinePolicy):
             if not (yield from servo(io, X, tol=0.01, speed=self.carry_speed, q_null=task.posture)):
                 return Outcome(False, f"place: the hand did not reach {name}")
 
-        # 4. let the object come to rest in the fingers (stopping a carry can make it creep along
-        # the pads by centimetres in the half second after), then re-centre on what is seen now
-        yield from hold(io, self.settle)
-        X_WO = yield from observe_mean(io, 0.2)
-        X_WE = io.robot_state().X_WE
-        X_EO_now = X_WE.actInv(X_WO)
-        slip = float(np.linalg.norm(X_EO_now.translation - X_EO.translation))
-        if slip > MAX_SLIP or io.robot_state().width < EMPTY_WIDTH:
-            return Outcome(False, f"place: the object moved {slip * 100:.1f} cm in the hand during the "
-                                  f"carry (lost it)", {"slip_m": slip})
+        # 4. at the hover: let the object come to rest in the fingers, then move the hand toward
+        # putting the object over G_i. The object does not follow the hand rigidly: it creeps
+        # along the pads after a carry stops, and a sideways move of the hand can slide it by up
+        # to twice that move (seen in simulation). So this is a feedback loop on the observed
+        # object: each move is `gain` of the error, which converges for any slide factor below
+        # 2 / gain, until the object's horizontal error is within `centred`.
+        for _ in range(self.recentre):
+            X_WO = yield from settled_in_hand(io, self.settle_tol, self.settle_time)
+            X_WE = io.robot_state().X_WE
+            X_EO_now = X_WE.actInv(X_WO)
+            slip = float(np.linalg.norm(X_EO_now.translation - X_EO.translation))
+            if slip > MAX_SLIP or io.robot_state().width < EMPTY_WIDTH:
+                return Outcome(False, f"place: the object moved {slip * 100:.1f} cm in the hand during "
+                                      f"the carry (lost it)", {"slip_m": slip})
+            error_xy = goal.X.translation[:2] - X_WO.translation[:2]
+            if np.linalg.norm(error_xy) < self.centred:
+                break
+            X_place = tcp_for(X_WE, X_EO_now)
+            step = pin.SE3(X_place.rotation, np.r_[X_WE.translation[:2] + self.gain * error_xy, X_WE.translation[2]])
+            yield from servo(io, step, tol=0.002, speed=0.03, max_time=1.0, q_null=task.posture)
+        # straight down from where the hand is now: the height and turn as the object is held now
         X_place = tcp_for(X_WE, X_EO_now)
-        X_hover = pin.SE3(X_place.rotation, X_place.translation + [0.0, 0.0, self.hover])
-        yield from servo(io, X_hover, tol=0.004, speed=0.05, max_time=1.0, q_null=task.posture)
+        X_hover = pin.SE3(X_place.rotation, np.r_[io.robot_state().X_WE.translation[:2],
+                                                  X_place.translation[2] + self.hover])
 
-        # 5. guarded descent: the TCP target goes down at lower_speed toward `press` below resting,
-        # its xy kept where the object as held now (smoothed observation) sits over G_i, so that a
-        # creep in the fingers is corrected on the way down; it stops where the observed object's
-        # lowest corner reaches the ground, or where the hand lags its target (the object already
-        # stands on the ground and holds the hand up)
+        # 5. guarded descent, straight down: the TCP target goes down at lower_speed toward `press`
+        # below resting; it stops where the (smoothed) observed object's lowest corner reaches the
+        # ground, or where the hand lags its target (the object stands on the ground, holding the
+        # hand up)
         seen = PoseFilter()
-        g_xy = goal.X.translation[:2]
         z0, t0 = X_hover.translation[2], io.time()
         z_end = X_place.translation[2] - self.press
-        landed, X_seen = None, seen(io)
+        xy = X_hover.translation[:2]
+        landed = None
         while landed is None:
-            p_WE = io.robot_state().X_WE.translation
             z = max(z_end, z0 - self.lower_speed * (io.time() - t0))
-            io.command_cartesian(pin.SE3(X_place.rotation, np.r_[g_xy + p_WE[:2] - X_seen.translation[:2], z]),
-                                 q_null=task.posture)
+            io.command_cartesian(pin.SE3(X_place.rotation, np.r_[xy, z]), q_null=task.posture)
             yield
-            X_seen = seen(io)
-            bottom = float(np.min(geometry.transform_points(X_seen, corners)[:, 2]))
+            bottom = float(np.min(geometry.transform_points(seen(io), corners)[:, 2]))
             lag = io.robot_state().X_WE.translation[2] - z
             if bottom < self.touch:
                 landed = "touched"
@@ -181,6 +208,6 @@ PLACE = Primitive(
     robot_object="grasp",
     policy=PlacePolicy,
     description="Carry the grasped object to G_i and set it down on the ground",
-    time_limit=20.0,
+    time_limit=30.0,                # s: the carry, up to 6 re-centrings of ~1.5 s, down, release
     from_previous_contact=True,
 )
