@@ -250,14 +250,12 @@ def test_pivot_follows_the_trammel_arc_up_to_upright_then_withdraws_and_succeeds
         # fingers' thin side toward the wall, hand pointing down; the pivot's stiffness
         assert np.allclose(c.X_WE.rotation, base.hand_down(-n))
         assert np.allclose(c.stiffness, CARTESIAN_STIFFNESS)
-    # while pivoting every target lies ahead of the face along the arc: higher than the face centre
-    # (lifting it) and pressed into it (toward the wall)
+    # carried up the arc (test_pivot_targets_lead_the_face_along_the_arc checks each target), then
+    # the retreat from where the pivot stopped: 6 cm up and 6 cm back from the wall, its last target
     heights = [c.X_WE.translation[2] for _, c in carts]
-    # the last command is the retreat: up 6 cm and back 6 cm from where the pivot stopped
-    i_stop = max(k for k, (_, c) in enumerate(carts) if abs(c.X_WE.translation[0] - carts[-1][1].X_WE.translation[0]) > 0.05)
-    stop, last = carts[i_stop][1].X_WE.translation, carts[-1][1].X_WE.translation
-    assert last[2] > stop[2] + 0.03 and last[0] < stop[0] - 0.03
-    assert max(heights) > geo.face_point(task.scene.initial_pose.X)[2] + 0.1     # carried up the arc
+    last = carts[-1][1].X_WE.translation
+    assert any(np.allclose(last - c.X_WE.translation, 0.06 * n + [0.0, 0.0, 0.06]) for _, c in carts)
+    assert max(heights) > geo.face_point(task.scene.initial_pose.X)[2] + 0.1
 
 
 def test_pivot_targets_lead_the_face_along_the_arc():
@@ -303,3 +301,340 @@ def test_pivot_without_a_wall_fails_at_once():
     world = FakeWorld(pin.SE3(DOWN, np.array([0.5, 0.0, 0.1])), scene.initial_pose.X)
     status = world.run(PivotPolicy(), Task(goal=_goal([0.6, 0, 0.1]), scene=scene))
     assert status.reason == "pivot needs a wall (contact requirement 'wall')" and len(world.log) == 1
+
+
+# ------------------------------------------------------------------------------------------ pull
+CRACKER_FLAT = {"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]}        # 15.8 x 21 x 6 cm, lying flat
+
+
+def _pull_world(drags: bool, presses: bool = True):
+    """The top contact: closed fingers 5 mm over the top face, 5 cm from its centre on the side away
+    from G_i (room to slide 8 cm over it toward G_i). Fingers below the top face
+    press on it with 1500 N/m; pressed, the object is dragged along with them if `drags`."""
+    from extretarget.primitives.pull import PullPolicy
+
+    scene = _scene("cracker", CRACKER_FLAT)
+    top = 0.06
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.55, 0.0, top + 0.005])), scene.initial_pose.X)
+    last = {"xy": world.X_WE.translation[:2].copy()}
+
+    def script(w: FakeWorld):
+        tcp = w.X_WE.translation
+        over = np.all(np.abs(w.X_WO.actInv(tcp)[:2]) < [0.079, 0.105])
+        w.forces["object"] = 1500.0 * max(0.0, top - tcp[2]) if (over and presses) else 0.0
+        if drags and w.forces["object"] > 0.5:
+            w.X_WO.translation[:2] += tcp[:2] - last["xy"]
+        last["xy"] = tcp[:2].copy()
+
+    world.script = script
+    task = Task(goal=_goal([0.44, 0.0, 0.03]), scene=scene, robot_q=np.r_[HOME, 0.0], time_limit=20.0)
+    return world, PullPolicy(), task
+
+
+def test_pull_presses_down_drags_the_object_to_the_goal_and_lets_go():
+    world, policy, task = _pull_world(drags=True)
+    status = world.run(policy, task)
+    _ran_then(world, "succeeded")
+    assert status.detail["pos_err"] < 0.02
+    assert world.grippers()[0][1] == 0.0                        # fingers closed on the top face
+    carts = world.cartesian()
+    K = np.array([1500.0] * 3 + [80.0] * 3)
+    assert all(np.allclose(c.stiffness, K) for _, c in carts[:-20])
+    # the press: down at 3 cm/s until the fingers feel 2 N (1.3 mm into the top face)
+    i_touch = next(k for k, (t, _) in enumerate(world.log) if world.log[k][1].arm is not None
+                   and world.log[k][1].arm.X_WE.translation[2] < 0.06 - 2.0 / 1500.0)
+    z_contact = world.log[i_touch][1].arm.X_WE.translation[2]
+    drag = [c for _, c in carts if abs(c.X_WE.translation[2] - (z_contact - 0.015)) < 1e-9]
+    assert len(drag) > 60                                         # dragged pressing 1.5 cm in
+    xy = np.array([c.X_WE.translation[:2] for c in drag])
+    steps = np.diff(xy, axis=0)
+    assert np.all(np.linalg.norm(steps, axis=1) <= 0.05 * DT + 1e-9)   # at 5 cm/s at most
+    assert np.all(steps[:, 0] <= 1e-9) and xy[-1, 0] < xy[0, 0] - 0.04   # toward G_i (-x)
+    # let go: back up to the contact height, then retreat 6 cm up
+    assert carts[-1][1].X_WE.translation[2] == pytest.approx(z_contact + 0.06, abs=0.002)
+
+
+def test_pull_without_a_touch_fails_for_the_top_contact():
+    world, policy, task = _pull_world(drags=True, presses=False)
+    status = world.run(policy, task)
+    _ran_then(world, "failed")
+    assert status.reason == "pull: no contact with the top face (contact requirement 'top')"
+
+
+def test_pull_presses_deeper_each_slip_and_fails_when_the_object_stays_put():
+    world, policy, task = _pull_world(drags=False)
+    status = world.run(policy, task)
+    _ran_then(world, "failed")
+    assert status.reason.startswith("pull: the object stays put under the deepest press")
+    z = sorted({round(float(c.X_WE.translation[2]), 6) for _, c in world.cartesian()})
+    z_contact = max(v for v in z if v < 0.06 - 2.0 / 1500.0)
+    # 1.5 cm, then a centimetre deeper after every 2 cm the hand slid over the top, to 4 cm
+    depths = sorted(round(z_contact - v, 6) for v in z if v < z_contact - 0.005)
+    assert depths == [0.015, 0.025, 0.035, 0.04], depths
+
+
+# ---------------------------------------------------------------------------------- push, designed
+def _pusher(reach: float = 0.011):
+    """A kinematic pusher along +x: fingers at push height behind the object's -x face (within its
+    width) move it so the face stays `reach` ahead of the TCP; the first time it does is kept in
+    the world's `pushed_at`."""
+    def script(w: FakeWorld):
+        tcp = w.X_WE.translation
+        face_x = w.X_WO.translation[0] - 0.079
+        if tcp[2] < 0.06 and abs(tcp[1] - w.X_WO.translation[1]) < 0.105 and tcp[0] + reach > face_x \
+                and tcp[0] < w.X_WO.translation[0]:
+            w.X_WO.translation[0] = tcp[0] + reach + 0.079
+            w.pushed_at = getattr(w, "pushed_at", w.t)
+    return script
+
+
+def _push_task(time_limit: float = 30.0):
+    scene = _scene("cracker", {"xyz": [0.45, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
+    return scene, Task(goal=_goal([0.55, 0.0, 0.03]), scene=scene, time_limit=time_limit)
+
+
+def test_designed_push_comes_down_behind_the_face_and_pushes_it_into_the_goal():
+    from extretarget.primitives.push import PushPolicy
+
+    scene, task = _push_task()
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    status = world.run(PushPolicy(), task)
+    _ran_then(world, "succeeded")
+    assert status.detail["pos_err"] < 0.7 * 0.02
+    assert world.grippers()[0][1] == 0.0
+    carts = world.cartesian()
+    at_push = [(t, c) for t, c in carts if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
+    assert len(at_push) > 30
+    t_first = at_push[0][0]
+    # it came down from above the object (its top + 4 cm at least), behind the -x face
+    before = [c.X_WE.translation for t, c in carts if t < t_first]
+    assert max(p[2] for p in before) >= 0.06 + 0.04 - 1e-9
+    assert all(p[0] < 0.45 - 0.079 for p in before if p[2] < 0.06)
+    # pushing: the thin side of the fingers toward the face (hand x along the face normal),
+    # pointing down, at the push stiffness, the commanded point moving at most 8 cm/s
+    K = np.array([1500.0] * 3 + [60.0] * 3)
+    for _, c in at_push:
+        R = c.X_WE.rotation
+        assert np.allclose(R[:, 2], [0, 0, -1]) and abs(R[0, 0]) == pytest.approx(1.0)
+        assert np.allclose(c.stiffness, K)
+    pushing = np.array([c.X_WE.translation[0] for t, c in at_push if t >= world.pushed_at])
+    assert np.all(np.abs(np.diff(pushing)) <= 0.08 * DT + 1e-9) and pushing.max() > pushing[0] + 0.07
+    # done: off the face 2 cm horizontally, then 6 cm up
+    last = carts[-1][1].X_WE.translation
+    assert last[2] == pytest.approx(0.09, abs=0.002)
+
+
+def test_designed_push_that_cannot_move_the_object_fails_at_its_time_limit():
+    from extretarget.primitives.push import PushPolicy
+
+    scene, task = _push_task(time_limit=3.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X)
+    status = world.run(PushPolicy(), task)
+    _ran_then(world, "failed")
+    assert status.reason == "push did not reach G_i in 3 s (10.0 cm, 0 deg left)"
+
+
+# ----------------------------------------------------------------------------------- push, learned
+def _constant_network(action):
+    """A PushNetwork of the shipped policy's input layout whose output is `action` whatever it sees."""
+    from extretarget.primitives.push_learned import DEFAULT_POLICY
+    from extretarget.primitives.push_policy import PushNetwork
+
+    dim = PushNetwork.load(DEFAULT_POLICY).obs_dim
+    return PushNetwork({"W0": np.zeros((dim, 4)), "b0": np.zeros(4), "W1": np.zeros((4, 2)),
+                        "b1": np.asarray(action, dtype=float)}, np.zeros(dim), np.ones(dim))
+
+
+def test_learned_push_starts_behind_the_object_then_moves_the_tcp_at_the_networks_velocity():
+    from extretarget.primitives.push_learned import LearnedPushPolicy
+    from extretarget.primitives.push_observation import MAX_SPEED
+
+    scene, task = _push_task()
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    status = world.run(LearnedPushPolicy(_constant_network([1.0, 0.0])), task)
+    _ran_then(world, "succeeded")
+    assert world.grippers()[0][1] == 0.0
+    carts = world.cartesian()
+    at_push = [c for _, c in carts if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
+    # the start: 4 cm out from the -x face, at the push height, the fingers' thin side toward it
+    start = at_push[0].X_WE.translation
+    assert start[0] == pytest.approx(0.45 - 0.079 - 0.04, abs=1e-6) and abs(start[1]) < 1e-6
+    assert abs(at_push[0].X_WE.rotation[0, 0]) == pytest.approx(1.0)
+    # then the target advances MAX_SPEED * action (+x, the goal frame is the world's) every tick
+    xs = np.array([c.X_WE.translation[0] for c in at_push[1:]])
+    steps = np.diff(xs)
+    assert np.sum(np.isclose(steps, MAX_SPEED * DT, atol=1e-9)) > 0.8 * len(steps)
+    assert status.detail["pos_err"] < 0.02
+
+
+def test_learned_push_whose_network_pushes_away_fails_at_its_time_limit():
+    from extretarget.primitives.push_learned import LearnedPushPolicy
+
+    scene, task = _push_task(time_limit=2.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    status = world.run(LearnedPushPolicy(_constant_network([-1.0, 0.0])), task)
+    _ran_then(world, "failed")
+    assert status.reason == "learned push did not reach G_i in 2 s (10.0 cm, 0 deg left, 0 restarts)"
+    xs = [c.X_WE.translation[0] for _, c in world.cartesian() if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
+    assert xs[-1] < xs[0] - 0.05                                  # it went where the network said
+
+
+# --------------------------------------------------------------------------------- move_robot_to
+Q_PRE = HOME + np.array([0.10, 0.25, 0.0, 0.30, 0.0, -0.05, 0.0])
+Q_GOAL = HOME + np.array([0.10, 0.32, 0.0, 0.32, 0.0, -0.02, 0.0])
+
+
+def _relocation(width: float, touch_at: float | None):
+    """move_robot_to(q_goal) as a policy; the fingers feel the object once the TCP is within
+    `touch_at` m of the contact pose (None: never)."""
+    fk = arm_kinematics("panda").tcp_pose
+    X_goal = fk(Q_GOAL)
+    scene = _scene("cracker", CRACKER_FLAT)
+    world = FakeWorld(fk(HOME), scene.initial_pose.X, width=0.08)
+
+    def script(w: FakeWorld):
+        near = touch_at is not None and np.linalg.norm(w.X_WE.translation - X_goal.translation) < touch_at
+        w.forces["object"] = 5.0 if near else 0.0
+
+    world.script = script
+    policy = MotionPolicy(lambda io: base.move_robot_to(io, np.r_[Q_GOAL, width], q_pre=Q_PRE, home_q=HOME,
+                                                        scene=scene))
+    return world, policy, fk(Q_PRE), X_goal
+
+
+def test_move_robot_to_goes_home_then_to_the_waypoint_in_joint_space_then_in_along_the_approach():
+    world, policy, X_pre, X_goal = _relocation(width=0.0, touch_at=None)
+    world.run(policy, None)
+    _ran_then(world, "succeeded")
+    assert policy.value is None                                   # every waypoint reached
+    assert world.grippers()[0][1] == 0.0
+    joints = [c.arm.q for _, c in world.log if isinstance(c.arm, JointTarget)]
+    # a straight joint-space line from home to the pre-contact waypoint, ending on it
+    assert np.allclose(joints[-1], Q_PRE)
+    for q in joints:
+        s = float((q - HOME) @ (Q_PRE - HOME) / ((Q_PRE - HOME) @ (Q_PRE - HOME)))
+        assert np.allclose(q, HOME + s * (Q_PRE - HOME), atol=1e-9) and -1e-9 <= s <= 1 + 1e-9
+    # then Cartesian, on the straight line in to the contact, posture held at q_goal, slowly
+    t_joint_end = max(t for t, c in world.log if isinstance(c.arm, JointTarget))
+    line = [c for t, c in world.cartesian(t_joint_end)]
+    assert line and np.allclose(line[-1].X_WE.translation, X_goal.translation)
+    d = X_goal.translation - X_pre.translation
+    for c in line:
+        off = c.X_WE.translation - X_pre.translation
+        assert np.linalg.norm(off - (off @ d) / (d @ d) * d) < 1e-4     # (a screw motion: 2 um off)
+        assert np.allclose(c.q_null, Q_GOAL)
+    p = np.array([c.X_WE.translation for c in line])
+    assert np.max(np.linalg.norm(np.diff(p, axis=0), axis=1)) <= 1.5 * 0.08 * DT + 1e-9
+
+
+def test_move_robot_to_with_a_closed_hand_stops_on_the_object_where_it_touches():
+    world, policy, X_pre, X_goal = _relocation(width=0.0, touch_at=0.01)
+    world.run(policy, None)
+    assert policy.value is None                                   # a contact is a contact made
+    last = world.cartesian()[-1][1].X_WE.translation
+    # stopped where it touched: the first tick within 1 cm (at most one 2 mm step of the line inside)
+    assert 0.01 - 1.5 * 0.08 * DT - 1e-6 < np.linalg.norm(last - X_goal.translation) < 0.01
+
+
+def test_move_robot_to_with_an_open_hand_backs_off_reopens_and_reports_the_finger_on_the_object():
+    world, policy, X_pre, X_goal = _relocation(width=0.06, touch_at=0.01)
+    world.run(policy, None)
+    _ran_then(world, "succeeded")                  # the motion ends; what it missed is its value
+    assert policy.value.startswith("contact not reached (") and "a finger on the object" in policy.value
+    assert [w for _, w, _ in world.grippers()] == [0.06, pytest.approx(0.08)]
+    # it came back out to the waypoint between the two tries
+    t_reopen = world.grippers()[1][0]
+    back = [c for t, c in world.cartesian() if t <= t_reopen][-1]
+    assert np.allclose(back.X_WE.translation, X_pre.translation)
+
+
+# ------------------------------------------------------------------------- place (the plugin)
+place_installed = any(ep.name == "place" for ep in entry_points(group="extretarget.primitives"))
+needs_place = pytest.mark.skipif(not place_installed, reason="the place plugin is not installed "
+                                 "(pip install -e examples/place_primitive)")
+STANDING = [0.5, 0.5, 0.5, 0.5]         # cracker on its 15.8 x 6 cm side, 21 cm tall (rest z 0.105)
+
+
+def _place_world(width: float = 0.055, held: bool = True, slips_by: float = 0.0):
+    """The cracker held as the grasp leaves it by the wall (10 cm above resting, TCP 7 cm below
+    its top); the fingers carry it until they open wider than it, then it stands where it is (how
+    high its lowest corner was then: the world's `released_above`). It cannot go through the
+    ground: a hand lowered further slides down its sides. `slips_by`: m it slides along the pads,
+    once, when the hand is 10 cm from where it started."""
+    from extretarget import geometry
+
+    scene = _scene("cracker", {"xyz": [0.62, -0.1, 0.105], "quat_xyzw": STANDING}, {"x": 0.775})
+    R = pin.Quaternion(np.array(STANDING)[[3, 0, 1, 2]]).matrix()
+    rest = geometry.rest_height(R, scene.object.corners_O)
+    X_WO = pin.SE3(R, np.array([0.70, -0.10, rest + (0.10 if held else 0.0)]))
+    X_WE = pin.SE3(DOWN, X_WO.translation + [0.0, 0.0, 0.07])
+    world = FakeWorld(X_WE, X_WO, width=width)
+    world.grip_stop = width if held else None
+    state = {"X_EO": X_WE.actInv(X_WO), "start": X_WE.translation.copy(), "slip": slips_by}
+
+    def script(w: FakeWorld):
+        if w.width > width + 0.005:
+            if w.grip_stop is not None:                 # let go: it stays where it stands
+                w.released_above = float(np.min(geometry.transform_points(w.X_WO, scene.object.corners_O)[:, 2]))
+            w.grip_stop = None
+            w.X_WO.translation[2] = rest
+            return
+        if not held:
+            return
+        if state["slip"] and np.linalg.norm(w.X_WE.translation[:2] - state["start"][:2]) > 0.10:
+            state["X_EO"] = pin.SE3(state["X_EO"].rotation, state["X_EO"].translation + [state["slip"], 0.0, 0.0])
+            state["slip"] = 0.0
+        X = w.X_WE * state["X_EO"]
+        X.translation[2] = max(X.translation[2], rest)  # stands on the ground
+        w.X_WO = X
+
+    world.script = script
+    goal = GoalBall(xyz=[0.55, 0.10, rest], quat_xyzw=STANDING, pos_tol=0.02, rot_tol_deg=15.0)
+    task = Task(goal=goal, scene=scene, robot_q=np.r_[HOME, width], time_limit=30.0)
+    return world, task, rest
+
+
+@needs_place
+def test_place_carries_over_the_wall_height_sets_down_on_the_ground_opens_and_lifts():
+    from extretarget_place import PlacePolicy
+
+    world, task, rest = _place_world()
+    status = world.run(PlacePolicy(), task)
+    _ran_then(world, "succeeded")
+    assert status.detail["landed"] == "touched" and status.detail["pos_err_m"] < 0.005
+    # carried with the object's lowest corner 3 cm over the wall's top (10 cm): TCP 7 cm above the
+    # object's centre, its bottom 10.5 cm below that
+    carts = world.cartesian()
+    z_carry = 0.10 + 0.03 + 0.07 + rest
+    assert max(c.X_WE.translation[2] for _, c in carts) == pytest.approx(z_carry, abs=1e-6)
+    moving = [c.X_WE.translation for _, c in carts
+              if np.linalg.norm(c.X_WE.translation[:2] - [0.70, -0.10]) > 0.01 and
+              np.linalg.norm(c.X_WE.translation[:2] - [0.55, 0.10]) > 0.01]
+    assert moving and all(p[2] == pytest.approx(z_carry, abs=1e-6) for p in moving)
+    # the gripper opens (wider than held by 2 cm) only once the object stands on the ground
+    t_open, w_open, _ = world.grippers()[-1]
+    assert w_open == pytest.approx(0.075) and 0.0 <= world.released_above < 0.003
+    # then the hand goes straight up 8 cm, the hand pointing down throughout
+    up = [c.X_WE.translation for t, c in carts if t > t_open]
+    assert up[-1][2] - up[0][2] == pytest.approx(0.08, abs=0.003)
+    assert np.allclose(up[-1][:2], up[0][:2], atol=1e-6)
+    assert all(np.allclose(c.X_WE.rotation[:, 2], [0, 0, -1]) for _, c in carts)
+
+
+@needs_place
+@pytest.mark.parametrize("case, reason", [
+    ("empty", "place: the hand holds nothing (fingers closed to 0.0 cm)"),
+    ("on_ground", "place: the object is not held (it is 0.0 cm above resting; contact requirement 'grasp')"),
+    ("slips", "place: the object moved 5.0 cm in the hand during the carry (lost it)"),
+])
+def test_place_fails_with_its_reason(case, reason):
+    from extretarget_place import PlacePolicy
+
+    world, task, _ = _place_world(width=0.0 if case == "empty" else 0.055, held=case != "on_ground",
+                                  slips_by=0.05 if case == "slips" else 0.0)
+    status = world.run(PlacePolicy(), task)
+    _ran_then(world, "failed")
+    assert status.reason == reason
+    if case != "slips":
+        assert world.cartesian() == []              # it only looked
+    assert world.grippers() == []                   # and never let go
