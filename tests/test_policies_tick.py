@@ -480,6 +480,7 @@ def test_learned_push_whose_network_pushes_away_fails_at_its_time_limit():
 
 
 # --------------------------------------------------------------------------------- move_robot_to
+Q_START = HOME + np.array([-0.30, 0.10, 0.0, 0.20, 0.0, 0.10, 0.0])       # where the last primitive left the arm
 Q_PRE = HOME + np.array([0.10, 0.25, 0.0, 0.30, 0.0, -0.05, 0.0])
 Q_GOAL = HOME + np.array([0.10, 0.32, 0.0, 0.32, 0.0, -0.02, 0.0])
 
@@ -490,7 +491,8 @@ def _relocation(width: float, touch_at: float | None):
     fk = arm_kinematics("panda").tcp_pose
     X_goal = fk(Q_GOAL)
     scene = _scene("cracker", CRACKER_FLAT)
-    world = FakeWorld(fk(HOME), scene.initial_pose.X, width=0.08)
+    world = FakeWorld(fk(Q_START), scene.initial_pose.X, width=0.08)
+    world.q = Q_START.copy()
 
     def script(w: FakeWorld):
         near = touch_at is not None and np.linalg.norm(w.X_WE.translation - X_goal.translation) < touch_at
@@ -509,11 +511,13 @@ def test_move_robot_to_goes_home_then_to_the_waypoint_in_joint_space_then_in_alo
     assert policy.value is None                                   # every waypoint reached
     assert world.grippers()[0][1] == 0.0
     joints = [c.arm.q for _, c in world.log if isinstance(c.arm, JointTarget)]
-    # a straight joint-space line from home to the pre-contact waypoint, ending on it
-    assert np.allclose(joints[-1], Q_PRE)
-    for q in joints:
-        s = float((q - HOME) @ (Q_PRE - HOME) / ((Q_PRE - HOME) @ (Q_PRE - HOME)))
-        assert np.allclose(q, HOME + s * (Q_PRE - HOME), atol=1e-9) and -1e-9 <= s <= 1 + 1e-9
+    # straight joint-space lines: to home, then from home to the pre-contact waypoint, ending on each
+    k_home = next(k for k, q in enumerate(joints) if np.allclose(q, HOME))
+    assert k_home > 0 and np.allclose(joints[-1], Q_PRE)
+    for q0, q1, qs in ((Q_START, HOME, joints[:k_home + 1]), (HOME, Q_PRE, joints[k_home:])):
+        for q in qs:
+            s = float((q - q0) @ (q1 - q0) / ((q1 - q0) @ (q1 - q0)))
+            assert np.allclose(q, q0 + s * (q1 - q0), atol=1e-9) and -1e-9 <= s <= 1 + 1e-9
     # then Cartesian, on the straight line in to the contact, posture held at q_goal, slowly
     t_joint_end = max(t for t, c in world.log if isinstance(c.arm, JointTarget))
     line = [c for t, c in world.cartesian(t_joint_end)]
