@@ -101,9 +101,12 @@ def _pose(xyz, yaw_deg: float = 0.0) -> pin.SE3:
     return pin.SE3(pin.utils.rotate("z", math.radians(yaw_deg)), np.asarray(xyz, dtype=float))
 
 
-def _ran_then(world: FakeWorld, state: str) -> None:
-    """The status was running on every tick but the last, and `state` on the last."""
+def _run_to(world: FakeWorld, policy, task, state: str):
+    """Run `policy` in `world`: its status must be running on every tick but the last, and `state`
+    on the last. Returns that final status."""
+    status = world.run(policy, task)
     assert set(world.statuses[:-1]) == {"running"} and world.statuses[-1] == state, world.statuses[-3:]
+    return status
 
 
 BOX = {"name": "tickbox", "box": [0.05, 0.15, 0.06], "mass": 0.3}     # graspable across x
@@ -134,8 +137,7 @@ def _grasp_world(holds: bool, stops_on_object: bool = True):
 
 def test_grasp_opens_hovers_descends_closes_and_lifts_then_succeeds():
     world, policy, task = _grasp_world(holds=True)
-    status = world.run(policy, task)
-    _ran_then(world, "succeeded")
+    status = _run_to(world, policy, task, "succeeded")
     assert status.detail["rise_m"] == pytest.approx(0.10, abs=1e-6)
     widths = [w for _, w, _ in world.grippers()]
     # open to the 5 cm extent + 1.2 cm, then close with the grip force
@@ -159,18 +161,13 @@ def test_grasp_opens_hovers_descends_closes_and_lifts_then_succeeds():
     assert at.X_WE.translation[2] == pytest.approx(0.025, abs=1e-6)
 
 
-def test_grasp_that_closes_on_air_fails_as_a_miss():
-    world, policy, task = _grasp_world(holds=False, stops_on_object=False)
-    status = world.run(policy, task)
-    _ran_then(world, "failed")
-    assert status.reason == "grasp: fingers closed to 0.0 cm on a 5.0 cm object (missed it)"
-
-
-def test_grasp_whose_object_stays_down_fails_as_slipped():
-    world, policy, task = _grasp_world(holds=False)
-    status = world.run(policy, task)
-    _ran_then(world, "failed")
-    assert status.reason.startswith("grasp: object rose 0.0 cm with the hand") and "slipped" in status.reason
+@pytest.mark.parametrize("stops_on_object, reason", [
+    (False, "grasp: fingers closed to 0.0 cm on a 5.0 cm object (missed it)"),       # closed on air
+    (True, "grasp: object rose 0.0 cm with the hand (needs 8); it slipped"),          # stayed down
+])
+def test_grasp_that_does_not_hold_the_object_fails_with_why(stops_on_object, reason):
+    world, policy, task = _grasp_world(holds=False, stops_on_object=stops_on_object)
+    assert _run_to(world, policy, task, "failed").reason == reason
 
 
 def test_grasp_of_an_object_too_wide_to_grasp_fails_before_moving():
@@ -179,8 +176,7 @@ def test_grasp_of_an_object_too_wide_to_grasp_fails_before_moving():
     wide = {"name": "wide", "box": [0.16, 0.21, 0.06], "mass": 0.4}
     world = FakeWorld(pin.SE3(DOWN, np.array([0.5, 0.0, 0.30])), _pose([0.5, 0.0, 0.03]), width=0.08)
     scene = _scene(wide, {"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
-    status = world.run(GraspPolicy(), Task(goal=_goal([0.5, 0.0, 0.08]), scene=scene))
-    _ran_then(world, "failed")
+    status = _run_to(world, GraspPolicy(), Task(goal=_goal([0.5, 0.0, 0.08]), scene=scene), "failed")
     assert "does not fit the 8 cm opening" in status.reason
     assert world.cartesian() == [] and world.grippers() == []      # it observed only
 
@@ -240,8 +236,7 @@ def _turns_while_pressed(theta, pressing):
 
 def test_pivot_follows_the_trammel_arc_up_to_upright_then_withdraws_and_succeeds():
     world, policy, task, geo = _pivot_world(_turns_while_pressed)
-    status = world.run(policy, task)
-    _ran_then(world, "succeeded")
+    status = _run_to(world, policy, task, "succeeded")
     assert status.detail["tilt_deg"] == pytest.approx(90.0, abs=0.5)
     assert world.grippers()[0][1:] == (0.0, GRIP_FORCE)             # fingers closed, squeezing
     n = np.array([-1.0, 0.0, 0.0])                                  # wall normal toward the robot
@@ -277,8 +272,7 @@ def test_pivot_targets_lead_the_face_along_the_arc():
 
 def test_pivot_that_does_not_turn_the_object_fails_at_its_time_limit():
     world, policy, task, _ = _pivot_world(lambda theta, pressing: 0.0)
-    status = world.run(policy, task)
-    _ran_then(world, "failed")
+    status = _run_to(world, policy, task, "failed")
     assert status.reason == "pivot stalled at 0 deg (time limit 5 s)"
     assert world.log[-1][0] == pytest.approx(5.0, abs=0.5)
 
@@ -289,8 +283,7 @@ def test_pivot_whose_object_falls_back_fails_so():
         return 0.0 if theta >= math.radians(50.0) else theta + math.radians(2.0)
 
     world, policy, task, _ = _pivot_world(tilts)
-    status = world.run(policy, task)
-    _ran_then(world, "failed")
+    status = _run_to(world, policy, task, "failed")
     assert status.reason == "object fell back after reaching 50 deg"
 
 
@@ -333,8 +326,7 @@ def _pull_world(drags: bool, presses: bool = True):
 
 def test_pull_presses_down_drags_the_object_to_the_goal_and_lets_go():
     world, policy, task = _pull_world(drags=True)
-    status = world.run(policy, task)
-    _ran_then(world, "succeeded")
+    status = _run_to(world, policy, task, "succeeded")
     assert status.detail["pos_err"] < 0.02
     assert world.grippers()[0][1] == 0.0                        # fingers closed on the top face
     carts = world.cartesian()
@@ -356,15 +348,13 @@ def test_pull_presses_down_drags_the_object_to_the_goal_and_lets_go():
 
 def test_pull_without_a_touch_fails_for_the_top_contact():
     world, policy, task = _pull_world(drags=True, presses=False)
-    status = world.run(policy, task)
-    _ran_then(world, "failed")
+    status = _run_to(world, policy, task, "failed")
     assert status.reason == "pull: no contact with the top face (contact requirement 'top')"
 
 
 def test_pull_presses_deeper_each_slip_and_fails_when_the_object_stays_put():
     world, policy, task = _pull_world(drags=False)
-    status = world.run(policy, task)
-    _ran_then(world, "failed")
+    status = _run_to(world, policy, task, "failed")
     assert status.reason.startswith("pull: the object stays put under the deepest press")
     z = sorted({round(float(c.X_WE.translation[2]), 6) for _, c in world.cartesian()})
     z_contact = max(v for v in z if v < 0.06 - 2.0 / 1500.0)
@@ -398,8 +388,7 @@ def test_designed_push_comes_down_behind_the_face_and_pushes_it_into_the_goal():
 
     scene, task = _push_task()
     world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
-    status = world.run(PushPolicy(), task)
-    _ran_then(world, "succeeded")
+    status = _run_to(world, PushPolicy(), task, "succeeded")
     assert status.detail["pos_err"] < 0.7 * 0.02
     assert world.grippers()[0][1] == 0.0
     carts = world.cartesian()
@@ -429,8 +418,7 @@ def test_designed_push_that_cannot_move_the_object_fails_at_its_time_limit():
 
     scene, task = _push_task(time_limit=3.0)
     world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X)
-    status = world.run(PushPolicy(), task)
-    _ran_then(world, "failed")
+    status = _run_to(world, PushPolicy(), task, "failed")
     assert status.reason == "push did not reach G_i in 3 s (10.0 cm, 0 deg left)"
 
 
@@ -451,8 +439,7 @@ def test_learned_push_starts_behind_the_object_then_moves_the_tcp_at_the_network
 
     scene, task = _push_task()
     world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
-    status = world.run(LearnedPushPolicy(_constant_network([1.0, 0.0])), task)
-    _ran_then(world, "succeeded")
+    status = _run_to(world, LearnedPushPolicy(_constant_network([1.0, 0.0])), task, "succeeded")
     assert world.grippers()[0][1] == 0.0
     carts = world.cartesian()
     at_push = [c for _, c in carts if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
@@ -472,8 +459,7 @@ def test_learned_push_whose_network_pushes_away_fails_at_its_time_limit():
 
     scene, task = _push_task(time_limit=2.0)
     world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
-    status = world.run(LearnedPushPolicy(_constant_network([-1.0, 0.0])), task)
-    _ran_then(world, "failed")
+    status = _run_to(world, LearnedPushPolicy(_constant_network([-1.0, 0.0])), task, "failed")
     assert status.reason == "learned push did not reach G_i in 2 s (10.0 cm, 0 deg left, 0 restarts)"
     xs = [c.X_WE.translation[0] for _, c in world.cartesian() if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
     assert xs[-1] < xs[0] - 0.05                                  # it went where the network said
@@ -506,8 +492,7 @@ def _relocation(width: float, touch_at: float | None):
 
 def test_move_robot_to_goes_home_then_to_the_waypoint_in_joint_space_then_in_along_the_approach():
     world, policy, X_pre, X_goal = _relocation(width=0.0, touch_at=None)
-    world.run(policy, None)
-    _ran_then(world, "succeeded")
+    _run_to(world, policy, None, "succeeded")
     assert policy.value is None                                   # every waypoint reached
     assert world.grippers()[0][1] == 0.0
     joints = [c.arm.q for _, c in world.log if isinstance(c.arm, JointTarget)]
@@ -542,8 +527,7 @@ def test_move_robot_to_with_a_closed_hand_stops_on_the_object_where_it_touches()
 
 def test_move_robot_to_with_an_open_hand_backs_off_reopens_and_reports_the_finger_on_the_object():
     world, policy, X_pre, X_goal = _relocation(width=0.06, touch_at=0.01)
-    world.run(policy, None)
-    _ran_then(world, "succeeded")                  # the motion ends; what it missed is its value
+    _run_to(world, policy, None, "succeeded")                  # the motion ends; what it missed is its value
     assert policy.value.startswith("contact not reached (") and "a finger on the object" in policy.value
     assert [w for _, w, _ in world.grippers()] == [0.06, pytest.approx(0.08)]
     # it came back out to the waypoint between the two tries
@@ -603,8 +587,7 @@ def test_place_carries_over_the_wall_height_sets_down_on_the_ground_opens_and_li
     from extretarget_place import PlacePolicy
 
     world, task, rest = _place_world()
-    status = world.run(PlacePolicy(), task)
-    _ran_then(world, "succeeded")
+    status = _run_to(world, PlacePolicy(), task, "succeeded")
     assert status.detail["landed"] == "touched" and status.detail["pos_err_m"] < 0.005
     # carried with the object's lowest corner 3 cm over the wall's top (10 cm): TCP 7 cm above the
     # object's centre, its bottom 10.5 cm below that
@@ -636,8 +619,7 @@ def test_place_fails_with_its_reason(case, reason):
 
     world, task, _ = _place_world(width=0.0 if case == "empty" else 0.055, held=case != "on_ground",
                                   slips_by=0.05 if case == "slips" else 0.0)
-    status = world.run(PlacePolicy(), task)
-    _ran_then(world, "failed")
+    status = _run_to(world, PlacePolicy(), task, "failed")
     assert status.reason == reason
     if case != "slips":
         assert world.cartesian() == []              # it only looked
