@@ -1,0 +1,626 @@
+"""The primitives' policies tick by tick, on synthetic observations (issue 27 item 7): no physics and
+no backend. `FakeWorld` builds each tick's `Observation` from values and applies the `Command` the
+policy returns kinematically: the TCP is where the last Cartesian target put it (a joint target: by
+the arm's forward kinematics), the gripper at its commanded width unless a held object stops it, and
+the object wherever the test's script puts it. Each test walks a policy through its phases and checks
+the commands it sends (kind, target, stiffness, gripper) and how its status changes."""
+
+from __future__ import annotations
+
+import math
+from importlib.metadata import entry_points
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from extretarget.backends.base import RobotState
+from extretarget.formats import GoalBall, Scene
+from extretarget.hardware import CARTESIAN_STIFFNESS, GRIP_FORCE
+from extretarget.primitives import base
+from extretarget.primitives.base import Task
+from extretarget.primitives.policy import (CartesianTarget, JointTarget, MotionPolicy, ObjectObservation,
+                                           Observation)
+from extretarget.robot import arm_kinematics
+
+DT = 1.0 / 60.0
+HOME = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])   # TCP pointing down
+
+
+class FakeWorld:
+    """Kinematic stand-in for a backend (see the module docstring). `script(world)` runs after
+    each applied command: it moves the object, sets `forces` and `grip_stop` (the width at which
+    closing fingers meet the object, None: closing on air)."""
+
+    def __init__(self, X_WE: pin.SE3, X_WO: pin.SE3, *, width: float = 0.0, script=None):
+        self.t, self.q, self.width = 0.0, HOME.copy(), width
+        self.X_WE, self.X_WO = X_WE.copy(), X_WO.copy()
+        self.forces = {"object": 0.0, "env": 0.0}
+        self.grip_stop: float | None = None
+        self.script = script
+        self.fk = arm_kinematics("panda").tcp_pose
+        self.log: list[tuple[float, object]] = []      # (t, Command) of every tick
+        self.statuses: list[str] = []
+
+    def observation(self) -> Observation:
+        robot = RobotState(self.q.copy(), np.zeros(7), self.width, self.X_WE.copy(), np.zeros(6))
+        return Observation(self.t, DT, robot=robot, object=ObjectObservation(self.X_WO.copy()),
+                           forces=dict(self.forces))
+
+    def apply(self, cmd) -> None:
+        if isinstance(cmd.arm, CartesianTarget):
+            self.X_WE = cmd.arm.X_WE.copy()
+        elif isinstance(cmd.arm, JointTarget):
+            self.q = np.asarray(cmd.arm.q, dtype=float)[:7].copy()
+            self.X_WE = self.fk(self.q)
+        if cmd.gripper is not None:
+            w = cmd.gripper.width
+            self.width = max(w, self.grip_stop) if self.grip_stop is not None else w
+        self.t += DT
+
+    def run(self, policy, task, max_s: float = 60.0):
+        """Run `policy` on `task` until it ends (as `execute.Executor.run`); its final status."""
+        obs = self.observation()
+        policy.reset(task, obs)
+        while True:
+            cmd = policy.act(obs)
+            self.log.append((self.t, cmd))
+            self.statuses.append(policy.status.state)
+            if not policy.status.running:
+                return policy.status
+            assert self.t < max_s, "the policy never ended"
+            self.apply(cmd)
+            if self.script is not None:
+                self.script(self)
+            obs = self.observation()
+
+    def cartesian(self, since: float = 0.0) -> list[tuple[float, CartesianTarget]]:
+        return [(t, c.arm) for t, c in self.log if t >= since and isinstance(c.arm, CartesianTarget)]
+
+    def grippers(self) -> list[tuple[float, float, float]]:
+        return [(t, c.gripper.width, c.gripper.force) for t, c in self.log if c.gripper is not None]
+
+
+def _scene(obj, pose, wall=None) -> Scene:
+    spec = {"name": "tick", "object": obj, "initial_pose": pose}
+    if wall is not None:
+        spec["wall"] = wall
+    return Scene.model_validate(spec)
+
+
+def _goal(xyz, yaw_deg: float = 0.0, rpy=None, pos_tol: float = 0.02) -> GoalBall:
+    from scipy.spatial.transform import Rotation
+
+    r = rpy if rpy is not None else (0.0, 0.0, yaw_deg)
+    q = Rotation.from_euler("xyz", r, degrees=True).as_quat()
+    return GoalBall(xyz=list(xyz), quat_xyzw=q.tolist(), pos_tol=pos_tol, rot_tol_deg=15.0)
+
+
+def _pose(xyz, yaw_deg: float = 0.0) -> pin.SE3:
+    return pin.SE3(pin.utils.rotate("z", math.radians(yaw_deg)), np.asarray(xyz, dtype=float))
+
+
+def _run_to(world: FakeWorld, policy, task, state: str):
+    """Run `policy` in `world`: its status must be running on every tick but the last, and `state`
+    on the last. Returns that final status."""
+    status = world.run(policy, task)
+    assert set(world.statuses[:-1]) == {"running"} and world.statuses[-1] == state, world.statuses[-3:]
+    return status
+
+
+BOX = {"name": "tickbox", "box": [0.05, 0.15, 0.06], "mass": 0.3}     # graspable across x
+
+
+# ----------------------------------------------------------------------------------------- grasp
+def _grasp_world(holds: bool, stops_on_object: bool = True):
+    from extretarget.primitives.grasp import GraspPolicy
+
+    X_WO = _pose([0.5, 0.0, 0.03])
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.5, 0.0, 0.30])), X_WO, width=0.08)
+    held = {}
+
+    def script(w: FakeWorld):
+        near = np.linalg.norm(w.X_WE.translation[:2] - X_WO.translation[:2]) < 0.01 and w.X_WE.translation[2] < 0.05
+        # fingers around the object stop on its 5 cm; elsewhere they close on air
+        w.grip_stop = 0.05 if (near and stops_on_object) else None
+        if holds and w.width >= 0.049 and w.grip_stop is not None and "X_EO" not in held:
+            held["X_EO"] = w.X_WE.actInv(w.X_WO)
+        if "X_EO" in held:
+            w.X_WO = w.X_WE * held["X_EO"]          # carried with the hand
+
+    world.script = script
+    scene = _scene(BOX, {"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
+    task = Task(goal=_goal([0.5, 0.0, 0.08]), scene=scene, robot_q=np.r_[HOME, 0.062], time_limit=15.0)
+    return world, GraspPolicy(), task
+
+
+def test_grasp_opens_hovers_descends_closes_and_lifts_then_succeeds():
+    world, policy, task = _grasp_world(holds=True)
+    status = _run_to(world, policy, task, "succeeded")
+    assert status.detail["rise_m"] == pytest.approx(0.10, abs=1e-6)
+    widths = [w for _, w, _ in world.grippers()]
+    # open to the 5 cm extent + 1.2 cm, then close with the grip force
+    assert widths[0] == pytest.approx(0.062) and widths[-1] == 0.0
+    assert world.grippers()[-1][2] == GRIP_FORCE
+    carts = world.cartesian()
+    z = [c.X_WE.translation[2] for _, c in carts]
+    # hover 8 cm above the grasp (fingertips 3.5 cm below the 6 cm top: TCP at 2.5 cm), down, up 10 cm
+    assert max(z[: len(z) // 2]) == pytest.approx(0.30, abs=1e-6)
+    assert any(abs(v - 0.105) < 1e-6 for v in z) and min(z) == pytest.approx(0.025, abs=1e-6)
+    assert z[-1] == pytest.approx(0.125, abs=1e-6)
+    for _, c in carts:      # hand pointing down (the servo turns it about z on the way)
+        assert np.allclose(c.X_WE.rotation[:, 2], [0, 0, -1], atol=1e-9)
+        assert np.allclose(c.stiffness, CARTESIAN_STIFFNESS) and np.allclose(c.q_null, HOME)
+    # at the grasp: closing (the hand's y axis) across the object's short (x) extent
+    at_grasp = [c for _, c in carts if abs(c.X_WE.translation[2] - 0.025) < 1e-6]
+    assert at_grasp and all(abs(c.X_WE.rotation[:, 1] @ [1.0, 0.0, 0.0]) == pytest.approx(1.0) for c in at_grasp)
+    # the close comes only once the hand is at the bottom
+    t_close = next(t for t, w, _ in world.grippers() if w == 0.0)
+    at = [c for t, c in carts if t <= t_close][-1]
+    assert at.X_WE.translation[2] == pytest.approx(0.025, abs=1e-6)
+
+
+@pytest.mark.parametrize("stops_on_object, reason", [
+    (False, "grasp: fingers closed to 0.0 cm on a 5.0 cm object (missed it)"),       # closed on air
+    (True, "grasp: object rose 0.0 cm with the hand (needs 8); it slipped"),          # stayed down
+])
+def test_grasp_that_does_not_hold_the_object_fails_with_why(stops_on_object, reason):
+    world, policy, task = _grasp_world(holds=False, stops_on_object=stops_on_object)
+    assert _run_to(world, policy, task, "failed").reason == reason
+
+
+def test_grasp_of_an_object_too_wide_to_grasp_fails_before_moving():
+    from extretarget.primitives.grasp import GraspPolicy
+
+    wide = {"name": "wide", "box": [0.16, 0.21, 0.06], "mass": 0.4}
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.5, 0.0, 0.30])), _pose([0.5, 0.0, 0.03]), width=0.08)
+    scene = _scene(wide, {"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
+    status = _run_to(world, GraspPolicy(), Task(goal=_goal([0.5, 0.0, 0.08]), scene=scene), "failed")
+    assert "does not fit the 8 cm opening" in status.reason
+    assert world.cartesian() == [] and world.grippers() == []      # it observed only
+
+
+# ----------------------------------------------------------------------------------------- pivot
+CRACKER_AT_WALL = {"xyz": [0.645, 0.0, 0.03], "rpy_deg": [0, 0, 90]}      # long side along the normal
+WALL = {"x": 0.75, "yaw_deg": 0}
+
+
+def _tilted(scene: Scene, X0: pin.SE3, geo, theta: float) -> pin.SE3:
+    """The object tilted up by theta about the wall's tangent, touching the ground and the wall."""
+    from extretarget import geometry
+
+    wall = scene.wall
+    for sign in (1.0, -1.0):
+        R = pin.exp3(sign * theta * np.asarray(wall.tangent_W, dtype=float)) @ X0.rotation
+        X = pin.SE3(R, X0.translation.copy())
+        if theta == 0.0 or geo.tilt(X) > 0.0:
+            break
+    c = geometry.transform_points(X, scene.object.corners_O)
+    n = np.asarray(wall.normal_W, dtype=float)
+    gap = float(np.min((c - wall.p_WF) @ n))
+    X.translation[:] = X.translation - gap * n - np.array([0.0, 0.0, float(c[:, 2].min())])
+    return X
+
+
+def _pivot_world(tilts, record=None):
+    """`tilts(theta, pressing) -> theta`: the object's tilt after each tick, given whether the
+    fingers press into the face opposite the wall (within 5 cm of its centre, inside its plane);
+    `record(theta, X_WE, P)`: the tilt seen, the TCP sent and the face centre, every tick."""
+    from extretarget.primitives.pivot import PivotGeometry, PivotPolicy
+
+    scene = _scene("cracker", CRACKER_AT_WALL, WALL)
+    X0 = scene.initial_pose.X
+    geo = PivotGeometry.of(X0, scene.object.extents, scene.object.center_O, scene.wall.normal_W)
+    P = geo.face_point(X0)
+    world = FakeWorld(pin.SE3(DOWN, P + [-0.03, 0.0, 0.0]), X0)
+    state = {"theta": 0.0}
+
+    def script(w: FakeWorld):
+        P, d_W = geo.face_point(w.X_WO), w.X_WO.rotation @ geo.axis_O
+        off = w.X_WE.translation - P
+        if record is not None:
+            record(state["theta"], w.X_WE.translation.copy(), P)
+        state["theta"] = tilts(state["theta"], np.linalg.norm(off) < 0.05 and off @ d_W < 0.0)
+        w.X_WO = _tilted(scene, X0, geo, state["theta"])
+
+    world.script = script
+    task = Task(goal=_goal([0.7, 0.0, 0.08]), scene=scene, robot_q=np.r_[HOME, 0.0], time_limit=5.0)
+    return world, PivotPolicy(), task, geo
+
+
+def _turns_while_pressed(theta, pressing):
+    """The object turns up 1 deg a tick while the fingers press on its face."""
+    return min(theta + math.radians(1.0), math.radians(90.0)) if pressing else theta
+
+
+def test_pivot_follows_the_trammel_arc_up_to_upright_then_withdraws_and_succeeds():
+    world, policy, task, geo = _pivot_world(_turns_while_pressed)
+    status = _run_to(world, policy, task, "succeeded")
+    assert status.detail["tilt_deg"] == pytest.approx(90.0, abs=0.5)
+    assert world.grippers()[0][1:] == (0.0, GRIP_FORCE)             # fingers closed, squeezing
+    n = np.array([-1.0, 0.0, 0.0])                                  # wall normal toward the robot
+    carts = world.cartesian()
+    for _, c in carts:
+        # fingers' thin side toward the wall, hand pointing down; the pivot's stiffness
+        assert np.allclose(c.X_WE.rotation, base.hand_down(-n))
+        assert np.allclose(c.stiffness, CARTESIAN_STIFFNESS)
+    # carried up the arc (test_pivot_targets_lead_the_face_along_the_arc checks each target), then
+    # the retreat from where the pivot stopped: 6 cm up and 6 cm back from the wall, its last target
+    heights = [c.X_WE.translation[2] for _, c in carts]
+    last = carts[-1][1].X_WE.translation
+    assert any(np.allclose(last - c.X_WE.translation, 0.06 * n + [0.0, 0.0, 0.06]) for _, c in carts)
+    assert max(heights) > geo.face_point(task.scene.initial_pose.X)[2] + 0.1
+
+
+def test_pivot_targets_lead_the_face_along_the_arc():
+    from extretarget.primitives.pivot import PivotPolicy
+
+    seen = []
+    world, policy, task, geo = _pivot_world(_turns_while_pressed, record=lambda *a: seen.append(a))
+    world.run(policy, task)
+    p = PivotPolicy()
+    lead = [(th, X, P) for th, X, P in seen if 0.0 < th < math.radians(80)]
+    assert len(lead) > 60
+    for th, X_cmd, P in lead:
+        du, dz = geo.arc(min(th + p.lead / geo.length, math.pi / 2)) - geo.arc(th)
+        # ahead along the arc: up by dz, along the normal by du; into the face by `push`
+        n = np.asarray(task.scene.wall.normal_W, dtype=float)
+        assert X_cmd[2] - P[2] == pytest.approx(dz - p.push * math.sin(th), abs=1e-6)
+        assert (X_cmd - P) @ n == pytest.approx(du - p.push * math.cos(th), abs=1e-6)
+
+
+def test_pivot_that_does_not_turn_the_object_fails_at_its_time_limit():
+    world, policy, task, _ = _pivot_world(lambda theta, pressing: 0.0)
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason == "pivot stalled at 0 deg (time limit 5 s)"
+    assert world.log[-1][0] == pytest.approx(5.0, abs=0.5)
+
+
+def test_pivot_whose_object_falls_back_fails_so():
+    def tilts(theta, pressing):
+        # up to 50 deg, then it drops back flat
+        return 0.0 if theta >= math.radians(50.0) else theta + math.radians(2.0)
+
+    world, policy, task, _ = _pivot_world(tilts)
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason == "object fell back after reaching 50 deg"
+
+
+def test_pivot_without_a_wall_fails_at_once():
+    from extretarget.primitives.pivot import PivotPolicy
+
+    scene = _scene("cracker", CRACKER_AT_WALL)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.5, 0.0, 0.1])), scene.initial_pose.X)
+    status = world.run(PivotPolicy(), Task(goal=_goal([0.6, 0, 0.1]), scene=scene))
+    assert status.reason == "pivot needs a wall (contact requirement 'wall')" and len(world.log) == 1
+
+
+# ------------------------------------------------------------------------------------------ pull
+CRACKER_FLAT = {"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]}        # 15.8 x 21 x 6 cm, lying flat
+
+
+def _pull_world(drags: bool, presses: bool = True):
+    """The top contact: closed fingers 5 mm over the top face, 5 cm from its centre on the side away
+    from G_i (room to slide 8 cm over it toward G_i). Fingers below the top face
+    press on it with 1500 N/m; pressed, the object is dragged along with them if `drags`."""
+    from extretarget.primitives.pull import PullPolicy
+
+    scene = _scene("cracker", CRACKER_FLAT)
+    top = 0.06
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.55, 0.0, top + 0.005])), scene.initial_pose.X)
+    last = {"xy": world.X_WE.translation[:2].copy()}
+
+    def script(w: FakeWorld):
+        tcp = w.X_WE.translation
+        over = np.all(np.abs(w.X_WO.actInv(tcp)[:2]) < [0.079, 0.105])
+        w.forces["object"] = 1500.0 * max(0.0, top - tcp[2]) if (over and presses) else 0.0
+        if drags and w.forces["object"] > 0.5:
+            w.X_WO.translation[:2] += tcp[:2] - last["xy"]
+        last["xy"] = tcp[:2].copy()
+
+    world.script = script
+    task = Task(goal=_goal([0.44, 0.0, 0.03]), scene=scene, robot_q=np.r_[HOME, 0.0], time_limit=20.0)
+    return world, PullPolicy(), task
+
+
+def test_pull_presses_down_drags_the_object_to_the_goal_and_lets_go():
+    world, policy, task = _pull_world(drags=True)
+    status = _run_to(world, policy, task, "succeeded")
+    assert status.detail["pos_err"] < 0.02
+    assert world.grippers()[0][1] == 0.0                        # fingers closed on the top face
+    carts = world.cartesian()
+    K = np.array([1500.0] * 3 + [80.0] * 3)
+    assert all(np.allclose(c.stiffness, K) for _, c in carts[:-20])
+    # the press: down at 3 cm/s until the fingers feel 2 N (1.3 mm into the top face)
+    i_touch = next(k for k, (t, _) in enumerate(world.log) if world.log[k][1].arm is not None
+                   and world.log[k][1].arm.X_WE.translation[2] < 0.06 - 2.0 / 1500.0)
+    z_contact = world.log[i_touch][1].arm.X_WE.translation[2]
+    drag = [c for _, c in carts if abs(c.X_WE.translation[2] - (z_contact - 0.015)) < 1e-9]
+    assert len(drag) > 60                                         # dragged pressing 1.5 cm in
+    xy = np.array([c.X_WE.translation[:2] for c in drag])
+    steps = np.diff(xy, axis=0)
+    assert np.all(np.linalg.norm(steps, axis=1) <= 0.05 * DT + 1e-9)   # at 5 cm/s at most
+    assert np.all(steps[:, 0] <= 1e-9) and xy[-1, 0] < xy[0, 0] - 0.04   # toward G_i (-x)
+    # let go: back up to the contact height, then retreat 6 cm up
+    assert carts[-1][1].X_WE.translation[2] == pytest.approx(z_contact + 0.06, abs=0.002)
+
+
+def test_pull_without_a_touch_fails_for_the_top_contact():
+    world, policy, task = _pull_world(drags=True, presses=False)
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason == "pull: no contact with the top face (contact requirement 'top')"
+
+
+def test_pull_presses_deeper_each_slip_and_fails_when_the_object_stays_put():
+    world, policy, task = _pull_world(drags=False)
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason.startswith("pull: the object stays put under the deepest press")
+    z = sorted({round(float(c.X_WE.translation[2]), 6) for _, c in world.cartesian()})
+    z_contact = max(v for v in z if v < 0.06 - 2.0 / 1500.0)
+    # 1.5 cm, then a centimetre deeper after every 2 cm the hand slid over the top, to 4 cm
+    depths = sorted(round(z_contact - v, 6) for v in z if v < z_contact - 0.005)
+    assert depths == [0.015, 0.025, 0.035, 0.04], depths
+
+
+# ---------------------------------------------------------------------------------- push, designed
+def _pusher(reach: float = 0.011):
+    """A kinematic pusher along +x: fingers at push height behind the object's -x face (within its
+    width) move it so the face stays `reach` ahead of the TCP; the first time it does is kept in
+    the world's `pushed_at`."""
+    def script(w: FakeWorld):
+        tcp = w.X_WE.translation
+        face_x = w.X_WO.translation[0] - 0.079
+        if tcp[2] < 0.06 and abs(tcp[1] - w.X_WO.translation[1]) < 0.105 and tcp[0] + reach > face_x \
+                and tcp[0] < w.X_WO.translation[0]:
+            w.X_WO.translation[0] = tcp[0] + reach + 0.079
+            w.pushed_at = getattr(w, "pushed_at", w.t)
+    return script
+
+
+def _push_task(time_limit: float = 30.0):
+    scene = _scene("cracker", {"xyz": [0.45, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
+    return scene, Task(goal=_goal([0.55, 0.0, 0.03]), scene=scene, time_limit=time_limit)
+
+
+def test_designed_push_comes_down_behind_the_face_and_pushes_it_into_the_goal():
+    from extretarget.primitives.push import PushPolicy
+
+    scene, task = _push_task()
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    status = _run_to(world, PushPolicy(), task, "succeeded")
+    assert status.detail["pos_err"] < 0.7 * 0.02
+    assert world.grippers()[0][1] == 0.0
+    carts = world.cartesian()
+    at_push = [(t, c) for t, c in carts if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
+    assert len(at_push) > 30
+    t_first = at_push[0][0]
+    # it came down from above the object (its top + 4 cm at least), behind the -x face
+    before = [c.X_WE.translation for t, c in carts if t < t_first]
+    assert max(p[2] for p in before) >= 0.06 + 0.04 - 1e-9
+    assert all(p[0] < 0.45 - 0.079 for p in before if p[2] < 0.06)
+    # pushing: the thin side of the fingers toward the face (hand x along the face normal),
+    # pointing down, at the push stiffness, the commanded point moving at most 8 cm/s
+    K = np.array([1500.0] * 3 + [60.0] * 3)
+    for _, c in at_push:
+        R = c.X_WE.rotation
+        assert np.allclose(R[:, 2], [0, 0, -1]) and abs(R[0, 0]) == pytest.approx(1.0)
+        assert np.allclose(c.stiffness, K)
+    pushing = np.array([c.X_WE.translation[0] for t, c in at_push if t >= world.pushed_at])
+    assert np.all(np.abs(np.diff(pushing)) <= 0.08 * DT + 1e-9) and pushing.max() > pushing[0] + 0.07
+    # done: off the face 2 cm horizontally, then 6 cm up
+    last = carts[-1][1].X_WE.translation
+    assert last[2] == pytest.approx(0.09, abs=0.002)
+
+
+def test_designed_push_that_cannot_move_the_object_fails_at_its_time_limit():
+    from extretarget.primitives.push import PushPolicy
+
+    scene, task = _push_task(time_limit=3.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X)
+    status = _run_to(world, PushPolicy(), task, "failed")
+    assert status.reason == "push did not reach G_i in 3 s (10.0 cm, 0 deg left)"
+
+
+# ----------------------------------------------------------------------------------- push, learned
+def _constant_network(action):
+    """A PushNetwork of the shipped policy's input layout whose output is `action` whatever it sees."""
+    from extretarget.primitives.push_learned import DEFAULT_POLICY
+    from extretarget.primitives.push_policy import PushNetwork
+
+    dim = PushNetwork.load(DEFAULT_POLICY).obs_dim
+    return PushNetwork({"W0": np.zeros((dim, 4)), "b0": np.zeros(4), "W1": np.zeros((4, 2)),
+                        "b1": np.asarray(action, dtype=float)}, np.zeros(dim), np.ones(dim))
+
+
+def test_learned_push_starts_behind_the_object_then_moves_the_tcp_at_the_networks_velocity():
+    from extretarget.primitives.push_learned import LearnedPushPolicy
+    from extretarget.primitives.push_observation import MAX_SPEED
+
+    scene, task = _push_task()
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    status = _run_to(world, LearnedPushPolicy(_constant_network([1.0, 0.0])), task, "succeeded")
+    assert world.grippers()[0][1] == 0.0
+    carts = world.cartesian()
+    at_push = [c for _, c in carts if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
+    # the start: 4 cm out from the -x face, at the push height, the fingers' thin side toward it
+    start = at_push[0].X_WE.translation
+    assert start[0] == pytest.approx(0.45 - 0.079 - 0.04, abs=1e-6) and abs(start[1]) < 1e-6
+    assert abs(at_push[0].X_WE.rotation[0, 0]) == pytest.approx(1.0)
+    # then the target advances MAX_SPEED * action (+x, the goal frame is the world's) every tick
+    xs = np.array([c.X_WE.translation[0] for c in at_push[1:]])
+    steps = np.diff(xs)
+    assert np.sum(np.isclose(steps, MAX_SPEED * DT, atol=1e-9)) > 0.8 * len(steps)
+    assert status.detail["pos_err"] < 0.02
+
+
+def test_learned_push_whose_network_pushes_away_fails_at_its_time_limit():
+    from extretarget.primitives.push_learned import LearnedPushPolicy
+
+    scene, task = _push_task(time_limit=2.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    status = _run_to(world, LearnedPushPolicy(_constant_network([-1.0, 0.0])), task, "failed")
+    assert status.reason == "learned push did not reach G_i in 2 s (10.0 cm, 0 deg left, 0 restarts)"
+    xs = [c.X_WE.translation[0] for _, c in world.cartesian() if abs(c.X_WE.translation[2] - 0.03) < 1e-9]
+    assert xs[-1] < xs[0] - 0.05                                  # it went where the network said
+
+
+# --------------------------------------------------------------------------------- move_robot_to
+Q_START = HOME + np.array([-0.30, 0.10, 0.0, 0.20, 0.0, 0.10, 0.0])       # where the last primitive left the arm
+Q_PRE = HOME + np.array([0.10, 0.25, 0.0, 0.30, 0.0, -0.05, 0.0])
+Q_GOAL = HOME + np.array([0.10, 0.32, 0.0, 0.32, 0.0, -0.02, 0.0])
+
+
+def _relocation(width: float, touch_at: float | None):
+    """move_robot_to(q_goal) as a policy; the fingers feel the object once the TCP is within
+    `touch_at` m of the contact pose (None: never)."""
+    fk = arm_kinematics("panda").tcp_pose
+    X_goal = fk(Q_GOAL)
+    scene = _scene("cracker", CRACKER_FLAT)
+    world = FakeWorld(fk(Q_START), scene.initial_pose.X, width=0.08)
+    world.q = Q_START.copy()
+
+    def script(w: FakeWorld):
+        near = touch_at is not None and np.linalg.norm(w.X_WE.translation - X_goal.translation) < touch_at
+        w.forces["object"] = 5.0 if near else 0.0
+
+    world.script = script
+    policy = MotionPolicy(lambda io: base.move_robot_to(io, np.r_[Q_GOAL, width], q_pre=Q_PRE, home_q=HOME,
+                                                        scene=scene))
+    return world, policy, fk(Q_PRE), X_goal
+
+
+def test_move_robot_to_goes_home_then_to_the_waypoint_in_joint_space_then_in_along_the_approach():
+    world, policy, X_pre, X_goal = _relocation(width=0.0, touch_at=None)
+    _run_to(world, policy, None, "succeeded")
+    assert policy.value is None                                   # every waypoint reached
+    assert world.grippers()[0][1] == 0.0
+    joints = [c.arm.q for _, c in world.log if isinstance(c.arm, JointTarget)]
+    # straight joint-space lines: to home, then from home to the pre-contact waypoint, ending on each
+    k_home = next(k for k, q in enumerate(joints) if np.allclose(q, HOME))
+    assert k_home > 0 and np.allclose(joints[-1], Q_PRE)
+    for q0, q1, qs in ((Q_START, HOME, joints[:k_home + 1]), (HOME, Q_PRE, joints[k_home:])):
+        for q in qs:
+            s = float((q - q0) @ (q1 - q0) / ((q1 - q0) @ (q1 - q0)))
+            assert np.allclose(q, q0 + s * (q1 - q0), atol=1e-9) and -1e-9 <= s <= 1 + 1e-9
+    # then Cartesian, on the straight line in to the contact, posture held at q_goal, slowly
+    t_joint_end = max(t for t, c in world.log if isinstance(c.arm, JointTarget))
+    line = [c for t, c in world.cartesian(t_joint_end)]
+    assert line and np.allclose(line[-1].X_WE.translation, X_goal.translation)
+    d = X_goal.translation - X_pre.translation
+    for c in line:
+        off = c.X_WE.translation - X_pre.translation
+        assert np.linalg.norm(off - (off @ d) / (d @ d) * d) < 1e-4     # (a screw motion: 2 um off)
+        assert np.allclose(c.q_null, Q_GOAL)
+    p = np.array([c.X_WE.translation for c in line])
+    assert np.max(np.linalg.norm(np.diff(p, axis=0), axis=1)) <= 1.5 * 0.08 * DT + 1e-9
+
+
+def test_move_robot_to_with_a_closed_hand_stops_on_the_object_where_it_touches():
+    world, policy, X_pre, X_goal = _relocation(width=0.0, touch_at=0.01)
+    world.run(policy, None)
+    assert policy.value is None                                   # a contact is a contact made
+    last = world.cartesian()[-1][1].X_WE.translation
+    # stopped where it touched: the first tick within 1 cm (at most one 2 mm step of the line inside)
+    assert 0.01 - 1.5 * 0.08 * DT - 1e-6 < np.linalg.norm(last - X_goal.translation) < 0.01
+
+
+def test_move_robot_to_with_an_open_hand_backs_off_reopens_and_reports_the_finger_on_the_object():
+    world, policy, X_pre, X_goal = _relocation(width=0.06, touch_at=0.01)
+    _run_to(world, policy, None, "succeeded")                  # the motion ends; what it missed is its value
+    assert policy.value.startswith("contact not reached (") and "a finger on the object" in policy.value
+    assert [w for _, w, _ in world.grippers()] == [0.06, pytest.approx(0.08)]
+    # it came back out to the waypoint between the two tries
+    t_reopen = world.grippers()[1][0]
+    back = [c for t, c in world.cartesian() if t <= t_reopen][-1]
+    assert np.allclose(back.X_WE.translation, X_pre.translation)
+
+
+# ------------------------------------------------------------------------- place (the plugin)
+place_installed = any(ep.name == "place" for ep in entry_points(group="extretarget.primitives"))
+needs_place = pytest.mark.skipif(not place_installed, reason="the place plugin is not installed "
+                                 "(pip install -e examples/place_primitive)")
+STANDING = [0.5, 0.5, 0.5, 0.5]         # cracker on its 15.8 x 6 cm side, 21 cm tall (rest z 0.105)
+
+
+def _place_world(width: float = 0.055, held: bool = True, slips_by: float = 0.0):
+    """The cracker held as the grasp leaves it by the wall (10 cm above resting, TCP 7 cm below
+    its top); the fingers carry it until they open wider than it, then it stands where it is (how
+    high its lowest corner was then: the world's `released_above`). It cannot go through the
+    ground: a hand lowered further slides down its sides. `slips_by`: m it slides along the pads,
+    once, when the hand is 10 cm from where it started."""
+    from extretarget import geometry
+
+    scene = _scene("cracker", {"xyz": [0.62, -0.1, 0.105], "quat_xyzw": STANDING}, {"x": 0.775})
+    R = pin.Quaternion(np.array(STANDING)[[3, 0, 1, 2]]).matrix()
+    rest = geometry.rest_height(R, scene.object.corners_O)
+    X_WO = pin.SE3(R, np.array([0.70, -0.10, rest + (0.10 if held else 0.0)]))
+    X_WE = pin.SE3(DOWN, X_WO.translation + [0.0, 0.0, 0.07])
+    world = FakeWorld(X_WE, X_WO, width=width)
+    world.grip_stop = width if held else None
+    state = {"X_EO": X_WE.actInv(X_WO), "start": X_WE.translation.copy(), "slip": slips_by}
+
+    def script(w: FakeWorld):
+        if w.width > width + 0.005:
+            if w.grip_stop is not None:                 # let go: it stays where it stands
+                w.released_above = float(np.min(geometry.transform_points(w.X_WO, scene.object.corners_O)[:, 2]))
+            w.grip_stop = None
+            w.X_WO.translation[2] = rest
+            return
+        if not held:
+            return
+        if state["slip"] and np.linalg.norm(w.X_WE.translation[:2] - state["start"][:2]) > 0.10:
+            state["X_EO"] = pin.SE3(state["X_EO"].rotation, state["X_EO"].translation + [state["slip"], 0.0, 0.0])
+            state["slip"] = 0.0
+        X = w.X_WE * state["X_EO"]
+        X.translation[2] = max(X.translation[2], rest)  # stands on the ground
+        w.X_WO = X
+
+    world.script = script
+    goal = GoalBall(xyz=[0.55, 0.10, rest], quat_xyzw=STANDING, pos_tol=0.02, rot_tol_deg=15.0)
+    task = Task(goal=goal, scene=scene, robot_q=np.r_[HOME, width], time_limit=30.0)
+    return world, task, rest
+
+
+@needs_place
+def test_place_carries_over_the_wall_height_sets_down_on_the_ground_opens_and_lifts():
+    from extretarget_place import PlacePolicy
+
+    world, task, rest = _place_world()
+    status = _run_to(world, PlacePolicy(), task, "succeeded")
+    assert status.detail["landed"] == "touched" and status.detail["pos_err_m"] < 0.005
+    # carried with the object's lowest corner 3 cm over the wall's top (10 cm): TCP 7 cm above the
+    # object's centre, its bottom 10.5 cm below that
+    carts = world.cartesian()
+    z_carry = 0.10 + 0.03 + 0.07 + rest
+    assert max(c.X_WE.translation[2] for _, c in carts) == pytest.approx(z_carry, abs=1e-6)
+    moving = [c.X_WE.translation for _, c in carts
+              if np.linalg.norm(c.X_WE.translation[:2] - [0.70, -0.10]) > 0.01 and
+              np.linalg.norm(c.X_WE.translation[:2] - [0.55, 0.10]) > 0.01]
+    assert moving and all(p[2] == pytest.approx(z_carry, abs=1e-6) for p in moving)
+    # the gripper opens (wider than held by 2 cm) only once the object stands on the ground
+    t_open, w_open, _ = world.grippers()[-1]
+    assert w_open == pytest.approx(0.075) and 0.0 <= world.released_above < 0.003
+    # then the hand goes straight up 8 cm, the hand pointing down throughout
+    up = [c.X_WE.translation for t, c in carts if t > t_open]
+    assert up[-1][2] - up[0][2] == pytest.approx(0.08, abs=0.003)
+    assert np.allclose(up[-1][:2], up[0][:2], atol=1e-6)
+    assert all(np.allclose(c.X_WE.rotation[:, 2], [0, 0, -1]) for _, c in carts)
+
+
+@needs_place
+@pytest.mark.parametrize("case, reason", [
+    ("empty", "place: the hand holds nothing (fingers closed to 0.0 cm)"),
+    ("on_ground", "place: the object is not held (it is 0.0 cm above resting; contact requirement 'grasp')"),
+    ("slips", "place: the object moved 5.0 cm in the hand during the carry (lost it)"),
+])
+def test_place_fails_with_its_reason(case, reason):
+    from extretarget_place import PlacePolicy
+
+    world, task, _ = _place_world(width=0.0 if case == "empty" else 0.055, held=case != "on_ground",
+                                  slips_by=0.05 if case == "slips" else 0.0)
+    status = _run_to(world, PlacePolicy(), task, "failed")
+    assert status.reason == reason
+    if case != "slips":
+        assert world.cartesian() == []              # it only looked
+    assert world.grippers() == []                   # and never let go
