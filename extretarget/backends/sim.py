@@ -209,6 +209,16 @@ class SimBackend:
     def set_object_pose(self, X_WO: pin.SE3) -> None:
         self.world.set_object_pose(X_WO)
 
+    def rearrange(self, scene: Scene) -> None:
+        """Make the world `scene`, a scene of the same fixtures (sizes, frictions) placed elsewhere,
+        with any object: the wall and obstacles moved, the object replaced (then `reset`). A world
+        without model error only (the perturbed world is scaled when it is built)."""
+        if not self.perturb.nominal:
+            raise ValueError("a perturbed sim world is rebuilt for another scene, not rearranged")
+        self.world.move_fixtures(scene)
+        self.world.replace_object(scene.object)
+        self.scene = self.true_scene = scene
+
     def close(self) -> None:
         """Done with the world. A DIRECT client is kept for the next backend of this process (a
         suite worker runs trial after trial): `_build` resets it, so every world starts fresh."""

@@ -70,6 +70,16 @@ class World:
         self.spec = obj
         self._offset()
 
+    def move_fixtures(self, scene: Scene) -> None:
+        """The wall and obstacle bodies where `scene` puts them: a scene of the same fixtures (the
+        wall's and each obstacle's size and friction), moved, e.g. a scene family's draw."""
+        specs = ([scene.wall] if scene.wall is not None else []) + list(scene.obstacles)
+        if len(specs) != len(self.fixtures):
+            raise ValueError(f"scene {scene.name!r} has {len(specs)} fixtures, the world {len(self.fixtures)}")
+        for body, spec in zip(self.fixtures, specs):
+            p, q = geometry.xyz_quat(spec.X_WB)
+            pb.resetBasePositionAndOrientation(body, p.tolist(), q.tolist(), physicsClientId=self.client)
+
 
 def build_world(client: int, scene: Scene, *, dt: float, substeps: int = 1,
                 solver_iterations: int = 50) -> World:
