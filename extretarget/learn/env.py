@@ -40,6 +40,9 @@ import pybullet as pb
 from .. import geometry
 from ..backends.sim import Physics
 from ..backends.world import OBSTACLE_RGBA, build_world, make_box
+# The push's reward and episode length live below the training (the arm's gymnasium env judges a
+# push the same way); the tolerances are re-exported for this module's importers.
+from ..envs.reward import EPISODE_STEPS, POS_TOL, ROT_TOL, Judge  # noqa: F401
 from ..formats import ObjectSpec, Pose, Scene, Wall
 from ..formats.models import Obstacle
 from ..formats.catalogue import catalogue_entry, objects_of_class
@@ -49,10 +52,7 @@ from ..primitives.push_observation import (ACT_DIM, CONTROL_DT, CONTROL_HZ, FING
 from ..robot import PANDA_DIR
 
 PHYSICS = Physics(dt=1.0 / 120.0, solver_iterations=50, control_hz=CONTROL_HZ)
-EPISODE_STEPS = 100                  # 10 s
 FINGER_FORCE = 30.0                  # N, the sliding joints' motor limit (Cartesian impedance pushes ~this)
-POS_TOL, ROT_TOL = 0.02, 0.25        # success: the authors' sim tolerance (m, rad)
-SETTLE_SPEED, SETTLE_RATE = 0.01, 0.05   # m/s, rad/s: at rest (Judge(settle=True))
 OPEN_X_MAX = 0.52                    # m, the farthest goal not at the wall (its x) by default
 STANDARD = tuple(objects_of_class("standard"))
 EFFECTORS = ("fingertip", "hand", "panda")     # panda: the simulated arm itself (`panda_env.py`)
@@ -226,47 +226,6 @@ def heldout_tasks(n: int = 200, seed: int = 10_000, scene: Scene | None = None,
     return [sample_task(rng, scene, sample_object(rng), noise=False, obstacle_rng=obstacle_rng, open_x_max=open_x_max,
                         wall_x=wall_x)
             for _ in range(n)]
-
-
-# ----------------------------------------------------------------------------------- reward
-class Judge:
-    """Reward and episode end of a push (the same for every effector): progress toward the goal
-    (position in 10 cm, yaw in 0.4 rad) plus half the progress of the TCP toward the object's
-    outline, a small time cost, +10 on success, -5 on failure (object 50 cm off, tipped over, or
-    the TCP 30 cm from the object after 3 s). Success is the object inside the goal (2 cm, 0.25
-    rad); with `settle`, inside and at rest (under SETTLE_SPEED, SETTLE_RATE), as the push
-    primitive on the arm ends: a policy rewarded for passing through the goal learns to pass
-    through it at full speed, and the object slides on out of it."""
-
-    def __init__(self, observer: Observer, X_WO: pin.SE3, p_tip: np.ndarray, settle: bool = False):
-        self.observer, self.settle = observer, settle
-        self.last = self._potential(X_WO, p_tip)
-        self.prev = planar(X_WO)          # the last pose (xy, yaw), for `settle`
-
-    def _potential(self, X: pin.SE3, p_tip: np.ndarray) -> tuple[float, float]:
-        e, dyaw = self.observer.errors(X)
-        p, yaw = planar(X)
-        sd = surface_distance(rot2(yaw).T @ (p_tip - p), self.observer.half) - FINGER_RADIUS
-        return float(np.linalg.norm(e)) / 0.1 + abs(dyaw) / 0.4, min(max(sd, 0.0), 0.3) / 0.1
-
-    def __call__(self, X: pin.SE3, p_tip: np.ndarray, t: int) -> tuple[float, bool, bool, dict]:
-        """(reward, success, failed, info) after control step t, from the true object pose."""
-        goal_err, approach = self._potential(X, p_tip)
-        reward = (self.last[0] - goal_err) + 0.5 * (self.last[1] - approach) - 0.01
-        self.last = (goal_err, approach)
-        e, dyaw = self.observer.errors(X)
-        success = bool(np.linalg.norm(e) < POS_TOL and abs(dyaw) < ROT_TOL)
-        if self.settle:
-            (p, yaw), (p0, yaw0) = planar(X), self.prev
-            self.prev = (p, yaw)
-            success = success and float(np.linalg.norm(p - p0)) < SETTLE_SPEED * CONTROL_DT and \
-                abs(wrap(yaw - yaw0)) < SETTLE_RATE * CONTROL_DT
-        failed = bool(np.linalg.norm(e) > 0.5 or X.rotation[2, 2] < 0.9 or (approach >= 3.0 and t > 30))
-        if success:
-            reward += 10.0
-        elif failed:
-            reward -= 5.0
-        return reward, success, failed, {"success": success, "pos_err": float(np.linalg.norm(e)), "rot_err": abs(dyaw)}
 
 
 # ----------------------------------------------------------------------------------- env
