@@ -28,6 +28,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("execute",),                         # Algorithm 1 (IV-E)
     ("robot_trial", "demos", "report"),   # a real-robot trial; demonstrations (IV-D); trial runner, tables
     ("robot_sim", "perception"),          # robot-sim trials; pose tracking from video
+    ("envs",),                            # gymnasium envs over the executor on drawn scenes; the push's reward
     ("learn",),                           # training only: environments, PPO, the training loop
     ("evaluate",),                        # suites and benchmarks (learned_push runs the training envs)
     ("subcli",),                          # the sub-commands' CLIs
