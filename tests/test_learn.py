@@ -434,6 +434,7 @@ def test_policies_metadata_and_inference(path):
     (["-o", "push.pt"], "-o must name an .npz file"),
     (["--wall-x", "0.9", "0.8"], "--wall-x must be LO HI with 0.6 <= LO <= HI <= 1.0 m"),
     (["--effector", "panda", "--see-reach"], "--see-reach and --wall-x train on a floating effector"),
+    (["--effector", "panda", "--max-dist", "0.4"], "the panda trains on the suites' push steps"),
 ])
 def test_train_push_bad_options_exit_2_in_one_line(args, says, tmp_path, monkeypatch):
     from typer.testing import CliRunner

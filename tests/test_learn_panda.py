@@ -31,28 +31,27 @@ def test_learned_push_needs_a_policy_file(tmp_path):
 
 
 def test_panda_env_runs_the_learned_push_on_the_arm():
-    """The Panda training env: the same observation, tasks and reward as the floating envs, after
-    the controller's own approach; episodes end within the step limit."""
-    import numpy as np
-
-    from extretarget.learn.env import EPISODE_STEPS, heldout_tasks
+    """The Panda training env (the gymnasium env behind the trainer's reset(task) / step): the
+    hand's observation after the controller's own approach; episodes end within the step limit."""
+    pytest.importorskip("gymnasium")
+    from extretarget.learn.env import EPISODE_STEPS
     from extretarget.primitives.push_observation import obs_dim
     from extretarget.learn.rollout import make_env
 
     env = make_env("panda", seed=0)
     try:
-        task = heldout_tasks(1)[0]
-        obs = env.reset(task)
+        obs = env.reset(0)
         assert obs.shape == (obs_dim("panda"),) == (obs_dim("hand"),) and np.all(np.isfinite(obs))
         # After the approach the TCP is down beside the object, 4 cm off its outline (obs 13).
         assert 0.0 < obs[13] < 0.06
-        X0 = env.backend.object_pose()
+        X0 = env.env.backend.object_pose()
         for k in range(EPISODE_STEPS):
             obs, r, term, trunc, info = env.step(np.zeros(2))
             assert np.isfinite(r) and not term
-        assert trunc and not info["success"]
+        assert trunc and not info["success"] and env.t == EPISODE_STEPS
         # Standing still moved nothing: the arm holds its place under impedance.
-        assert np.linalg.norm(env.backend.object_pose().translation - X0.translation) < 0.005
+        assert np.linalg.norm(env.env.backend.object_pose().translation - X0.translation) < 0.005
+        assert env.reset(0).tolist() == env.reset(0).tolist()   # a task is an episode seed
     finally:
         env.close()
 

@@ -14,7 +14,9 @@ def train_push(
     workers: int = typer.Option(2, "--workers", help="Env worker processes (one per core)."),
     eval_every: float = typer.Option(2.5, "--eval-every", help="Minutes of training between held-out evaluations."),
     effector: str = typer.Option("fingertip", "--effector", help="End effector: fingertip, hand (floating: "
-                                 "the Panda's hand and closed fingers) or panda (the simulated arm)."),
+                                 "the Panda's hand and closed fingers) or panda (the simulated arm, on the "
+                                 "generalization suite's push steps: the gymnasium env extretarget/Push-v0, "
+                                 "needs the `gym` extra)."),
     max_dist: float = typer.Option(0.30, "--max-dist", help="Training starts at most this far from the goal (m)."),
     open_x_max: float = typer.Option(0.52, "--open-x-max", help="Goals not at the wall (training and held-out) "
                                      "lie at x 0.35 m to this (m)."),
@@ -32,6 +34,9 @@ def train_push(
     wall_x: tuple[float, float] = typer.Option((0.0, 0.0), "--wall-x", help="LO HI (m): the wall of the goals "
                                                "off it stands at an x drawn in this range (default: always 0.75).",
                                                show_default=False),
+    n_validation: int = typer.Option(100, "--n-validation", help="Validation episodes per evaluation (they "
+                                     "pick the shipped checkpoint)."),
+    n_heldout: int = typer.Option(200, "--n-heldout", help="Held-out episodes per evaluation (the learning curve)."),
     lr: float = typer.Option(None, "--lr", help="Initial learning rate (default 3e-4; decays to 3e-5)."),
     output: Path = typer.Option(Path("policies/push.npz"), "-o", "--output",
                                 help="Policy weights (.npz); metadata goes next to it (.json)."),
@@ -40,14 +45,22 @@ def train_push(
     extra: torch CPU)."""
     from ..console import console, fail
 
-    if minutes <= 0 or workers < 1 or eval_every <= 0:
-        fail("--minutes and --eval-every must be positive and --workers at least 1")
-    from .env import EFFECTORS
+    if minutes <= 0 or workers < 1 or eval_every <= 0 or n_validation < 1 or n_heldout < 1:
+        fail("--minutes and --eval-every must be positive and --workers, --n-validation and --n-heldout at least 1")
+    from .env import EFFECTORS, OPEN_X_MAX
     if effector not in EFFECTORS:
         fail(f"--effector must be one of {', '.join(EFFECTORS)}, got {effector!r}")
     moved_wall = wall_x != (0.0, 0.0)
     if (obstacles or see_reach or moved_wall) and effector == "panda":
         fail("--obstacles, --see-reach and --wall-x train on a floating effector (fingertip or hand), not on the panda")
+    if effector == "panda" and (max_dist != 0.30 or open_x_max != OPEN_X_MAX or reach):
+        fail("--max-dist, --open-x-max and --reach shape the sampled tasks of the floating effectors; the panda "
+             "trains on the suites' push steps on drawn scenes (extretarget.envs.push)")
+    if effector == "panda":
+        try:
+            import gymnasium  # noqa: F401
+        except ImportError:
+            fail("--effector panda trains in the gymnasium env: pip install '.[gym]'")
     if moved_wall and not 0.6 <= wall_x[0] <= wall_x[1] <= 1.0:
         fail(f"--wall-x must be LO HI with 0.6 <= LO <= HI <= 1.0 m, got {wall_x[0]} {wall_x[1]}")
     if not 0.35 < open_x_max <= 0.72:
@@ -67,7 +80,8 @@ def train_push(
     cfg = TrainConfig(minutes=minutes, seed=seed, workers=workers, eval_every=eval_every, effector=effector,
                       max_dist=max_dist, init=None if init is None else str(init), init_std=init_std,
                       obstacles=obstacles, open_x_max=open_x_max, reach=reach,
-                      settle=settle, sees_reach=see_reach, wall_x=tuple(wall_x) if moved_wall else None)
+                      settle=settle, sees_reach=see_reach, wall_x=tuple(wall_x) if moved_wall else None,
+                      n_validation=n_validation, n_heldout=n_heldout)
     try:
         meta = train(output, cfg, ppo_config(lr), console=console)
     except ValueError as e:                 # e.g. --init's inputs do not begin this observation

@@ -1,88 +1,55 @@
-"""Training env of the learned push on the simulated Panda itself: the sim backend (torque-level
-arm under Cartesian impedance, 240 Hz physics), driven exactly as the push primitive drives it
-(`primitives.push_learned.ArmPusher`: the approach, then leashed 10 Hz TCP velocity commands).
+"""Training env of the learned push on the simulated Panda: the gymnasium env
+`envs.push.PushPrimitiveEnv` (the suites' push steps on drawn scenes, beside their walls and
+obstacles, driven through the executor as the push primitive drives the arm) behind the trainer's
+`reset(task)` / `step(action)`.
 
 The floating effectors of `env.py` are fast but not the arm: the hand yields and turns under
-contact on the real impedance, and the arm has a reach. Fine-tuning a floating-effector policy
-here trains on what the policy will drive, at about a third of the floating env's speed. Same
-tasks, observation and reward (`env.Judge`) as `PushEnv`; the object's pose is observed without
-tracker noise (the backend's noise is fixed per backend), the episode starts after the approach.
+contact on the real impedance, and the arm has a reach. A task here is an episode's seed: the
+validation and held-out sets are seed ranges (`heldout_seeds`), and `reset()` without one draws a
+training seed at or above TRAIN_SEEDS, apart from both. Same observation (the hand layout) and
+reward (`envs.reward.Judge`, on G_i's tolerances) as `PushEnv`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..formats import GoalBall, Pose
-from ..primitives.base import Task, ik_posture
-from .env import (EPISODE_STEPS, OPEN_X_MAX, POS_TOL, ROT_TOL, Judge, PushTask, obs_dim, sample_object, sample_task,
-                  training_scene)
+#: Training episodes' seeds start here; the validation and held-out seed ranges lie below.
+TRAIN_SEEDS = 1_000_000
+
+
+def heldout_seeds(n: int, seed: int) -> list[int]:
+    """The Panda's held-out (or validation) set of `n` episodes from `seed`: their seeds."""
+    if seed + n > TRAIN_SEEDS:
+        raise ValueError(f"held-out seeds {seed}..{seed + n - 1} reach the training seeds ({TRAIN_SEEDS}+)")
+    return list(range(seed, seed + n))
 
 
 class PandaPushEnv:
-    """`reset(task)` / `step(action)` like `env.PushEnv`, on the Panda."""
+    """`reset(task)` / `step(action)` like `env.PushEnv`, on the Panda; `task` an episode seed.
+    `options`: the gymnasium env's (`PushPrimitiveEnv`: push steps, observation layout, ...)."""
 
     effector = "panda"
 
-    def __init__(self, seed: int = 0, scene=None, max_dist: float = 0.30, open_x_max: float = OPEN_X_MAX,
-                 settle: bool = False):
-        from ..backends.sim import SimBackend
-        from ..execute import Executor
-        from ..retarget.robot_ik import RobotIK
+    def __init__(self, seed: int = 0, settle: bool = False, **options):
+        from ..envs.push import PushPrimitiveEnv
 
-        self.scene = training_scene() if scene is None else scene
-        self.max_dist, self.open_x_max, self.settle = max_dist, open_x_max, settle
-        self.rng = np.random.default_rng(seed)
-        self.backend = SimBackend(self.scene, seed=seed)
-        self.executor = Executor(self.backend)
-        self.posture_at = ik_posture(RobotIK(self.scene), seed)      # one IK (and collision world) per env
-        self.task: PushTask | None = None
+        self.env = PushPrimitiveEnv(settle=settle, **options)
+        self.seeds = np.random.default_rng(seed)
+        self.task = None                 # the episode drawn (`envs.push.PushEpisode`)
 
     def close(self) -> None:
-        self.backend.close()
+        self.env.close()
 
-    def sample(self) -> PushTask:
-        return sample_task(self.rng, self.scene, sample_object(self.rng), max_dist=self.max_dist,
-                           open_x_max=self.open_x_max, noise=False)
+    @property
+    def t(self) -> int:
+        return self.env.t
 
-    def tip_xy(self) -> np.ndarray:
-        return self.arm.tcp_xy()
-
-    def reset(self, task: PushTask | None = None) -> np.ndarray:
-        from ..primitives.push_learned import ArmPusher
-
-        task = self.sample() if task is None else task
-        self.task = task
-        b = self.backend
-        b.world.replace_object(task.obj)
-        b.reset(X_WO=task.X_start, width=0.0)
-        ex = self.executor
-        ex.resync()
-        scene = self.scene.model_copy(update={"object": task.obj})
-        goal = GoalBall(**Pose.from_se3(task.X_goal).model_dump(), pos_tol=POS_TOL,
-                        rot_tol_deg=float(np.degrees(ROT_TOL)))
-        self.arm = ArmPusher(ex.io, Task(goal=goal, scene=scene, time_limit=EPISODE_STEPS / 10.0,
-                                         posture_at=self.posture_at), obs_dim(self.effector))
-        ex.drive(self.arm.start())
-        self.t = 0
-        self.action = np.zeros(2)
-        X = b.object_pose()
-        self.judge = Judge(self.arm.observer, X, self.arm.tcp_xy(), self.settle)
-        return self.arm.observe(X, self.action)
+    def reset(self, task: int | None = None) -> np.ndarray:
+        seed = int(self.seeds.integers(TRAIN_SEEDS, 2 ** 31)) if task is None else int(task)
+        obs, _ = self.env.reset(seed=seed)
+        self.task = self.env.episode
+        return obs
 
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:
-        from ..backends.sim import ObjectKnockedOff
-
-        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        try:
-            self.executor.drive(self.arm.command(a))
-        except ObjectKnockedOff:
-            e, dyaw = self.arm.observer.errors(self.task.X_start)
-            return self.arm.observe(self.task.X_start, a), -5.0, True, False, {
-                "success": False, "pos_err": float(np.linalg.norm(e)), "rot_err": abs(dyaw)}
-        self.t += 1
-        self.action = a
-        X = self.backend.object_pose()
-        reward, success, failed, info = self.judge(X, self.arm.tcp_xy(), self.t)
-        truncated = not (success or failed) and self.t >= EPISODE_STEPS
-        return self.arm.observe(X, a), float(reward), success or failed, truncated, info
+        return self.env.step(action)

@@ -17,13 +17,15 @@ def make_env(effector: str, seed: int = 0, max_dist: float = 0.30, obstacles: bo
              sees_reach: bool = False, wall_x: tuple[float, float] | None = None):
     """The push env of an effector (one of `EFFECTORS`), with obstacles or without; `reach` keeps a
     fingertip within the arm's reach (the hand and the arm always are); `settle`: success needs
-    the object at rest in the goal (`Judge`); `sees_reach`, `wall_x`: see `PushEnv`."""
+    the object at rest in the goal (`Judge`); `sees_reach`, `wall_x`: see `PushEnv`. The Panda's
+    env draws the suites' push steps (`panda_env`): the sampled tasks' `max_dist`, `open_x_max`
+    and `reach` do not apply there."""
     if effector == "panda":
         if obstacles or sees_reach or wall_x is not None:
-            raise ValueError("the Panda push env has no obstacles, reach inputs or moved walls "
-                             "(train with them on a floating effector)")
+            raise ValueError("the Panda push env draws its fixtures from the suites' scenes: no sampled "
+                             "obstacles, reach inputs or moved walls (train with them on a floating effector)")
         from .panda_env import PandaPushEnv
-        return PandaPushEnv(seed=seed, max_dist=max_dist, open_x_max=open_x_max, settle=settle)
+        return PandaPushEnv(seed=seed, settle=settle)
     if effector not in EFFECTORS:
         raise ValueError(f"unknown effector {effector!r}; expected one of {', '.join(EFFECTORS)}")
     return PushEnv(seed=seed, effector=effector, max_dist=max_dist, obstacles=obstacles, open_x_max=open_x_max,
@@ -40,8 +42,11 @@ class EpisodeResult:
     distance: float                  # start-goal distance, m
 
 
-def run_episode(env: PushEnv, policy, task: PushTask) -> EpisodeResult:
+def run_episode(env: PushEnv, policy, task: PushTask | int) -> EpisodeResult:
+    """One deterministic episode of `policy` on `task` (a `PushTask`; on the Panda an episode seed,
+    the env then holds the episode it drew)."""
     obs = env.reset(task)
+    task = env.task
     info = {}
     while True:
         obs, _, term, trunc, info = env.step(policy(obs))
@@ -56,15 +61,26 @@ def policy_effector(policy: PushNetwork) -> str:
     return policy.meta.get("observation", {}).get("effector", "fingertip")
 
 
+def heldout_set(effector: str, n: int = 200, seed: int = 10_000, obstacles: bool = False,
+                open_x_max: float = OPEN_X_MAX, wall_x: tuple[float, float] | None = None) -> list:
+    """The fixed held-out (or, from another seed, validation) tasks of an effector: `heldout_tasks`,
+    on the Panda the seeds of its env's episodes."""
+    if effector == "panda":
+        from .panda_env import heldout_seeds
+        return heldout_seeds(n, seed)
+    return heldout_tasks(n, seed, obstacles=obstacles, open_x_max=open_x_max, wall_x=wall_x)
+
+
 def floating_success(policy: PushNetwork, tasks: list[PushTask] | None = None, env: PushEnv | None = None,
                      obstacles: bool = False, reach: bool = False, settle: bool = False) -> list[EpisodeResult]:
-    """The policy on its floating effector (default: the 200 fixed held-out tasks, with `obstacles`
-    the same with an obstacle beside the path in 60% of them; `reach`: a fingertip kept within the
-    arm's reach; `settle`: success needs the object at rest), in this process."""
-    tasks = heldout_tasks(obstacles=obstacles) if tasks is None else tasks
-    own = env is None
-    obstacles = obstacles or any(t.obstacles for t in tasks)
+    """The policy on the effector it was trained on (default: the 200 fixed held-out tasks, with
+    `obstacles` the same with an obstacle beside the path in 60% of them; on the Panda 200 episode
+    seeds; `reach`: a fingertip kept within the arm's reach; `settle`: success needs the object at
+    rest), in this process."""
     effector = policy_effector(policy)
+    tasks = heldout_set(effector, obstacles=obstacles) if tasks is None else tasks
+    own = env is None
+    obstacles = obstacles or any(getattr(t, "obstacles", ()) for t in tasks)
     if own:
         _, sees_obstacles, sees_reach = obs_layout(policy.obs_dim)
         env = make_env(effector, settle=settle) if effector == "panda" else \

@@ -30,8 +30,8 @@ from pathlib import Path
 import numpy as np
 
 from .env import (ACT_DIM, CONTROL_HZ, EFFECTORS, EPISODE_STEPS, MAX_SPEED, OBS_NAMES, OPEN_X_MAX, POS_TOL, ROT_TOL,
-                  heldout_tasks, obs_names)
-from .rollout import make_env, run_episode, summarise
+                  obs_names)
+from .rollout import heldout_set, make_env, run_episode, summarise
 
 VALIDATION_SEED = 20_000
 HELDOUT_SEED = 10_000
@@ -67,8 +67,8 @@ def _worker(conn, seed: int, n_envs: int, effector: str, task_space: dict) -> No
                 weights, mean, var, seed_, n, part, parts = arg
                 key = (seed_, n)
                 if key not in tasks:
-                    tasks[key] = heldout_tasks(n, seed_, obstacles=obstacles, open_x_max=open_x_max,
-                                               wall_x=wall_x)[part::parts]
+                    tasks[key] = heldout_set(effector, n, seed_, obstacles=obstacles, open_x_max=open_x_max,
+                                             wall_x=wall_x)[part::parts]
                 policy = PushNetwork(weights, mean, var)
                 conn.send([run_episode(eval_env, policy, t) for t in tasks[key]])
             elif cmd == "close":
