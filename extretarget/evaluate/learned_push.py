@@ -1,5 +1,6 @@
-"""Held-out success of a push policy: on the floating fingertip (the training env, fixed tasks) and
-on the simulated Panda (7 standard objects x 20 goals, half against the wall), learned vs designed.
+"""Held-out success of a push policy: on the floating fingertip (the training env, fixed tasks), on
+the simulated Panda (7 standard objects x 20 goals, half against the wall), learned vs designed,
+and in the push primitive's gymnasium env (`envs.push`: the suites' push steps on drawn scenes).
 
 Success is the authors' sim tolerance, 2 cm and 0.25 rad, on the true object pose.
 """
@@ -16,7 +17,7 @@ import numpy as np
 from ..formats import GoalBall, Pose, Scene
 from ..learn.env import (OPEN_X_MAX, POS_TOL, ROT_TOL, STANDARD, PushTask, heldout_tasks, sample_object, sample_task,
                         training_scene)
-from ..learn.rollout import floating_success, policy_effector, summarise
+from ..learn.rollout import EpisodeResult, floating_success, policy_effector, run_episode, summarise
 from ..primitives.push_policy import PushNetwork
 from .outcome import TrialOutcome, judged
 from .tables import success_table
@@ -83,6 +84,30 @@ def panda_table(results: list[PandaResult]) -> str:
                          "object", column_order=[f"{c} {k}" for c in ctrls for k in ("wall", "no wall", "all")])
 
 
+# ----------------------------------------------------------------------------------- gymnasium env
+ENV_SEED = 40_000                    # episode seeds of the env evaluation (training draws from 1e6 up)
+
+
+def env_success(policy: PushNetwork, episodes: int = 20, seed: int = ENV_SEED, settle: bool = False,
+                max_steps: int | None = None, cells: list[str] | None = None) -> list[tuple[str, EpisodeResult]]:
+    """The deterministic policy on the episodes of seeds `seed`.. of the push primitive's gymnasium
+    env (its observation layout the policy's; `cells`: the suite cells to draw from, default all
+    that push; `max_steps`: default the env's, 10 s): (push step, result) per episode."""
+    from ..envs.push import suite_push_steps
+    from ..learn.panda_env import PandaPushEnv, heldout_seeds
+
+    options = {"obs_dim": policy.obs_dim} | ({} if max_steps is None else {"max_steps": max_steps})
+    env = PandaPushEnv(settle=settle, steps=None if cells is None else suite_push_steps(cells=cells), **options)
+    try:
+        out = []
+        for s in heldout_seeds(episodes, seed):
+            r = run_episode(env, policy, s)
+            out.append((env.task.step, r))
+        return out
+    finally:
+        env.close()
+
+
 # ----------------------------------------------------------------------------------- Table I
 ROOT = Path(__file__).resolve().parents[2]
 #: The paper's Table I tasks that push (demo, test scene), run through `execute.run_trial`.
@@ -116,12 +141,17 @@ def main(argv=None) -> None:
 
     ap = argparse.ArgumentParser(description="Learned push: held-out success on the floating effector it was "
                                              "trained on, on the Panda, and in Table I's tasks.")
-    ap.add_argument("what", choices=["floating", "panda", "table1"])
+    ap.add_argument("what", choices=["floating", "panda", "table1", "env"])
     ap.add_argument("--policy", type=Path, default=None, help="policy npz (default: policies/push.npz)")
     ap.add_argument("--controllers", nargs="*", default=["learned", "designed"], choices=["learned", "designed"])
     ap.add_argument("--per-object", type=int, default=20)
-    ap.add_argument("--task-seed", type=int, default=PANDA_SEED,
-                    help=f"panda: seed of the goals ({PANDA_SEED}: the acceptance set; another: a validation set)")
+    ap.add_argument("--task-seed", type=int, default=None,
+                    help=f"panda: seed of the goals (default {PANDA_SEED}: the acceptance set; another: a validation "
+                         f"set); env: the first episode's seed (default {ENV_SEED})")
+    ap.add_argument("--episodes", type=int, default=20, help="env: episodes (seeds --task-seed on)")
+    ap.add_argument("--max-steps", type=int, default=None, help="env: 10 Hz steps per episode (default 100: 10 s)")
+    ap.add_argument("--cells", nargs="*", default=None, help="env: the generalization suite's cells to draw from "
+                                                            "(default: every nominal cell that pushes)")
     ap.add_argument("--objects", nargs="*", default=list(STANDARD))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", type=Path, default=None)
@@ -129,11 +159,15 @@ def main(argv=None) -> None:
     ap.add_argument("--open-x-max", type=float, default=OPEN_X_MAX,
                     help="floating, panda: goals not at the wall lie at x 0.35 m to this (m)")
     ap.add_argument("--reach", action="store_true", help="floating: the fingertip kept within the arm's reach")
-    ap.add_argument("--settle", action="store_true", help="floating: success needs the object at rest in the goal")
+    ap.add_argument("--settle", action="store_true", help="floating, env: success needs the object at rest in the goal")
     a = ap.parse_args(argv)
     console = Console()
+    if a.episodes < 1 or (a.max_steps is not None and a.max_steps < 1):
+        console.print("--episodes and --max-steps must be at least 1", style="red")
+        raise SystemExit(2)
     from ..primitives.push_learned import DEFAULT_POLICY
-    policy = PushNetwork.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what == "floating" else None
+    policy = PushNetwork.load(a.policy or DEFAULT_POLICY) if "learned" in a.controllers or a.what in ("floating", "env") \
+        else None
     if a.what == "floating":
         tasks = heldout_tasks(obstacles=a.obstacles, open_x_max=a.open_x_max)
         results = floating_success(policy, tasks, obstacles=a.obstacles, reach=a.reach, settle=a.settle)
@@ -141,6 +175,16 @@ def main(argv=None) -> None:
                                     "open_x_max": a.open_x_max, "reach": a.reach, "settle": a.settle}
         if a.obstacles:
             res["with_obstacle"] = summarise([r for r, t in zip(results, tasks) if t.obstacles])
+        console.print(res)
+        if a.json:
+            a.json.write_text(json.dumps(res, indent=1))
+        return
+    if a.what == "env":
+        pairs = env_success(policy, a.episodes, ENV_SEED if a.task_seed is None else a.task_seed, a.settle,
+                            a.max_steps, a.cells)
+        res = summarise([r for _, r in pairs]) | {"policy": str(a.policy or DEFAULT_POLICY), "settle": a.settle,
+                                                  "by_step": {k: summarise([r for n, r in pairs if n == k])["success"]
+                                                              for k in sorted({n for n, _ in pairs})}}
         console.print(res)
         if a.json:
             a.json.write_text(json.dumps(res, indent=1))
@@ -159,8 +203,8 @@ def main(argv=None) -> None:
         console.print(table1_table(rows), highlight=False)
         return
     jobs = [(n, t, c, i, policy) for c in a.controllers
-            for i, (n, t) in enumerate(panda_tasks(a.per_object, seed=a.task_seed, objects=a.objects,
-                                                          open_x_max=a.open_x_max))]
+            for i, (n, t) in enumerate(panda_tasks(a.per_object, seed=PANDA_SEED if a.task_seed is None else a.task_seed,
+                                                   objects=a.objects, open_x_max=a.open_x_max))]
     results = []
     with mp.get_context("spawn").Pool(a.workers) as pool:
         for r in pool.imap(_panda_job, jobs):
