@@ -6,7 +6,7 @@ only: the policy's inference (`primitives/push_policy.py`), its observation
 `extretarget.evaluate.learned_push`.
 
     env.py        training env (tasks, domain randomisation, reward) on a floating effector
-    panda_env.py  the same tasks on the simulated Panda
+    panda_env.py  the simulated Panda: the gymnasium env `envs.push` behind the trainer's reset(task) / step
     rollout.py    the env of an effector, episodes, held-out success (the training loop's validation)
     ppo.py        compact PPO in torch (training only)
     train.py      vector envs across processes, the training loop, checkpoints, export

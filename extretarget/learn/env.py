@@ -55,7 +55,7 @@ PHYSICS = Physics(dt=1.0 / 120.0, solver_iterations=50, control_hz=CONTROL_HZ)
 FINGER_FORCE = 30.0                  # N, the sliding joints' motor limit (Cartesian impedance pushes ~this)
 OPEN_X_MAX = 0.52                    # m, the farthest goal not at the wall (its x) by default
 STANDARD = tuple(objects_of_class("standard"))
-EFFECTORS = ("fingertip", "hand", "panda")     # panda: the simulated arm itself (`panda_env.py`)
+EFFECTORS = ("fingertip", "hand", "panda")     # panda: the simulated arm (`panda_env.py`: the gymnasium env)
 
 #: Obstacle sizes of the training tasks (m): the three of the paper's Table I scenes and two others.
 OBSTACLE_SIZES = ((0.258, 0.308, 0.077), (0.185, 0.235, 0.140), (0.210, 0.255, 0.163), (0.12, 0.16, 0.10),
