@@ -181,8 +181,9 @@ class PushPrimitiveEnv(gymnasium.Env):
     steps: the push steps episodes are drawn from (default: `suite_push_steps()`, the generalization
     suite's); obs_dim: the policy's observation layout (default 23: hand yaw, as policies/push.npz);
     max_steps: 10 Hz steps before truncation; settle: success needs the object at rest in G_i
-    (`Judge`); pose_noise: the tracker's (m, deg); lookahead, goal_stop, short: the learned push
-    primitive's (`LearnedPushPolicy`; None: its defaults), which set the goal the policy is shown."""
+    (`Judge`); pose_noise: the tracker's (m, deg); lookahead, goal_stop, short: as the learned push
+    primitive's (`LearnedPushPolicy`, whose defaults they take; lookahead None: the policy is shown
+    G_i itself), which set the goal the policy is shown and where its outward push stops."""
 
     metadata = {"render_modes": []}
 
