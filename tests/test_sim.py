@@ -83,6 +83,31 @@ def test_reset_reuses_the_world(backend):
     assert backend.time() == 0.0
 
 
+def test_rearrange_moves_the_fixtures_and_replaces_the_object():
+    """Another scene of the same fixtures, moved, with another object: the same world's wall and
+    obstacle bodies stand where it has them, the object is the new one; other fixtures, or a
+    perturbed world, are refused."""
+    from extretarget.backends.perturb import Perturbation
+
+    moved = _scene(wall={"x": 0.70, "yaw_deg": 5.0, "friction": 0.3},
+                   obstacles=[{"size": [0.1, 0.1, 0.1], "xy": [0.35, 0.42]}]).with_object("cereal")
+    with SimBackend(_scene()) as b:
+        n = pb.getNumBodies(physicsClientId=b.client)
+        b.rearrange(moved)
+        b.reset(X_WO=moved.initial_pose.X)
+        assert pb.getNumBodies(physicsClientId=b.client) == n
+        for body, spec in zip(b.fixtures, [moved.wall, *moved.obstacles]):
+            p, q = pb.getBasePositionAndOrientation(body, physicsClientId=b.client)
+            assert np.allclose(p, spec.X_WB.translation, atol=1e-9)
+            assert np.allclose(pin.Quaternion(q[3], *q[:3]).matrix(), spec.X_WB.rotation, atol=1e-9)
+        assert b.world.spec is moved.object and b.scene is moved
+        with pytest.raises(ValueError, match="fixtures"):
+            b.rearrange(_scene(obstacles=[]))
+    with SimBackend(_scene(), perturb=Perturbation.parse("friction=0.8")) as b:
+        with pytest.raises(ValueError, match="perturbed"):
+            b.rearrange(moved)
+
+
 def test_perception_noise_is_seeded_and_latency_delays():
     sc = _scene()
     poses = []

@@ -396,7 +396,7 @@ def train(output: Path, cfg: TrainConfig = TrainConfig(), ppo_cfg=None, console=
     shipped["training"]["minutes_trained"] = round(train_time / 60.0, 2)
     shipped["training"]["env_steps"] = steps
     meta_path.write_text(json.dumps(shipped, indent=2) + "\n")
-    plot_curve(curve, output.parent / f"{output.stem}_curve.png", f"Learned push, floating {cfg.effector}"
+    plot_curve(curve, output.parent / f"{output.stem}_curve.png", "Learned push, " + ("the simulated arm" if cfg.effector == "panda" else f"floating {cfg.effector}")
                + (f" (from {Path(cfg.init).parent.parent.name})" if cfg.init else ""))
     return shipped
 
