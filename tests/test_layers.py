@@ -30,6 +30,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("robot_trial", "demos", "report"),   # a real-robot trial; demonstrations (IV-D); trial runner, tables
     ("robot_sim", "perception", "dataset"),  # robot-sim trials; pose tracking from video; LeRobot
                                           # datasets of suite trials (generate, replay)
+    ("envs",),                            # gymnasium envs over the executor on drawn scenes; the push's reward
     ("learn", "view"),                    # training only: environments, PPO, the training loop;
                                           # a trace or dataset episode in rerun
     ("evaluate",),                        # suites and benchmarks (learned_push runs the training envs)
