@@ -10,3 +10,8 @@ extretarget execute demos/grasping.yaml scenes/grasping_test.yaml --backend sim 
 # The results chart is written by `report show` beside its trial records:
 # docs/results/generalization/results.png by `extretarget report show docs/results/generalization
 # --beside docs/results/generalization/learned`, and the README's main command writes out/paper/results.png.
+# docs/dataset/: a generated episode as `extretarget view` shows it, drawn by PyBullet and matplotlib
+# (rerun's viewer needs a GPU to draw); episode 0 is the cell's first trial whatever N and cameras
+mkdir -p docs/dataset
+extretarget generate scenes/suites/generalization.yaml --cell grasping --episodes 1 --out out/dataset_picture
+extretarget view out/dataset_picture --episode 0 --png docs/dataset/view_episode0.png --save out/dataset_picture/episode0.rrd
