@@ -314,3 +314,20 @@ def test_kept_episodes_in_plan_order(tmp_path):
     assert [e["key"] for _, e in _kept(plan, done, 3, False, tmp_path)] == ["k1", "k2", "k4"]
     assert [e["key"] for _, e in _kept(plan, done, 3, True, tmp_path)] == ["k0", "k1", "k2", "k4"]
     assert [e["key"] for _, e in _kept(plan, {"k5": {"success": True}}, 3, True, tmp_path)] == ["k5"]
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--cell", "nope"], "not a cell of suite generalization"),
+    (["--cell", "grasping", "--fps", "7"], "--fps 7: must divide the control rate 60 Hz"),
+    (["--cell", "grasping", "--cameras", "front,top"], "--cameras 'front,top'"),
+    (["--cell", "grasping", "--image-size", "127x128"], "--image-size '127x128'"),
+    (["--cell", "grasping", "--episodes", "5", "--max-trials", "3"], "fewer than the 5 episodes"),
+    (["--cell", "grasping", "--episode", "1"], "--episode needs --replay"),
+])
+def test_generate_bad_inputs_fail_in_one_line(tmp_path, args, message):
+    from typer.testing import CliRunner
+
+    from extretarget.cli import app
+
+    r = CliRunner().invoke(app, ["generate", str(SUITE), "--out", str(tmp_path / "ds"), *args])
+    assert r.exit_code == 2 and message in " ".join(r.output.split()) and "Traceback" not in r.output, r.output
