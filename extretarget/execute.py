@@ -158,7 +158,30 @@ class Executor:
             cmd_quat_xyzw=geometry.matrix_quat(X_cmd.rotation) if X_cmd is not None else nan4, cmd_q=q_cmd,
             cmd_width=grip.width if grip is not None else math.nan,
             cmd_force=grip.force if grip is not None else math.nan,
-            f_object=obs.contact_force("object"), f_env=obs.contact_force("env"))
+            f_object=obs.contact_force("object"), f_env=obs.contact_force("env"),
+            **_exact_command(arm))
+
+
+_NAN7, _NAN9 = np.full(7, np.nan), np.full(9, np.nan)
+
+
+def _exact_command(arm) -> dict:
+    """Optional trace columns (FORMATS.md: new optional columns may be added) with which a replay
+    (`generate --replay`) sends each arm command exactly as it was sent: cmd_stiffness (the given
+    6 or 7 values, NaN-padded; all NaN: none given, the law kept its own), cmd_q_null (7, NaN:
+    none) and cmd_R (the Cartesian target's rotation matrix, row-major: a quaternion round trip
+    changes it in the 16th digit, which a grasp amplified to 1.4 cm)."""
+    k, q_null, R = _NAN7, _NAN7, _NAN9
+    if arm is not None:
+        if arm.stiffness is not None:
+            k = np.full(7, np.nan)
+            stiff = np.asarray(arm.stiffness, dtype=float).ravel()
+            k[:len(stiff)] = stiff
+        if type(arm) is CartesianTarget:
+            R = arm.X_WE.rotation.ravel().copy()
+            if arm.q_null is not None:
+                q_null = np.asarray(arm.q_null, dtype=float)
+    return {"cmd_stiffness": k, "cmd_q_null": q_null, "cmd_R": R}
 
 
 class _Failed(Exception):
@@ -196,7 +219,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
               gui: bool = False, start_jitter: tuple[float, float] = (0.0, 0.0),
               push_policy: Path | None = None, perturb=None, variant: dict | None = None,
-              trace=None) -> TrialResult:
+              trace=None, attach=None) -> TrialResult:
     """Run one trial of `demo` retargeted onto `scene` in simulation (see the module docstring).
 
     start_jitter (m, deg): the object is placed up to this far (uniformly, in x and y) and turned up
@@ -205,7 +228,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
     policy file (default: the shipped one). perturb: model error of the simulated world
     (`backends.perturb.Perturbation`, its dict, or `--perturb` text); its tracker noise, if set,
     replaces pose_noise. variant: a drawn scene-family member (`families.apply_variant`).
-    trace: a `trace.Trace` that records every control tick (its header: `trace_header`)."""
+    trace: a `trace.Trace` that records every control tick (its header: `trace_header`).
+    attach(backend): called once the simulated world exists (e.g. cameras joining its observers)."""
     from .backends.contact_monitor import COLLISION_FORCE, RobotCollision
     from .backends.perturb import Perturbation
     from .backends.sim import ObjectKnockedOff, SimBackend
@@ -253,6 +277,8 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
 
     with SimBackend(scene_m, seed=seed, pose_noise=pose_noise, gui=gui, perturb=perturb,
                     collision_force=COLLISION_FORCE, visuals=video is not None) as backend:
+        if attach is not None:
+            attach(backend)
         recorder = None
         if video is not None:
             from .render import Recorder

@@ -28,9 +28,11 @@ LAYERS: list[tuple[str, ...]] = [
     ("retarget",),                        # remap_x, retarget_x, retarget_q, the plan (IV-C)
     ("execute",),                         # Algorithm 1 (IV-E)
     ("robot_trial", "demos", "report"),   # a real-robot trial; demonstrations (IV-D); trial runner, tables
-    ("robot_sim", "perception"),          # robot-sim trials; pose tracking from video
+    ("robot_sim", "perception", "dataset"),  # robot-sim trials; pose tracking from video; LeRobot
+                                          # datasets of suite trials (generate, replay)
     ("envs",),                            # gymnasium envs over the executor on drawn scenes; the push's reward
-    ("learn",),                           # training only: environments, PPO, the training loop
+    ("learn", "view"),                    # training only: environments, PPO, the training loop;
+                                          # a trace or dataset episode in rerun
     ("evaluate",),                        # suites and benchmarks (learned_push runs the training envs)
     ("subcli",),                          # the sub-commands' CLIs
     ("cli",),                             # the main Typer app that registers them
