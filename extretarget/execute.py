@@ -95,16 +95,16 @@ class Executor:
 
     def drive(self, coroutine):
         """Run a motion coroutine written against `self.io` to its end; its return value."""
-        io = self.io
+        cmd = self.io.command           # one object, cleared once sent
         while True:
             try:
                 next(coroutine)
             except StopIteration as end:
-                self._send(io.command)
-                io.command = Command()
+                self._send(cmd)
+                cmd.arm = cmd.gripper = None
                 return end.value
-            self._send(io.command)
-            io.command = Command()
+            self._send(cmd)
+            cmd.arm = cmd.gripper = None
             self._advance()
 
     def _send(self, cmd: Command) -> None:
@@ -112,14 +112,14 @@ class Executor:
         if arm is not None:
             if type(arm) is CartesianTarget:
                 b.command_cartesian(arm.X_WE, stiffness=arm.stiffness, q_null=arm.q_null)
+                self._kind = "cartesian"
             else:
                 b.command_joint(arm.q, stiffness=arm.stiffness)
+                self._kind = "joint"
             self._arm = arm
         if grip is not None:
             b.command_gripper(grip.width, grip.force)
             self._grip = grip
-        if arm is not None:
-            self._kind = cmd.kind
 
     def _advance(self) -> None:
         if self.trace is not None:

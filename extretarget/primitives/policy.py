@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Generator, Mapping, Protocol
+from typing import Any, Callable, Generator, Mapping, NamedTuple, Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -27,8 +27,8 @@ from ..hardware import GRIP_FORCE
 
 
 # ------------------------------------------------------------------------------------ commands
-@dataclass(frozen=True, slots=True)
-class CartesianTarget:
+# Setpoints are named tuples: built every tick, ~3x cheaper than frozen dataclasses.
+class CartesianTarget(NamedTuple):
     """Cartesian impedance setpoint of the TCP, X_WE in W; stiffness: 3 translational N/m then 3
     rotational Nm/rad (None: the backend's current); q_null: the posture the redundant joint motion
     is pulled toward (7 arm joints, rad; None: none)."""
@@ -37,15 +37,13 @@ class CartesianTarget:
     q_null: np.ndarray | None = None
 
 
-@dataclass(frozen=True, slots=True)
-class JointTarget:
+class JointTarget(NamedTuple):
     """Joint impedance setpoint of the 7 arm joints, rad (stiffness Nm/rad; None: the backend's)."""
     q: np.ndarray
     stiffness: np.ndarray | None = None
 
 
-@dataclass(frozen=True, slots=True)
-class GripperTarget:
+class GripperTarget(NamedTuple):
     """Drive the opening toward `width` (m, sum of both fingers), squeezing with at most `force` N."""
     width: float
     force: float = GRIP_FORCE
@@ -94,11 +92,15 @@ class Observation:
                  source: Any = None):
         self.t, self.control_dt, self._source = t, control_dt, source
         self._robot, self._object = robot, object
-        self._forces = dict(forces) if forces is not None else {}
+        self._forces = dict(forces) if forces is not None else None
 
     @classmethod
     def of_backend(cls, backend) -> "Observation":
-        return cls(backend.time(), backend.control_dt, source=backend)
+        # built every tick: the slots set directly (the keyword __init__ costs a few us a tick)
+        obs = cls.__new__(cls)
+        obs.t, obs.control_dt, obs._source = backend.time(), backend.control_dt, backend
+        obs._robot = obs._object = obs._forces = None
+        return obs
 
     @property
     def robot(self) -> RobotState:
@@ -123,11 +125,14 @@ class Observation:
         return self._object
 
     def contact_force(self, what: str) -> float:
-        f = self._forces.get(what)
+        forces = self._forces
+        f = None if forces is None else forces.get(what)
         if f is None:
             if self._source is None:
                 raise KeyError(f"this observation has no '{what}' contact force reading")
-            f = self._forces[what] = self._source.contact_force(what)
+            if forces is None:
+                forces = self._forces = {}
+            f = forces[what] = self._source.contact_force(what)
         return f
 
 
@@ -236,14 +241,15 @@ class CoroutinePolicy:
 
     def act(self, obs: Observation) -> Command:
         io = self._io
-        io.obs, io.command = obs, Command()
+        io.obs = obs
+        cmd = io.command = Command()    # a new one: a caller may keep the commands it was given
         try:
             next(self._gen)
         except StopIteration as end:
             self.status = end.value.status() if end.value is not None else Status("succeeded")
         except PrimitiveFailed as e:
             self.status = Status("failed", str(e))
-        return io.command
+        return cmd
 
 
 class MotionPolicy(CoroutinePolicy):
