@@ -34,6 +34,18 @@ def _main(version: bool = typer.Option(False, "--version", callback=_print_versi
 
 
 @app.command()
+def examples(dest: Path = typer.Argument(..., help="Folder to create or fill (scenes/, demos/, policies/ go in).")):
+    """Copy the built-in scenes (with the suites in scenes/suites/), demos and policies into DEST to edit."""
+    from .examples_data import copy_examples
+
+    try:
+        for target in copy_examples(dest):
+            console.print(f"wrote {target}/", highlight=False)
+    except (FileExistsError, NotADirectoryError) as e:
+        fail(str(e))
+
+
+@app.command()
 def validate(files: list[Path] = typer.Argument(..., help="Scene, demo, plan or suite YAML files.")):
     """Check scenes, demos, plans and experiment suites against the file formats."""
     from .formats import load_any

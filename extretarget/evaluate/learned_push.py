@@ -84,20 +84,18 @@ def panda_table(results: list[PandaResult]) -> str:
 
 
 # ----------------------------------------------------------------------------------- Table I
-ROOT = Path(__file__).resolve().parents[2]
-#: The paper's Table I tasks that push (demo, test scene), run through `execute.run_trial`.
-TABLE1 = {"avoidance": ("demos/avoidance.yaml", "scenes/avoidance_test.yaml"),
-          "storage": ("demos/storage.yaml", "scenes/storage_test.yaml"),
-          "grasping": ("demos/grasping.yaml", "scenes/grasping_test.yaml"),
-          "retrieval": ("demos/retrieval.yaml", "scenes/retrieval_test.yaml")}
+#: The paper's Table I tasks that push, each run on the built-in demos/TASK.yaml and
+#: scenes/TASK_test.yaml through `execute.run_trial`.
+TABLE1 = ("avoidance", "storage", "grasping", "retrieval")
 
 
 def _table1_job(args) -> dict:
     from ..execute import run_trial
 
     task, obj, push, seed, policy = args
-    demo, scene = TABLE1[task]
-    r = run_trial(ROOT / demo, ROOT / scene, object=obj, seed=seed, push=push, push_policy=policy)
+    from ..examples_data import folder
+
+    r = run_trial(folder("demos") / f"{task}.yaml", folder("scenes") / f"{task}_test.yaml", object=obj, seed=seed, push=push, push_policy=policy)
     return {"task": task, "object": obj, "push": push, "success": r.success, "reason": r.failure_reason,
             "failed_primitive": r.failed_primitive, "sim_time": r.sim_time, "wall_time": r.wall_time}
 

@@ -27,10 +27,10 @@ import pybullet as p
 from .. import geometry
 from ..contacts.clearance import Clearance
 from ..formats import Demo, Plan, Pose, Scene, load_demo, load_scene
+from ..examples_data import folder
 from ..formats.models import ROBOT_MODELS
 from ..retarget.plan import Infeasible, Retargeter
 
-ROOT = Path(__file__).resolve().parents[2]
 PAIRS = [("avoidance", "avoidance_test"), ("storage", "storage_test"),
          ("grasping_pivot", "grasping_pivot_test"), ("grasping", "grasping_test"),
          ("retrieval", "retrieval_test"), ("grasping_short", "grasping_short_test"),
@@ -274,8 +274,8 @@ def run(n: int = 50, seed: int = 0, robot: str = "panda") -> list[PairResult]:
     checker = PyBulletChecker(robot)
     results = []
     for demo_name, scene_name in track(PAIRS, description="retargeting perturbed scenes"):
-        demo = load_demo(ROOT / "demos" / f"{demo_name}.yaml")
-        base = load_scene(ROOT / "scenes" / f"{scene_name}.yaml").with_robot_model(robot)
+        demo = load_demo(folder("demos") / f"{demo_name}.yaml")
+        base = load_scene(folder("scenes") / f"{scene_name}.yaml").with_robot_model(robot)
         results.append(evaluate_pair(demo, base, n, seed, checker))
     table = Table(title=f"retargeting for the {robot} over perturbed scenes (n={n} draws per pair, seed {seed})")
     for col in ("demo", "test scene", "valid scenes", "feasible", "solved", "success | feasible",

@@ -15,9 +15,9 @@ from pathlib import Path
 
 from rich.progress import Progress
 
+from extretarget.examples_data import folder
 from extretarget.perception.synth import VideoSpec, render_demo
 
-ROOT = Path(__file__).resolve().parents[2]   # the repository: scenes/, out/
 TABLE_I = {"avoidance": "avoidance_demo", "storage": "storage_demo", "grasping_pivot": "grasping_pivot_demo",
            "grasping": "grasping_demo", "retrieval": "retrieval_demo"}
 SCENES = {**TABLE_I, "grasping_short": "grasping_short_demo"}
@@ -29,7 +29,7 @@ EYE_OFFSET = {"retrieval": (-0.35, -0.30, 0.60)}
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("-o", "--out", type=Path, default=ROOT / "out" / "videos")
+    ap.add_argument("-o", "--out", type=Path, default=Path("out/videos"))
     ap.add_argument("--tasks", default=",".join(TABLE_I), help="comma-separated, of: " + ", ".join(SCENES))
     ap.add_argument("--fourcc", default="mp4v", help="mp4v (lossy .mp4, default) or FFV1 (lossless .avi)")
     args = ap.parse_args()
@@ -39,7 +39,7 @@ def main() -> None:
             if task in EYE_OFFSET:
                 spec = VideoSpec(fourcc=args.fourcc, eye_offset=EYE_OFFSET[task])
             job = bar.add_task(task, total=None)
-            r = render_demo(ROOT / "scenes" / f"{SCENES[task]}.yaml", task, args.out / task, spec,
+            r = render_demo(folder("scenes") / f"{SCENES[task]}.yaml", task, args.out / task, spec,
                             progress=lambda i, n: bar.update(job, completed=i, total=n))
             bar.console.print(f"{task}: {r.video} ({'-'.join(r.primitives)}, switches "
                               + ", ".join(f"{x:.2f}" for x in r.switch_times)

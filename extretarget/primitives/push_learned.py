@@ -36,6 +36,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..examples_data import folder as examples_folder
 from .base import (Outcome, Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, observe_frames,
                                observe_mean, retreat, servo, surely_within)
 from .push import FINGERS, HAND_BODY, footprint_blocked
@@ -185,7 +186,7 @@ def push_back_blocked(X_WG: pin.SE3, d: np.ndarray, scene, overshoot: float, sta
 
 
 #: The shipped policy (trained by `extretarget train-push`).
-DEFAULT_POLICY = Path(__file__).resolve().parents[2] / "policies" / "push.npz"
+DEFAULT_POLICY = examples_folder("policies") / "push.npz"
 
 
 class ArmPusher:

@@ -264,12 +264,18 @@ def code_version() -> str | None:
     Not part of the trial keys (every commit would rerun everything); recorded per run so results
     from different code can be told apart."""
     import subprocess
-    root = Path(__file__).resolve().parents[2]
+    package = Path(__file__).resolve().parents[1]
+
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(package), *args], capture_output=True, text=True,
+                              timeout=10, check=True).stdout.strip()
     try:
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=12", "HEAD"],
-                              capture_output=True, text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+        # an installed wheel may sit inside some other repository (a venv in a project): only a
+        # checkout whose extretarget/ is this package counts
+        if Path(git("rev-parse", "--show-toplevel"), "extretarget").resolve() != package:
+            return None
+        head = git("rev-parse", "--short=12", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.SubprocessError):
         return None
     return head + ("-dirty" if dirty else "")
