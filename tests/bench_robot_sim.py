@@ -131,6 +131,13 @@ def test_table1_on_robot_sim():
             console.print(f"  {r['task']}/{r['object']}: {_summary(r['trial'])} | truth: "
                           f"{r['truth'] and r['truth']['reason']} | PyBullet: {_summary(r['pybullet'])} | "
                           f"{_timing(r['truth'])}", highlight=False)
+    # what the table reports: every trial ran to its truth, its observed verdict (the trial JSON)
+    # is MuJoCo's true one, and the transfer holds, every trial succeeding on both engines
+    assert all(r["error"] is None and r["truth"] is not None for r in rows), "a robot-sim trial crashed"
+    assert all(bool(r["trial"]["success"]) == bool(r["truth"]["success"]) for r in rows), \
+        "an observed verdict differs from the true one"
+    failed = [f"{r['task']}/{r['object']}" for r in rows if not (r["truth"]["success"] and r["pybullet"]["success"])]
+    assert not failed, f"failed on robot-sim or PyBullet: {failed}"
 
 
 # ------------------------------------------------------------------------------------ the pivot
@@ -221,6 +228,12 @@ def test_pivot_on_both_engines(monkeypatch, obj, tmp_path):
                   f"{np.linalg.norm(Xa.translation - Xb.translation) * 100:.2f} cm, "
                   f"{math.degrees(geometry.rotation_angle(Xa.rotation, Xb.rotation)):.1f} deg; "
                   f"robot-sim truth at the end: {runs['robot-sim (MuJoCo)']['truth']}", highlight=False)
+    # what the table reports: the pivot and the trial succeed on both engines, and the engines
+    # leave the object at the same pose (measured 0.04 cm / 0.1 deg apart)
+    for engine, rec in runs.items():
+        assert rec["result"].steps[0].success and rec["result"].success, engine
+    assert np.linalg.norm(Xa.translation - Xb.translation) < 0.01
+    assert math.degrees(geometry.rotation_angle(Xa.rotation, Xb.rotation)) < 2.0
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / f"pivot_{obj}.json").write_text(json.dumps({k: {
         "track_mm_deg": v["track"], "X_end": geometry.xyz_quat(v["X_end"])[0].tolist()

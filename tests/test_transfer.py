@@ -282,8 +282,12 @@ def test_transfer_report_tables_curves_and_readme_section(suite_path, tmp_path):
     assert sweep[0]["n"] == 3                  # the base cell's trials on the sweep's seeds only
     assert (out / "sweep_avoid.png").stat().st_size > 0
     section = (out / "readme_section.md").read_text()
-    r = info["cells"]["avoid"]["sim"]
-    assert f"{r['k']}/{r['n']}" in section and "collisions" in section and "learned push" in section
+    for spec in load_suite(suite_path).tables:    # one line a condition table, its cells pooled
+        k = sum(info["cells"][c]["sim"]["k"] for c in spec.cells)
+        n = sum(info["cells"][c]["sim"]["n"] for c in spec.cells)
+        hits = sum(info["contacts"][c]["collisions"] for c in spec.cells)
+        assert f"- {spec.title}: {k}/{n} = " in section and f"; {hits} collisions > 20 N" in section
+    assert "designed push beside learned push" in section
 
 
 def test_rerun_finds_a_record_and_runs_its_drawn_scene(suite_path, tmp_path, monkeypatch):

@@ -109,16 +109,17 @@ def show(
     beside: Optional[Path] = typer.Option(None, "--beside", metavar="DIR",
                                           help="Results of the same suite with the other push "
                                                "(`report run ... --push learned`), side by side."),
+    markdown: bool = typer.Option(False, "--markdown", help="Print GitHub-flavoured markdown tables."),
 ):
     """Tables, statistics and a plot from trial records (never runs physics)."""
     from .tables import show as show_tables
 
     try:
-        show_tables(results, console, write=write, beside=beside)
+        show_tables(results, console, write=write, beside=beside, markdown=markdown)
     except FileNotFoundError as e:
         _fail(str(e))
-    if write:
-        console.print(f"wrote {results}/results.md, results.csv, eval_info.json, results.png",
+    if write:   # with --markdown, stdout is the markdown alone
+        (err_console if markdown else console).print(f"wrote {results}/results.md, results.csv, eval_info.json, results.png",
                       highlight=False)
 
 

@@ -19,7 +19,9 @@ from pathlib import Path
 
 import pydantic
 from rich.console import Console
+from rich.measure import Measurement
 from rich.table import Table as RichTable
+from rich.text import Text
 
 from ..formats import TrialResult
 from ..formats.catalogue import catalogue
@@ -168,6 +170,7 @@ class Report:
     tables: list[Table]
     csv_rows: list[dict]
     info: dict
+    readme: str = ""      # the README's generated part (readme_section)
 
 
 def _paper_rate(key: str | None, objects: list[str]) -> Rate | None:
@@ -410,7 +413,9 @@ def build_report(res: Results, beside: Results | None = None) -> Report:
         "paper": paper.CITATION,
         **extra,
     }
-    return Report(tables, csv_rows, info)
+    report = Report(tables, csv_rows, info)
+    report.readme = readme_section(report, res)
+    return report
 
 
 # ----------------------------------------------------------------------------------- render
@@ -427,29 +432,60 @@ def to_markdown(report: Report, title: str) -> str:
     return "\n".join(out)
 
 
+def _rich_table(t: Table, headers: list[str], notes: list[str]) -> RichTable:
+    rt = RichTable(title=t.title, caption="\n".join(notes) or None, title_justify="left",
+                   caption_justify="left")
+    for c in headers:   # fold, never truncate with an ellipsis
+        rt.add_column(Text(c), overflow="fold")
+    for i, row in enumerate(t.rows):
+        rt.add_row(*row, end_section=i + 1 < len(t.rows) and t.rows[i + 1][0] == "overall")
+    return rt
+
+
 def print_report(report: Report, console: Console) -> None:
+    """Rich tables; one wider than the console (80 columns, or piped) numbers its columns and
+    names them in a legend below, so no header is folded mid-word."""
     for t in report.tables:
-        rt = RichTable(title=t.title, caption="\n".join(t.notes) or None, title_justify="left",
-                       caption_justify="left")
-        for c in t.columns:
-            rt.add_column(c)
-        for i, row in enumerate(t.rows):
-            rt.add_row(*row, end_section=i + 1 < len(t.rows) and t.rows[i + 1][0] == "overall")
+        rt = _rich_table(t, t.columns, t.notes)
+        natural = Measurement.get(console, console.options.update_width(10_000), rt).maximum
+        if len(t.columns) > 2 and natural > console.width:
+            legend = [f"({i}) {c}" for i, c in enumerate(t.columns[1:], 1)]
+            rt = _rich_table(t, [t.columns[0]] + [f"({i})" for i in range(1, len(t.columns))],
+                             legend + t.notes)
         console.print(rt)
 
 
 README_SECTION = "readme_section.md"
-#: Tables of a transfer suite that the README shows (generated: `readme_section.md`).
-README_TABLES = ("nominal", "realistic", "contacts", "beside")
 
 
-def readme_section(report: Report) -> str:
-    """The README's generated part: the headline tables, from the same numbers as results.md."""
-    tables = [t for t in report.tables if t.name in README_TABLES]
-    if not tables:
-        return ""
-    body = to_markdown(Report(tables, [], {}), "x").split("\n", 2)[2]   # without the title line
-    return body.replace("\n## ", "\n#### ").replace("## ", "#### ", 1 if body.startswith("## ") else 0)
+def readme_section(report: Report, res: Results) -> str:
+    """The README's generated part, from the same numbers as results.md: for a transfer suite one
+    line per condition table (its cells pooled, the lowest cell named) and per push beside; for
+    any other suite its simulation-vs-hardware table."""
+    cells = report.info["cells"]
+    if not report.info.get("failures_by_condition"):
+        summary = next(t for t in report.tables if t.name == "summary")
+        return to_markdown(Report([summary], [], {}), "x").split("\n", 4)[4]   # the table, its notes
+    lines = []
+    for spec in res.tables:
+        rates = [cells[c]["sim"] for c in spec["cells"]]
+        k, n = sum(r["k"] for r in rates), sum(r["n"] for r in rates)
+        low = min(spec["cells"], key=lambda c: cells[c]["sim"]["rate"])
+        hits = sum(report.info["contacts"][c]["collisions"] for c in spec["cells"])
+        lines.append(f"- {spec['title']}: {k}/{n} = {100 * k / max(n, 1):.1f}% over {len(rates)} tasks; "
+                     f"lowest {cells[low]['label']} {cells[low]['sim']['k']}/{cells[low]['sim']['n']}; "
+                     f"{hits} collisions > 20 N")
+    beside = report.info.get("beside") or {}
+    if beside:
+        pushes = [p for p in next(iter(beside.values())) if p != "push_err_m"]
+        pooled = {p: (sum(b[p]["k"] for b in beside.values()), sum(b[p]["n"] for b in beside.values()))
+                  for p in pushes}
+        low = min(beside, key=lambda c: beside[c][pushes[-1]]["rate"])
+        lines.append(f"- {pushes[0]} push beside {pushes[-1]} push over {len(beside)} conditions: "
+                     + ", ".join(f"{p} {k}/{n}" for p, (k, n) in pooled.items())
+                     + f"; {pushes[-1]} lowest {cells[low]['label']} "
+                       f"{beside[low][pushes[-1]]['k']}/{beside[low][pushes[-1]]['n']}")
+    return "\n".join(lines) + "\n"
 
 
 def write_report(report: Report, out: str | Path, title: str) -> list[Path]:
@@ -469,18 +505,20 @@ def write_report(report: Report, out: str | Path, title: str) -> list[Path]:
     success_chart(report.info["cells"], paths[3], title)
     labels = {c: v["label"] for c, v in report.info["cells"].items()}
     paths += sweep_curves(report.info.get("sweeps") or {}, labels, out)
-    section = readme_section(report)
-    if section:
-        paths.append(out / README_SECTION)
-        paths[-1].write_text(section)
+    paths.append(out / README_SECTION)
+    paths[-1].write_text(report.readme)
     return paths
 
 
 def show(out: str | Path, console: Console | None = None, *, write: bool = True,
-         beside: str | Path | None = None) -> Report:
+         beside: str | Path | None = None, markdown: bool = False) -> Report:
+    """Build the report of `out`'s records, print it to `console` (rich tables, or with markdown
+    the GitHub-flavoured markdown of results.md) and write its files."""
     res = collect(out)
     report = build_report(res, collect(beside) if beside is not None else None)
-    if console is not None:
+    if console is not None and markdown:
+        console.out(to_markdown(report, f"extretarget report: {res.suite}"), highlight=False)
+    elif console is not None:
         print_report(report, console)
     if write:
         write_report(report, out, f"extretarget report: {res.suite}")
