@@ -28,6 +28,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import bench_record
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -112,6 +114,11 @@ def test_push_pivot_grasp_speed(monkeypatch):
           f"(min {share.min():.2f}, max {share.max():.2f}); per trial s: physics {spread('physics')}, "
           f"controllers {spread('control')}, primitive logic {spread('logic')}, rest {spread('rest')}, "
           f"setup {spread('setup')}")
+    bench_record("execute", {"trials": len(rows), "succeeded": sum(w["ok"] for w in rows),
+                             "rtf_cpu_median": round(float(np.median(rtf)), 1),
+                             "rtf_physics_only_median": round(float(np.median(limit)), 1),
+                             "controllers_share_median": round(float(np.median(alone)), 3),
+                             "controllers_logic_share_median": round(float(np.median(share)), 3)})
     assert all(w["ok"] for w in rows)
     sim_t = sum(w["sim"] for w in rows)
     physics = sum(w["physics"] for w in rows)

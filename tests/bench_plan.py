@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from conftest import DEMOS, SCENES
+from conftest import DEMOS, SCENES, bench_record
 from extretarget.formats import load_demo, load_scene
 from extretarget.evaluate.retarget import perturb
 from extretarget.retarget.plan import Infeasible, Retargeter
@@ -79,6 +79,9 @@ def test_bench_push_pivot_grasp_plan(robot):
     print(f"{robot}: push-pivot-grasp plan, {N} perturbed walls and poses: median {np.median(times2):.2f} ms, "
           f"p95 {np.percentile(times2, 95):.2f} ms, feasible {ok2}/{N}; "
           f"retargeter construction median {np.median(build):.2f} ms")
+    bench_record(f"plan_{robot}", {"plans": N, "feasible": ok, "cpu_median_ms": round(float(np.median(med)), 3),
+                                   "cpu_p95_ms": round(float(np.median(p95)), 3), "passes": REPEATS,
+                                   "perturbed_walls_feasible": ok2})
     assert ok == N
     # issue 19's acceptance (on an idle machine): median <= 4 ms, p95 <= 6 ms per plan
     assert np.median(med) <= 4.0 and np.median(p95) <= 6.0
