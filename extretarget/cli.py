@@ -106,7 +106,7 @@ def _print_plan(plan, output: Path) -> None:
 
     table = Table(title=f"plan -> {output}")
     for col in ("step", "primitive", "object-env", "robot-object", "goal xyz (m)", "max residual", "ms"):
-        table.add_column(col)
+        table.add_column(col, overflow="fold")   # whole at 80 columns: folded, never cut
     for i, s in enumerate(plan.steps):
         worst = max(s.residuals.values(), default=0.0)
         table.add_row(str(i + 1), s.primitive, ",".join(s.contacts.object_env), s.contacts.robot_object,
