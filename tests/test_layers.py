@@ -18,7 +18,8 @@ ROOT = Path(__file__).resolve().parents[1] / "extretarget"
 #: units sharing a layer do not import each other. A unit is a top-level module or package of
 #: extretarget; every command-line module (`*/cli.py`, `*_cli.py`) belongs to the CLI layers.
 LAYERS: list[tuple[str, ...]] = [
-    ("geometry", "console", "hardware"),  # leaves: rigid transforms, console output, arm/hand facts
+    ("geometry", "console", "hardware", "examples_data"),  # leaves: rigid transforms, console output,
+                                          # arm/hand facts, the built-in scenes / demos / policies
     ("robot",),                           # the arm model: kinematics, collision geometry (arrays in)
     ("formats",),                         # pydantic models of the files (FORMATS.md)
     ("contacts",),                        # one contact requirement per file (paper IV-B)
@@ -32,6 +33,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("evaluate",),                        # suites and benchmarks (learned_push runs the training envs)
     ("subcli",),                          # the sub-commands' CLIs
     ("cli",),                             # the main Typer app that registers them
+    ("docgen",),                          # the generated docs (docs/cli.md from the app)
 ]
 RANK = {unit: i for i, layer in enumerate(LAYERS) for unit in layer}
 
