@@ -208,6 +208,9 @@ def test_pivot_on_both_engines(monkeypatch, obj, tmp_path):
                 rec["truth"] = truth
         rec["result"] = result
         runs[engine] = rec
+        # a trial stopped before its first step (e.g. the pose watchdog on a loaded machine) has no
+        # pivot to report: say so rather than fail in the table
+        assert result.steps, f"{engine}: no step ran: {result.failure_reason}"
     table = Table(title=f"the pivot of pivot-grasp by the wall ({obj}, seed 0) on both engines "
                         "(loaded 2-core machine)")
     for col in ("engine", "ticks", "TCP tracking mm mean / p95 / max", "deg mean / max",
