@@ -1,6 +1,7 @@
 """The generated parts of the documentation, rewritten from their sources:
 - docs/cli.md from the Typer app (every command, argument and option with its help and default);
-- docs/results/speed/readme_section.md from the benchmarks' figures committed beside it;
+- docs/results/speed/readme_section.md from the benchmarks' figures committed beside it, and
+  docs/results/video_demos/summary.md from the video demos' and the recorded demos' results;
 - the generated blocks of README.md and docs/*.md from the committed docs/results/*/readme_section.md.
 
     python -m extretarget.docgen [--root .] [--check]
@@ -90,6 +91,19 @@ def speed_markdown(root: Path) -> str:
     ]) + "\n"
 
 
+def video_markdown(root: Path) -> str:
+    """One line: the Table I cells run from the video demos beside the same cells (same seeds) run
+    from the recorded demos, from the two results directories' eval_info.json."""
+    import json
+
+    def cells(name: str) -> dict:
+        return json.loads((root / "docs" / "results" / name / "eval_info.json").read_text())["cells"]
+    video, recorded = cells("video_demos"), cells("paper")
+    pairs = ", ".join(f"{c['label']} {c['sim']['k']}/{c['sim']['n']} ({recorded[name]['sim']['k']}/"
+                      f"{recorded[name]['sim']['n']})" for name, c in video.items())
+    return f"- Table I from demos tracked in rendered videos (from the recorded demos, same seeds): {pairs}\n"
+
+
 def with_blocks(text: str, root: Path, generated: dict[Path, str]) -> str:
     """`text` with each generated block replaced by its source file (or the text generated for it)."""
     def fill(m: re.Match) -> str:
@@ -102,7 +116,8 @@ def with_blocks(text: str, root: Path, generated: dict[Path, str]) -> str:
 def outputs(root: Path) -> dict[Path, str]:
     """Each generated file and the text it should hold."""
     generated = {root / "docs" / "cli.md": cli_markdown(),
-                 root / SPEED / "readme_section.md": speed_markdown(root)}
+                 root / SPEED / "readme_section.md": speed_markdown(root),
+                 root / "docs" / "results" / "video_demos" / "summary.md": video_markdown(root)}
     for doc in [root / "README.md", *sorted((root / "docs").glob("*.md"))]:
         if doc not in generated:
             generated[doc] = with_blocks(doc.read_text(), root, generated)

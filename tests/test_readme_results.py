@@ -17,7 +17,8 @@ def test_readme_blocks_are_the_committed_results_files():
     blocks = {m["src"]: m["body"].strip("\n") for m in BLOCK.finditer((ROOT / "README.md").read_text())}
     assert set(blocks) == {"docs/results/paper/readme_section.md",
                            "docs/results/generalization/readme_section.md",
-                           "docs/results/speed/readme_section.md"}
+                           "docs/results/speed/readme_section.md",
+                           "docs/results/video_demos/summary.md"}
     for src, body in blocks.items():
         assert body and body == (ROOT / src).read_text().strip("\n"), src
 
