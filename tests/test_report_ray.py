@@ -20,7 +20,8 @@ from test_report import DEMO, FAKE, SCENE, TESTS, comparable, records_of, suite_
 def local_ray(monkeypatch):
     # Ray's workers inherit this environment: they must import the fake trial function.
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(TESTS), os.environ.get("PYTHONPATH", "")]))
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    # a new instance, whatever cluster the machine has running (or left a current-cluster file of)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     yield
     ray.shutdown()
 

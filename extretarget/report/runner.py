@@ -219,8 +219,8 @@ def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tup
         raise RunnerError("--ray needs Ray: pip install 'extretarget[ray]'") from None
     started = not ray.is_initialized()
     if started:
-        if address in (None, "local"):
-            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
+        if address in (None, "local"):   # "local": a new instance, never a cluster the machine has
+            ray.init(address="local", num_cpus=workers, include_dashboard=False, log_to_driver=False,
                      runtime_env={"env_vars": THREAD_ENV})
         else:
             ray.init(address=address, log_to_driver=False)
