@@ -34,6 +34,18 @@ def _main(version: bool = typer.Option(False, "--version", callback=_print_versi
 
 
 @app.command()
+def examples(dest: Path = typer.Argument(..., help="Folder to create or fill (scenes/, demos/, policies/ go in).")):
+    """Copy the built-in scenes (with the suites in scenes/suites/), demos and policies into DEST to edit."""
+    from .examples_data import copy_examples
+
+    try:
+        for target in copy_examples(dest):
+            console.print(f"wrote {target}/", highlight=False)
+    except (FileExistsError, NotADirectoryError) as e:
+        fail(str(e))
+
+
+@app.command()
 def validate(files: list[Path] = typer.Argument(..., help="Scene, demo, plan or suite YAML files.")):
     """Check scenes, demos, plans and experiment suites against the file formats."""
     from .formats import load_any
@@ -94,7 +106,7 @@ def _print_plan(plan, output: Path) -> None:
 
     table = Table(title=f"plan -> {output}")
     for col in ("step", "primitive", "object-env", "robot-object", "goal xyz (m)", "max residual", "ms"):
-        table.add_column(col)
+        table.add_column(col, overflow="fold")   # whole at 80 columns: folded, never cut
     for i, s in enumerate(plan.steps):
         worst = max(s.residuals.values(), default=0.0)
         table.add_row(str(i + 1), s.primitive, ",".join(s.contacts.object_env), s.contacts.robot_object,

@@ -18,8 +18,9 @@ ROOT = Path(__file__).resolve().parents[1] / "extretarget"
 #: units sharing a layer do not import each other. A unit is a top-level module or package of
 #: extretarget; every command-line module (`*/cli.py`, `*_cli.py`) belongs to the CLI layers.
 LAYERS: list[tuple[str, ...]] = [
-    ("geometry", "console", "hardware", "extras"),  # leaves: rigid transforms, console output, arm/hand
-                                          # facts, optional imports
+    ("geometry", "console", "hardware", "extras", "examples_data"),  # leaves: rigid transforms,
+                                          # console output, arm/hand facts, optional imports, the
+                                          # built-in scenes / demos / policies
     ("robot",),                           # the arm model: kinematics, collision geometry (arrays in)
     ("formats", "trace"),                 # pydantic models of the files (FORMATS.md); the per-tick trace
     ("contacts",),                        # one contact requirement per file (paper IV-B)
@@ -36,6 +37,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("evaluate",),                        # suites and benchmarks (learned_push runs the training envs)
     ("subcli",),                          # the sub-commands' CLIs
     ("cli",),                             # the main Typer app that registers them
+    ("docgen",),                          # the generated docs (docs/cli.md from the app)
 ]
 RANK = {unit: i for i, layer in enumerate(LAYERS) for unit in layer}
 

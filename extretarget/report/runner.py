@@ -219,8 +219,8 @@ def _ray(todo: list[TrialSpec], trial_fn, workers: int, address) -> Iterator[tup
         raise RunnerError("--ray needs Ray: pip install 'extretarget[ray]'") from None
     started = not ray.is_initialized()
     if started:
-        if address in (None, "local"):
-            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
+        if address in (None, "local"):   # "local": a new instance, never a cluster the machine has
+            ray.init(address="local", num_cpus=workers, include_dashboard=False, log_to_driver=False,
                      runtime_env={"env_vars": THREAD_ENV})
         else:
             ray.init(address=address, log_to_driver=False)
@@ -271,12 +271,18 @@ def code_version() -> str | None:
     Not part of the trial keys (every commit would rerun everything); recorded per run so results
     from different code can be told apart."""
     import subprocess
-    root = Path(__file__).resolve().parents[2]
+    package = Path(__file__).resolve().parents[1]
+
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(package), *args], capture_output=True, text=True,
+                              timeout=10, check=True).stdout.strip()
     try:
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=12", "HEAD"],
-                              capture_output=True, text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+        # an installed wheel may sit inside some other repository (a venv in a project): only a
+        # checkout whose extretarget/ is this package counts
+        if Path(git("rev-parse", "--show-toplevel"), "extretarget").resolve() != package:
+            return None
+        head = git("rev-parse", "--short=12", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.SubprocessError):
         return None
     return head + ("-dirty" if dirty else "")
