@@ -152,19 +152,28 @@ def _record_pivot(monkeypatch, backend_cls, rec: dict):
     rec.update(track=[], X_end=None)
     active = []
 
-    def factory(*a, **kw):
-        inner = pivot.controller(*a, **kw)
+    def factory(**options):
+        policy = pivot.policy(**options)
+        reset = policy.reset
 
-        def controller(backend, task):
+        def reset_and_watch(task, obs):
             active.append(True)
-            try:
-                return inner(backend, task)
-            finally:
-                active.clear()
-                rec["X_end"] = execute.judged_pose(backend)
-        return controller
+            reset(task, obs)
+        policy.reset = reset_and_watch
+        return policy
 
-    monkeypatch.setitem(primitives.REGISTRY, "pivot", dataclasses.replace(pivot, controller=factory))
+    judged_pose = execute.judged_pose
+
+    def judged_after_the_pivot(ex):
+        # the executor judges each step's object pose right after its policy ends
+        X = judged_pose(ex)
+        if active:
+            active.clear()
+            rec["X_end"] = X
+        return X
+
+    monkeypatch.setitem(primitives.REGISTRY, "pivot", dataclasses.replace(pivot, policy=factory))
+    monkeypatch.setattr(execute, "judged_pose", judged_after_the_pivot)
     command, step = backend_cls.command_cartesian, backend_cls.step
 
     def command_cartesian(self, X_WE_target, *a, **kw):

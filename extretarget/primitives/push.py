@@ -370,7 +370,7 @@ class PushPolicy(CoroutinePolicy):
         """Recovery when the face that pushes toward G_i has no room beside it (the object within a
         hand's width of the wall or an obstacle, G_i away from it): a top contact needs no room
         beside a face, so press on the top face and drag the object toward G_i as the pull does
-        (`PullController`). The hand orientation is the one the clearance check finds free over the
+        (`PullPolicy`). The hand orientation is the one the clearance check finds free over the
         top and along the drag. The pull's outcome, or None if no orientation is free (or too
         little time is left)."""
         left = task.time_limit - (io.time() - t0)
