@@ -1,7 +1,8 @@
 """The generated parts of the documentation, rewritten from their sources:
 - docs/cli.md from the Typer app (every command, argument and option with its help and default);
-- docs/results/speed/readme_section.md from the benchmarks' figures committed beside it, and
-  docs/results/video_demos/summary.md from the video demos' and the recorded demos' results;
+- docs/results/speed/readme_section.md from the benchmarks' figures committed beside it,
+  docs/results/video_demos/summary.md from the video demos' and the recorded demos' results, and
+  docs/results/robot_sim/summary.md from robot-sim's Table I records (tests/bench_robot_sim.py);
 - the generated blocks of README.md and docs/*.md from the committed docs/results/*/readme_section.md.
 
     python -m extretarget.docgen [--root .] [--check]
@@ -104,6 +105,29 @@ def video_markdown(root: Path) -> str:
     return f"- Table I from demos tracked in rendered videos (from the recorded demos, same seeds): {pairs}\n"
 
 
+#: The Table I tasks of tests/bench_robot_sim.py, in its order, with the paper's names.
+ROBOT_SIM_TASKS = {"avoidance": "Avoidance", "storage": "Storage", "grasping_pivot": "Grasping, by the wall",
+                   "grasping": "Grasping", "retrieval": "Retrieval"}
+
+
+def robot_sim_markdown(root: Path) -> str:
+    """One line: robot-sim's Table I (judged on MuJoCo's true pose) beside the same trials on
+    PyBullet, per task, from docs/results/robot_sim/table1.jsonl."""
+    import json
+
+    rows = [json.loads(line) for line in
+            (root / "docs" / "results" / "robot_sim" / "table1.jsonl").read_text().splitlines()]
+
+    def count(task: str, ok) -> str:
+        mine = [r for r in rows if r["task"] == task]
+        return f"{sum(bool(ok(r)) for r in mine)}/{len(mine)}"
+    cells = ", ".join(f"{label} {count(task, lambda r: r['truth'] and r['truth']['success'])} "
+                      f"({count(task, lambda r: r['pybullet']['success'])})"
+                      for task, label in ROBOT_SIM_TASKS.items() if any(r["task"] == task for r in rows))
+    return ("- Table I on robot-sim (`--backend franka` against franky-sim's MuJoCo FR3), one trial per "
+            f"object and task, judged on MuJoCo's true pose (the same trials on PyBullet): {cells}\n")
+
+
 def with_blocks(text: str, root: Path, generated: dict[Path, str]) -> str:
     """`text` with each generated block replaced by its source file (or the text generated for it)."""
     def fill(m: re.Match) -> str:
@@ -117,7 +141,8 @@ def outputs(root: Path) -> dict[Path, str]:
     """Each generated file and the text it should hold."""
     generated = {root / "docs" / "cli.md": cli_markdown(),
                  root / SPEED / "readme_section.md": speed_markdown(root),
-                 root / "docs" / "results" / "video_demos" / "summary.md": video_markdown(root)}
+                 root / "docs" / "results" / "video_demos" / "summary.md": video_markdown(root),
+                 root / "docs" / "results" / "robot_sim" / "summary.md": robot_sim_markdown(root)}
     for doc in [root / "README.md", *sorted((root / "docs").glob("*.md"))]:
         if doc not in generated:
             generated[doc] = with_blocks(doc.read_text(), root, generated)

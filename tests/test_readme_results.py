@@ -18,7 +18,8 @@ def test_readme_blocks_are_the_committed_results_files():
     assert set(blocks) == {"docs/results/paper/readme_section.md",
                            "docs/results/generalization/readme_section.md",
                            "docs/results/speed/readme_section.md",
-                           "docs/results/video_demos/summary.md"}
+                           "docs/results/video_demos/summary.md",
+                           "docs/results/robot_sim/summary.md"}
     for src, body in blocks.items():
         assert body and body == (ROOT / src).read_text().strip("\n"), src
 
@@ -54,3 +55,14 @@ def test_generalization_lines_are_those_of_eval_info():
         assert f": {k}/{n} = {100 * k / n:.1f}%" in line and f"; {hits} collisions > 20 N" in line
     learned = sum(b["learned"]["k"] for b in info["beside"].values())
     assert re.search(rf"learned {learned}/\d+", section)
+
+
+def test_robot_sim_line_counts_its_records():
+    rows = [json.loads(line) for line in (RESULTS / "robot_sim" / "table1.jsonl").read_text().splitlines()]
+    line = (RESULTS / "robot_sim" / "summary.md").read_text()
+    assert rows
+    for task in {r["task"] for r in rows}:
+        mine = [r for r in rows if r["task"] == task]
+        ok = sum(bool(r["truth"] and r["truth"]["success"]) for r in mine)
+        pb = sum(bool(r["pybullet"]["success"]) for r in mine)
+        assert f" {ok}/{len(mine)} ({pb}/{len(mine)})" in line, task
