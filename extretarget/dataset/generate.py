@@ -27,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
+from ..execute import Executor
 from ..formats import Scene, TrialResult
 from ..report import runner
 from ..report.suite import load_suite, plan_trials
@@ -311,21 +312,26 @@ def replay_trace(trace: Trace) -> np.ndarray:
     perturb = Perturbation.from_dict(m["perturb"]) if m.get("perturb") else None
     with SimBackend(scene, seed=m["seed"], pose_noise=tuple(m["pose_noise"]), perturb=perturb,
                     visuals=False) as world:
-        gripper = None
-        n = len(trace)
-        for i in range(n):
-            if i == n - 1:          # the last row's true pose is the state before its tick
-                replayed = np.concatenate(geometry.xyz_quat(world.object_pose()))
-            _command(world, c, i)
-            g = (float(c["cmd_width"][i]), float(c["cmd_force"][i]))
-            if g != gripper and not math.isnan(g[0]):    # NaN: no gripper command yet
-                world.command_gripper(*g)
-                gripper = g
-            world.step()
-    return replayed
+        ex = Executor(world)
+        ex.drive(_replay(ex.io, c))
+        # the last row's true pose is the state before its tick: the rows before it replayed
+        return np.concatenate(geometry.xyz_quat(world.object_pose()))
 
 
-def _command(world, c: dict, i: int) -> None:
+def _replay(io, c: dict):
+    """The motion coroutine of a replay: each row but the last sends its tick's commands, then the
+    executor steps."""
+    gripper = None
+    for i in range(len(c["t"]) - 1):
+        _command(io, c, i)
+        g = (float(c["cmd_width"][i]), float(c["cmd_force"][i]))
+        if g != gripper and not math.isnan(g[0]):    # NaN: no gripper command yet
+            io.command_gripper(*g)
+            gripper = g
+        yield
+
+
+def _command(io, c: dict, i: int) -> None:
     """Tick i's arm command, sent as the executor sent it: only on ticks that sent one (cmd_kind
     "hold": the law keeps its target), with the stiffness and posture it was given (the trace's
     optional cmd_stiffness, cmd_q_null, cmd_R; without them the backend's own and the target's
@@ -336,11 +342,11 @@ def _command(world, c: dict, i: int) -> None:
     k = c["cmd_stiffness"][i] if "cmd_stiffness" in c else np.full(7, np.nan)
     given = not np.isnan(k).all()
     if kind == "joint":
-        world.command_joint(c["cmd_q"][i], stiffness=k[:7] if given else None)
+        io.command_joint(c["cmd_q"][i], stiffness=k[:7] if given else None)
         return
     R = c["cmd_R"][i] if "cmd_R" in c else None
     X = (geometry.se3(c["cmd_xyz"][i], c["cmd_quat_xyzw"][i]) if R is None or np.isnan(R).any()
          else pin.SE3(R.reshape(3, 3), c["cmd_xyz"][i]))
     q_null = c["cmd_q_null"][i] if "cmd_q_null" in c else None
-    world.command_cartesian(X, stiffness=k[:6] if given else None,
+    io.command_cartesian(X, stiffness=k[:6] if given else None,
                             q_null=None if q_null is None or np.isnan(q_null).any() else q_null)
