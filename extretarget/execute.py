@@ -134,7 +134,7 @@ class Executor:
         the commands the step applies (`kind`: whether this tick sent a new arm target)."""
         obs, nan3, nan4, nan7 = self.io.obs, [math.nan] * 3, [math.nan] * 4, [math.nan] * 7
         r = obs.robot
-        self._seen = obs.object_seen or self._seen
+        self._seen = obs.object_if_read or self._seen
         seen = self._seen
         truth = getattr(self.backend, "object_pose", None)
         X_true = truth() if truth is not None else None

@@ -24,8 +24,9 @@ from .push import PUSH, PUSH_KINDS
 BUILT_IN: dict[str, Primitive] = {p.name: p for p in (PUSH, PULL, PIVOT, GRASP)}
 
 
-class PluginError(RuntimeError):
-    """An installed plugin's entry point does not load, or does not give a usable Primitive."""
+class PluginError(ValueError):
+    """An installed plugin's entry point does not load, or does not give a usable Primitive (a
+    ValueError: the commands report it in one line, as bad input)."""
 
 
 class Registry(MutableMapping[str, Primitive]):

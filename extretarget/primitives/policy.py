@@ -119,7 +119,7 @@ class Observation:
         return self._object
 
     @property
-    def object_seen(self) -> ObjectObservation | None:
+    def object_if_read(self) -> ObjectObservation | None:
         """The object observation if it was read this tick (None if nobody asked): what a recorder
         takes without asking the tracker itself."""
         return self._object
