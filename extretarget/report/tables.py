@@ -468,10 +468,13 @@ def readme_section(report: Report, res: Results) -> str:
         return to_markdown(Report([summary], [], {}), "x").split("\n", 4)[4]   # the table, its notes
     lines = []
     for spec in res.tables:
-        rates = [cells[c]["sim"] for c in spec["cells"]]
+        ran = [c for c in spec["cells"] if cells[c]["sim"]["n"]]     # `run --only` leaves some out
+        if not ran:
+            continue
+        rates = [cells[c]["sim"] for c in ran]
         k, n = sum(r["k"] for r in rates), sum(r["n"] for r in rates)
-        low = min(spec["cells"], key=lambda c: cells[c]["sim"]["rate"])
-        hits = sum(report.info["contacts"][c]["collisions"] for c in spec["cells"])
+        low = min(ran, key=lambda c: cells[c]["sim"]["rate"])
+        hits = sum(report.info["contacts"][c]["collisions"] for c in ran)
         lines.append(f"- {spec['title']}: {k}/{n} = {100 * k / max(n, 1):.1f}% over {len(rates)} tasks; "
                      f"lowest {cells[low]['label']} {cells[low]['sim']['k']}/{cells[low]['sim']['n']}; "
                      f"{hits} collisions > 20 N")
