@@ -12,8 +12,12 @@ the controller reads the object pose, computes θ and P, and sets a Cartesian-im
 lead Δθ ahead along that arc plus a small offset into the face: the impedance turns the offsets
 into a lifting force (tangential) and a normal force (friction at the finger), so the fingers
 follow the face instead of a fixed path (the feasibility probe: a fixed-path arc fails, the closed
-loop succeeds). It stops near vertical, retreats and lets the object settle; success = the object
-within 15 deg of upright, resting against the wall.
+loop succeeds). The object's centre is steered along the wall toward G_i's meanwhile: the target
+is moved along the wall tangent by the remaining error (the fingers' friction on the face carries
+the object with them), since the stood pose's place along the wall is wherever the pivot leaves
+it. It stops near vertical, retreats and lets the object settle; success = the object upright
+(within 15 deg), resting against the wall, and inside G_i's ε-ball, as for every other primitive:
+a pivot that ends a task must leave the object where the task wants it.
 """
 
 from __future__ import annotations
@@ -84,6 +88,8 @@ class PivotPolicy(CoroutinePolicy):
     push: float = 0.012             # m into the face (includes the finger's half thickness)
     stiffness: float = float(CARTESIAN_STIFFNESS[0])   # N/m, translational Cartesian stiffness while pivoting
     stop_deg: float = 86.0          # stop pushing at this tilt
+    steer_gain: float = 1.0         # m of target offset along the wall per m of error toward G_i
+    max_steer: float = 0.02         # m, its limit (more and the fingers slide on the face)
     success_deg: float = 15.0       # upright within this after settling
     settle_s: float = 1.0
 
@@ -91,7 +97,8 @@ class PivotPolicy(CoroutinePolicy):
         scene = task.scene
         if scene.wall is None:
             return Outcome(False, "pivot needs a wall (contact requirement 'wall')")
-        n = scene.wall.normal_W
+        n, t_W = scene.wall.normal_W, scene.wall.tangent_W
+        c_G = task.goal.X.act(np.asarray(scene.object.center_O, dtype=float))   # G_i's centre
         X_WO = yield from observe_mean(io)
         geo = PivotGeometry.of(X_WO, scene.object.extents, scene.object.center_O, n)
         R_hand = hand_down(-n)
@@ -120,7 +127,9 @@ class PivotPolicy(CoroutinePolicy):
             dtheta = self.lead / geo.length
             du, dz = geo.arc(min(theta + dtheta, math.pi / 2)) - geo.arc(theta)
             d_W = X_WO.rotation @ geo.axis_O           # outward normal of the pushed face
-            target = P + du * n + np.array([0.0, 0.0, dz]) - self.push * d_W
+            steer = float((c_G - X_WO.act(geo.center_O)) @ t_W) * self.steer_gain
+            target = (P + du * n + np.array([0.0, 0.0, dz]) - self.push * d_W
+                      + min(max(steer, -self.max_steer), self.max_steer) * t_W)
             io.command_cartesian(pin.SE3(R_hand, target), stiffness=K, q_null=q_null)
             yield
         # Withdraw up and away from the wall, then let the object settle on its own.
@@ -134,11 +143,15 @@ class PivotPolicy(CoroutinePolicy):
         wall = task.scene.wall
         corners = geometry.transform_points(X_WO, task.scene.object.corners_O)
         gap = float(np.min((corners[:, :2] - wall.p_WF[:2]) @ wall.normal_W[:2]))
-        detail = {"tilt_deg": tilt, "wall_gap_m": gap}
+        pos = float(np.linalg.norm(X_WO.translation - task.goal.X.translation))
+        rot = math.degrees(geometry.rotation_angle(X_WO.rotation, task.goal.X.rotation))
+        detail = {"tilt_deg": tilt, "wall_gap_m": gap, "pos_err": pos, "rot_err_deg": rot}
         if abs(90.0 - tilt) > self.success_deg:
             return Outcome(False, f"object not upright after the pivot (tilt {tilt:.0f} deg)", detail)
         if gap > 0.02:
             return Outcome(False, f"object stands {gap * 100:.1f} cm off the wall after the pivot", detail)
+        if not task.goal.contains(X_WO):
+            return Outcome(False, f"pivot ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i", detail)
         return Outcome(True, None, detail)
 
 
