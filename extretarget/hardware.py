@@ -62,5 +62,13 @@ def cartesian_stiffness(translational: float = float(CARTESIAN_STIFFNESS[0]),
     with one or both parts changed (a primitive that presses harder, a stiffer turn)."""
     return np.array([translational] * 3 + [rotational] * 3)
 
+#: m/s, the fastest a servo moves the TCP down to a target less than NEAR_GROUND above the ground:
+#: the Cartesian impedance lags a fast line by about its speed times its time constant and overshoots
+#: as much where the line stops (a 0.3 m/s descent to a push height of 3.5 cm lagged 3.3 cm, overshot
+#: 3 cm and pressed a finger on the ground at 40 N); at this speed the overshoot stays under the
+#: finger clearance of the lowest push height (1.3 cm).
+DESCENT_SPEED = 0.1
+NEAR_GROUND = 0.06
+
 #: Nm/rad, the posture (null-space) stiffness: the authors' kp_null = 10.
 POSTURE_STIFFNESS = 10.0

@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..formats import GoalBall, Scene
-from ..hardware import CARTESIAN_STIFFNESS, GRIP_FORCE, MAX_WIDTH
+from ..hardware import CARTESIAN_STIFFNESS, DESCENT_SPEED, GRIP_FORCE, MAX_WIDTH, NEAR_GROUND
 from ..robot import arm_kinematics
 from .hand_clearance import HandClearance
 from .policy import Coroutine, Outcome, Policy, PrimitiveFailed  # noqa: F401  (re-exported)
@@ -111,9 +111,13 @@ def nearest_hand_yaw(R_target: np.ndarray, R_now: np.ndarray, q7: float | None =
 def servo(io, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
           speed: float = 0.25, stiffness=None, q_null=None, until=None) -> Coroutine:
     """Move the TCP to `X_target` along a straight line at `speed` m/s (Cartesian impedance), then
-    wait until within `tol`. Returns whether it arrived (or `until(state)` fired) in `max_time`."""
+    wait until within `tol`. Returns whether it arrived (or `until(state)` fired) in `max_time`.
+    A line down to near the ground comes down at DESCENT_SPEED at most (the impedance's overshoot)."""
     X0 = io.robot_state().X_WE
     dist = float(np.linalg.norm(X_target.translation - X0.translation))
+    drop = float(X0.translation[2] - X_target.translation[2])
+    if X_target.translation[2] < NEAR_GROUND and drop > 0.0:
+        speed = min(speed, DESCENT_SPEED * dist / drop)
     ang = float(np.linalg.norm(pin.log3(X0.rotation.T @ X_target.rotation)))
     duration = max(dist / speed, ang / 1.5, io.control_dt)
     t0 = io.time()
