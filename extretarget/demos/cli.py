@@ -44,7 +44,8 @@ def record_demo(
     from_sim: Optional[Path] = typer.Option(None, "--from-sim", metavar="SCENE",
                                             help="Record with the scripted demonstrator in this demo scene."),
     task: Optional[str] = typer.Option(None, "--task", help="avoidance | storage | grasping_pivot | grasping "
-                                       "| retrieval | grasping_short (with --from-sim)."),
+                                       "| retrieval | grasping_short | push_pivot | push_push_pivot_grasp "
+                                       "(with --from-sim)."),
     noise: Optional[str] = typer.Option(None, "--noise", metavar="M,DEG",
                                         help="Tracker noise: position std (m) and rotation std (deg), per "
                                         "axis, e.g. 0.003,2 (with --from-sim)."),

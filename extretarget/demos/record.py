@@ -9,6 +9,8 @@ from the scene's geometry (wall pose, obstacles, goal) and a few `TaskParams`:
 - pull away: slide it back from the wall to make room for the fingers (short objects);
 - pull out: drag it out from between the two fixtures boxing it in, toward the robot, until clear;
 - push around an obstacle: two straight pushes (forward, then sideways, or the reverse) to the goal;
+- push around an obstacle to the wall: forward until clear of the obstacle's wall side, then across
+  behind it, flush against the wall level with the obstacle;
 - grasp: lift it straight up.
 Between primitives the object rests, freestanding, for `pause_s` (>= 1 s); the true contact switch is
 the middle of that rest.
@@ -41,6 +43,9 @@ TASKS: dict[str, tuple[str, ...]] = {
     "grasping": ("push", "pivot", "grasp"),
     "retrieval": ("pull", "push", "pivot", "grasp"),
     "grasping_short": ("push", "pivot", "pull", "grasp"),
+    # Compositions beyond Table I (issue 28).
+    "push_pivot": ("push", "pivot"),
+    "push_push_pivot_grasp": ("push", "push", "pivot", "grasp"),
 }
 
 
@@ -108,15 +113,20 @@ def _need_wall(scene: Scene, what: str):
     return scene.wall
 
 
-def _push_to_wall(X: pin.SE3, scene: Scene, p: TaskParams) -> Stroke:
-    wall = _need_wall(scene, "push to the wall")
+def _squared_to_wall(X: pin.SE3, wall) -> np.ndarray:
+    """X's rotation turned about the vertical by the least angle that squares a horizontal box axis
+    to the wall."""
     n = wall.normal_W
-    # Turn about the vertical by the least angle that squares a horizontal box axis to the wall.
     axes = X.rotation[:, :2].T * [1.0, 1.0, 0.0]         # object x, y axes projected on world xy
     yaw_err = [math.atan2(np.cross(a, n)[2], a @ n) for a in axes]
     yaw = min((((e + math.pi / 4) % (math.pi / 2)) - math.pi / 4 for e in yaw_err), key=abs)
-    R = geometry.yaw_rotation(yaw) @ X.rotation
-    X1 = pin.SE3(R, X.translation.copy())
+    return geometry.yaw_rotation(yaw) @ X.rotation
+
+
+def _push_to_wall(X: pin.SE3, scene: Scene, p: TaskParams) -> Stroke:
+    wall = _need_wall(scene, "push to the wall")
+    n = wall.normal_W
+    X1 = pin.SE3(_squared_to_wall(X, wall), X.translation.copy())
     gap = scene.wall_clearance(X1)
     X1.translation -= (gap - p.wall_gap) * n
     X1.translation += p.wall_shift * wall.tangent_W
@@ -223,6 +233,33 @@ def _push_around(X: pin.SE3, scene: Scene, p: TaskParams) -> list[Stroke]:
     raise DemonstratorError("avoidance: no two straight pushes reach the goal without touching an obstacle")
 
 
+def _push_around_to_wall(X: pin.SE3, scene: Scene, p: TaskParams) -> list[Stroke]:
+    wall = _need_wall(scene, "push around to the wall")
+    if not scene.obstacles:
+        raise DemonstratorError("push around to the wall: the scene has no obstacle to go around")
+    n, t = wall.normal_W, wall.tangent_W
+    ob = min(scene.obstacles, key=lambda o: float((o.X_WB.translation - wall.p_WF) @ n))   # nearest the wall
+    R = _squared_to_wall(X, wall)
+    c = X.translation
+    corners_O = scene.object.corners_O
+    depth = lambda Y: geometry.transform_points(Y, corners_O) @ n     # along the normal, toward the robot
+    # Leg 1 squares the object and carries it forward until its robot-side face is `clearance` past
+    # the obstacle's wall-side face; leg 2 slides it across behind the obstacle onto the wall.
+    ob_back = float(np.min((_obstacle_corners(ob) - wall.p_WF) @ n))
+    Y = pin.SE3(R, c.copy())
+    Y.translation += (ob_back - p.clearance - float(np.max(depth(Y) - wall.p_WF @ n))) * n
+    if scene.wall_clearance(Y) < 0.01:
+        raise DemonstratorError(f"push around to the wall: the object does not fit between {ob.name} and "
+                                f"the wall with {p.clearance * 100:.0f} cm clearance")
+    G = pin.SE3(R, Y.translation + float((ob.X_WB.translation - Y.translation) @ t) * t)
+    G.translation -= (scene.wall_clearance(G) - p.wall_gap) * n
+    legs = [_linear("push", X, Y, p), _linear("push", Y, G, p)]
+    obstacles = _Fixtures(scene.model_copy(update={"wall": None}))   # the last leg ends on the wall
+    if any(_collides(s, obstacles, 0.005) for s in legs):
+        raise DemonstratorError("push around to the wall: a push passes within 5 mm of an obstacle")
+    return legs
+
+
 _STEPS = {
     "avoidance": [_push_around],
     "storage": [_push_to_wall, _pivot, _pull_into_slot],
@@ -230,6 +267,8 @@ _STEPS = {
     "grasping": [_push_to_wall, _pivot, _grasp],
     "retrieval": [_pull_out, _push_to_wall, _pivot, _grasp],
     "grasping_short": [_push_to_wall, _pivot, _pull_away, _grasp],
+    "push_pivot": [_push_to_wall, _pivot],
+    "push_push_pivot_grasp": [_push_around_to_wall, _pivot, _grasp],
 }
 
 
