@@ -4,5 +4,5 @@ wall: {x: 0.77, yaw_deg: -5}
 obstacles:
   - {name: obstacle1, size: [0.258, 0.308, 0.077], xy: [0.34, -0.08]}
 object: cracker
-initial_pose: {xyz: [0.31, 0.23, 0.03], rpy_deg: [0, 0, 95]}
+initial_pose: {xyz: [0.31, 0.25, 0.03], rpy_deg: [0, 0, 5]}
 goal: {kind: lifted, height: 0.05}
