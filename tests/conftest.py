@@ -11,7 +11,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "scenes"
 DEMOS = ROOT / "demos"
 
-#: Every shipped demo with the test scene it is retargeted onto (paper Tables I and II).
+#: Every shipped demo with the test scene it is retargeted onto (paper Tables I and II, and the
+#: compositions of issue 28).
 PAIRS = [
     ("avoidance", "avoidance_test"),
     ("storage", "storage_test"),
@@ -23,6 +24,8 @@ PAIRS = [
     ("grasping_salt", "grasping_retarget_test"),
     ("grasping_coffee", "grasping_retarget_test"),
     ("grasping_chocolate", "grasping_retarget_test"),
+    ("push_pivot", "push_pivot_test"),                      # compositions beyond Table I (issue 28)
+    ("push_push_pivot_grasp", "push_push_pivot_grasp_test"),
 ]
 
 
