@@ -38,7 +38,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness
+from ..hardware import ARM_REACH, CARTESIAN_STIFFNESS, cartesian_stiffness
 from ..robot import operating_limits
 from .pull import PullPolicy
 from .hand_clearance import HandClearance
@@ -49,6 +49,12 @@ from .policy import Coroutine, CoroutinePolicy, Outcome
 
 def _cross2(a, b) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
+
+
+def _within_reach(X_WE: pin.SE3) -> bool:
+    """Whether a TCP pose is inside the arm's reach (ARM_REACH from the base axis): past it the arm
+    stretched to its joint limits, shook and swung the hand into the wall (169 N)."""
+    return math.hypot(X_WE.translation[0], X_WE.translation[1]) <= ARM_REACH
 
 
 def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
@@ -104,7 +110,7 @@ class PushPolicy(CoroutinePolicy):
         # the hand geometry against this scene's fixtures, built once per push
         self._clear = HandClearance(task.scene)
         lo, hi = operating_limits(task.scene.robot.model)
-        q7_range = (float(lo[6]), float(hi[6]))
+        self._q7_range = (float(lo[6]), float(hi[6]))
         hand_k = 0                      # which of the face's two hand orientations is in use
         s_raw_held = None               # the unlimited offset the held contact was chosen for
         guard_at = -np.inf              # time of the last look-ahead check
@@ -185,7 +191,7 @@ class PushPolicy(CoroutinePolicy):
                 t_recontact = now
                 if k is not None and (yield from self._recontact(io, task, X, f, p_c, z,
                                                      nearest_hand_yaw(self._hands(f)[k], tcp.rotation,
-                                                                      float(io.robot_state().q[6]), q7_range))):
+                                                                      float(io.robot_state().q[6]), self._q7_range))):
                     # The stall clock counts pushing, not the way to a face (on robot-sim's FR3 a
                     # re-contact took 3.5-6 s of the 4 s stall_s: the face was given up as the
                     # fingers arrived); but a re-contact again on the same face, with no progress
@@ -288,7 +294,8 @@ class PushPolicy(CoroutinePolicy):
         from it clear of every fixture by `clearance`, and, preferably, still clear after pushing
         the face `travel` m. The thin side first; None if neither can come down."""
         down = [k for k, R in enumerate(self._hands(f))
-                if min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.01)) >= self.clearance]
+                if _within_reach(self._touch(f, p_c, z, R, 0.01)) and
+                min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.01)) >= self.clearance]
         if travel <= 0.0 or len(down) < 2:
             return down[0] if down else None
         return next((k for k in down if self._clear.path_distance(
@@ -328,7 +335,7 @@ class PushPolicy(CoroutinePolicy):
         # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is
         # closer; the descent to it must be clear all the way down.
         pre = next((P for d in (0.04, 0.03, 0.02, 0.012) for P in [self._touch(f, p_c, z, R, d)]
-                    if self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
+                    if _within_reach(P) and self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
                     >= self.clearance), None)
         if pre is None:
             return False
@@ -391,6 +398,11 @@ class PushPolicy(CoroutinePolicy):
                 best, best_d = R, d
         if best_d < self.clearance:
             return None
+        # best or best turned a half turn (the same hand): the one joint 7 can turn to, as for a
+        # re-contact. A turn past its limit leaves the rest of the arm to take up the wrist's
+        # error: it swept the hand down sideways onto an obstacle (61.8 N).
+        tcp = io.robot_state()
+        best = nearest_hand_yaw(best, tcp.X_WE.rotation, float(tcp.q[6]), self._q7_range)
         high = yield from self._traverse(io, task, X, best, c, top + 0.04)
         down = pin.SE3(best, np.append(c, top + 0.01))
         if not (yield from self._clear_descent(io, pin.SE3(best, np.append(c, high)), down)):
