@@ -214,6 +214,24 @@ def _load_demo_once(path: Path):
     return demo
 
 
+def trial_scene(scene: Path, *, object: str | None = None, seed: int = 0,
+                start_jitter: tuple[float, float] = (0.0, 0.0), variant: dict | None = None) -> Scene:
+    """The scene a trial runs on: the scene file with `object`, the drawn scene-family member
+    `variant` (`families.apply_variant`) and the seeded start jitter (see `run_trial`). Every
+    backend of a suite trial runs this scene, so a trial key means one scene on each."""
+    scene_m = load_scene(scene)
+    if object is not None:
+        scene_m = scene_m.with_object(object)
+    if variant:
+        from .families import apply_variant
+        scene_m = apply_variant(scene_m, variant)
+    if any(start_jitter):
+        rng = np.random.default_rng([seed, 1])       # a stream apart from the perception noise's
+        scene_m = scene_m.with_moved_start(rng.uniform(-start_jitter[0], start_jitter[0], 2),
+                                           np.radians(rng.uniform(-start_jitter[1], start_jitter[1])))
+    return scene_m
+
+
 def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int = 0,
               retarget_x: bool = True, pose_noise: tuple[float, float] = (0.0, 0.0),
               push: str = "designed", plan: Path | None = None, video: Path | None = None,
@@ -247,16 +265,7 @@ def run_trial(demo: Path, scene: Path, *, object: str | None = None, seed: int =
         raise ValueError(f"push controller {push!r} is not available (available: {', '.join(PUSH_KINDS)})")
     t_wall = time.perf_counter()
     demo_m = _load_demo_once(demo)
-    scene_m = load_scene(scene)
-    if object is not None:
-        scene_m = scene_m.with_object(object)
-    if variant:
-        from .families import apply_variant
-        scene_m = apply_variant(scene_m, variant)
-    if any(start_jitter):
-        rng = np.random.default_rng([seed, 1])       # a stream apart from the perception noise's
-        scene_m = scene_m.with_moved_start(rng.uniform(-start_jitter[0], start_jitter[0], 2),
-                                           np.radians(rng.uniform(-start_jitter[1], start_jitter[1])))
+    scene_m = trial_scene(scene, object=object, seed=seed, start_jitter=start_jitter, variant=variant)
     result = TrialResult(scene=str(scene), demo=str(demo), object=scene_m.object.name,
                          task=demo_m.name, retarget_x=retarget_x, seed=seed,
                          pose_noise=[float(pose_noise[0]), float(pose_noise[1])], push=push,
@@ -488,4 +497,4 @@ def judge_goal(goal, scene: Scene, X: pin.SE3, X_before: pin.SE3 | None = None) 
     return False, "task goal: final pose outside the last goal"
 
 
-__all__ = ["Executor", "run_trial", "run_plan", "judged_pose", "task_goal", "judge_goal"]
+__all__ = ["Executor", "run_trial", "trial_scene", "run_plan", "judged_pose", "task_goal", "judge_goal"]

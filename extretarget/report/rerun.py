@@ -26,13 +26,12 @@ def find_record(out: str | Path, key: str) -> dict:
 def rerun(record: dict, **options) -> TrialResult:
     """Run the trial of `record` again (options: video=, gui=, ... of `execute.run_trial`). The
     scene is rebuilt from the scene file and the recorded variant, and must be the recorded one."""
-    from ..execute import run_trial
-    from ..families import apply_variant
-    from ..formats import load_scene
+    from ..execute import run_trial, trial_scene
 
     t = TrialResult.model_validate(record)
     if t.scene_drawn is not None:
-        drawn = apply_variant(load_scene(t.scene).with_object(t.object), t.variant or {})
+        drawn = trial_scene(Path(t.scene), object=t.object, seed=t.seed,
+                            start_jitter=tuple(t.start_jitter), variant=t.variant)
         if drawn != Scene.model_validate(t.scene_drawn):
             raise ValueError(f"{t.scene} changed since the trial ran: it no longer gives the recorded scene")
     return run_trial(Path(t.demo), Path(t.scene), object=t.object, seed=t.seed, retarget_x=t.retarget_x,
