@@ -485,26 +485,106 @@ class RobotSimProcess:
         self.stop()
 
 
-def cell_trial(demo: Path, scene: Path, workdir: Path, *, object: str | None = None, seed: int = 0,
+def require_franky_sim() -> None:
+    """ValueError unless franky-sim (the cell's simulator) is installed."""
+    try:
+        import franky_sim  # noqa: F401
+    except ImportError:
+        raise ValueError('robot-sim needs franky-sim: pip install -e ".[franka]"') from None
+
+
+def cell_trial(demo: Path, scene: Path | Scene, workdir: Path, *, object: str | None = None, seed: int = 0,
+               retarget_x: bool = True, push: str = "designed", push_policy: Path | None = None,
                pose_noise=(0.0, 0.0), latency: float = 0.0):
     """One trial of `execute --backend franka` (robot_trial.run_robot_trial) against a fresh cell (a
-    subprocess), judged by the cell on MuJoCo's true pose. Returns (TrialResult, TRUTH dict). The
-    plan is built once and given to both (the cell needs it for a scene without a task goal)."""
-    from .formats import load_demo, load_scene
-    from .retarget.plan import build_plan
+    subprocess), judged by the cell on MuJoCo's true pose. Returns (TrialResult, TRUTH dict, None
+    when the plan is infeasible: no cell is started). `scene`: a scene file, or a Scene model (a
+    drawn one), which is written to WORKDIR/scene.yaml for the cell and the trial to load. The plan
+    is built once and given to both (the cell needs it for a scene without a task goal)."""
+    from .formats import TrialResult, load_demo, load_scene
+    from .retarget.plan import Infeasible, build_plan
     from .robot_trial import run_robot_trial, scene_for_robot
 
-    scene_m = load_scene(scene)
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    if isinstance(scene, Scene):
+        scene_m, scene = scene, workdir / "scene.yaml"
+        dump_yaml(to_yaml_dict(scene_m), scene)
+    else:
+        scene_m = load_scene(scene)
     if object is not None:
         scene_m = scene_m.with_object(object)
     scene_m = scene_for_robot(scene_m, CELL_MODEL)          # the plan is made for the cell's arm
-    plan_path = Path(workdir) / "plan.yaml"
-    dump_yaml(to_yaml_dict(build_plan(load_demo(demo), scene_m, seed=seed)), plan_path)
+    demo_m = load_demo(demo)
+    try:
+        plan = build_plan(demo_m, scene_m, retarget_x=retarget_x, seed=seed)
+    except Infeasible as e:                                  # as run_robot_trial records it
+        return TrialResult(scene=str(scene), demo=str(demo), object=scene_m.object.name, task=demo_m.name,
+                           backend="franka", retarget_x=retarget_x, seed=seed, push=push, success=False,
+                           judged_on="observed", failure_reason=f"infeasible plan: {e}",
+                           failed_primitive=e.primitive), None
+    plan_path = workdir / "plan.yaml"
+    dump_yaml(to_yaml_dict(plan), plan_path)
     with RobotSimProcess(scene, workdir, pose_noise=pose_noise, latency=latency, seed=seed,
                          object=object, plan=plan_path) as cell:
         result = run_robot_trial(demo, scene, cell.config_path, object=object, seed=seed, plan=plan_path,
+                                 retarget_x=retarget_x, push=push, push_policy=push_policy,
                                  say=lambda _: None)
     return result, cell.truth
 
 
-__all__ = ["CellOptions", "RobotCell", "cell_simulator", "compensate_joint_friction", "RobotSimProcess", "cell_trial", "serve", "add_scene", "HandWrench", "LaunchMonitor"]
+def truth_success(truth: dict | None) -> bool:
+    """A robot-sim trial's verdict: the cell's, on MuJoCo's true pose (no TRUTH.json: a failure)."""
+    return bool(truth and truth["success"])
+
+
+def judged_on_truth(result, truth: dict | None):
+    """`result` (a robot trial's TrialResult, judged on the observed pose) judged on the cell's
+    TRUTH.json instead: `success` is the truth's, the trial's own verdict stays as
+    `observed_success`. A failure keeps the trial's reason (the primitive that ended it) where the
+    trial failed, else gives the truth's, on the task goal."""
+    ok = truth_success(truth)
+    update = {"success": ok, "judged_on": "true", "truth": truth, "observed_success": result.success}
+    if result.success and not ok:
+        update |= {"failure_reason": truth["reason"] if truth else "robot-sim wrote no TRUTH.json",
+                   "failed_primitive": "task_goal"}
+    return result.model_copy(update=update)
+
+
+def suite_trial(demo: Path, scene: Path, *, workdir: Path, object: str | None = None, seed: int = 0,
+                retarget_x: bool = True, pose_noise=(0.0, 0.0), push: str = "designed",
+                start_jitter=(0.0, 0.0), push_policy: Path | None = None, variant: dict | None = None,
+                perturb=None):
+    """The trial function of `report run --backend robot-sim` (the runner's trial-function
+    signature): the trial `execute.run_trial` would run (the same drawn scene, seed and tracker
+    noise) on a fresh cell through `--backend franka`, judged on MuJoCo's true pose. Its record
+    is the sim backend's (scene and demo files, variant, scene_drawn) plus the truth. Anything
+    that crashes the trial is a failed trial saying why (the traceback in WORKDIR/error.txt):
+    robot-sim trials are expensive, a rerun does not retry them."""
+    import traceback
+
+    from .execute import trial_scene
+    from .formats import TrialResult
+
+    if perturb:
+        raise ValueError("robot-sim runs the world of the scene file: it cannot apply a cell's perturb")
+    t0 = time.perf_counter()
+    scene_m = trial_scene(scene, object=object, seed=seed, start_jitter=start_jitter, variant=variant)
+    try:
+        result, truth = cell_trial(demo, scene_m, workdir, seed=seed, retarget_x=retarget_x, push=push,
+                                   push_policy=push_policy, pose_noise=pose_noise)
+    except Exception as e:
+        (Path(workdir) / "error.txt").write_text(traceback.format_exc())
+        result, truth = TrialResult(scene=str(scene), demo=str(demo), object=scene_m.object.name,
+                                    backend="franka", retarget_x=retarget_x, seed=seed, push=push,
+                                    success=False, aborted=True, judged_on="observed",
+                                    failure_reason=f"crashed: {type(e).__name__}: {e}".splitlines()[0]), None
+    result = result.model_copy(update={
+        "scene": str(scene), "demo": str(demo), "backend": "robot-sim", "pose_noise": list(pose_noise),
+        "start_jitter": list(start_jitter), "variant": variant or None,
+        "scene_drawn": scene_m.model_dump(mode="json", by_alias=True) if variant else None,
+        "wall_time": time.perf_counter() - t0})
+    return judged_on_truth(result, truth)
+
+
+__all__ = ["CellOptions", "RobotCell", "cell_simulator", "compensate_joint_friction", "RobotSimProcess", "cell_trial", "suite_trial", "judged_on_truth", "truth_success", "serve", "add_scene", "HandWrench", "LaunchMonitor"]

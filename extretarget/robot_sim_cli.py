@@ -27,7 +27,7 @@ def robot_sim(
     """Serve a simulated FR3 (franky-sim, MuJoCo) in the scene, with an object pose stream, until Ctrl-C."""
     from .execute import task_goal
     from .formats import load_plan, load_scene
-    from .robot_sim import CellOptions, serve
+    from .robot_sim import CellOptions, require_franky_sim, serve
 
     noise = parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG")
     try:
@@ -42,9 +42,9 @@ def robot_sim(
     except ValueError as e:
         fail(f"{scene}: {e}; pass --plan")
     try:
-        import franky_sim  # noqa: F401
-    except ImportError:
-        fail("robot-sim needs franky-sim: pip install -e \".[franka]\"")
+        require_franky_sim()
+    except ValueError as e:
+        fail(str(e))
     options = CellOptions(pose_noise=noise, latency=latency, seed=seed, pose_address=pose_address,
                           hostname=hostname)
 

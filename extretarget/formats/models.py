@@ -563,6 +563,10 @@ class TrialResult(Strict):
     variant: dict | None = None
     scene_drawn: dict | None = None
     split: str | None = None             # the suite's seed range of the trial: tuning | held_out
+    # robot-sim (`report run --backend robot-sim`): the cell's TRUTH.json, the outcome on MuJoCo's
+    # true pose that `success` states, and the trial's own verdict on the pose it observed.
+    truth: dict[str, Any] | None = None
+    observed_success: bool | None = None
     # Robot links touching ground, wall or obstacles (peak force, time), the one over the
     # collision force that ended the trial, and the object striking obstacles.
     robot_env_contacts: list[ContactStat] = Field(default_factory=list)
