@@ -38,8 +38,9 @@ class _OptionalRayAddress(TyperCommand):
 @app.command(cls=_OptionalRayAddress)
 def run(
     suite: Path = typer.Argument(..., help="Suite YAML (e.g. scenes/suites/paper.yaml)."),
-    workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-j", min=1,
-                                help="Parallel worker processes (Ray: CPUs of a new local instance)."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-j", min=1,
+                                          help="Parallel worker processes (Ray: CPUs of a new local "
+                                               "instance); default one per CPU, 1 on robot-sim."),
     out: Optional[Path] = typer.Option(None, "--out", "-o",
                                        help="Results directory (default: out/<suite name>)."),
     ray: Optional[str] = typer.Option(None, "--ray", metavar="[ADDRESS]",
@@ -57,16 +58,29 @@ def run(
     split: Optional[str] = typer.Option(None, "--split", metavar="tuning|held_out",
                                         help="With the suite's `splits`: which trial seeds to run "
                                              "(default held_out; tune on tuning)."),
-    trial_fn: str = typer.Option("extretarget.execute:run_trial", "--trial-fn", metavar="MODULE:FUNC",
-                                 help="The function that runs one trial."),
+    backend: str = typer.Option("sim", "--backend", metavar="sim|robot-sim",
+                                help="Where trials run: PyBullet, or a fresh robot-sim cell per trial "
+                                     "(franky-sim's MuJoCo FR3 through --backend franka, judged on "
+                                     "its true pose)."),
+    trial_fn: Optional[str] = typer.Option(None, "--trial-fn", metavar="MODULE:FUNC",
+                                           help="The function that runs one trial (instead of --backend's)."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Show the progress bar."),
 ):
     """Run a suite's trials in parallel; resumable: a rerun repeats no finished trial."""
-    from .runner import RunnerError, resolve_trial_fn, run_suite
+    from .runner import BACKENDS, RunnerError, resolve_trial_fn, run_suite
     from .suite import load_suite, plan_trials
     from .tables import show as show_tables
 
+    if backend not in BACKENDS:
+        _fail(f"--backend must be {' or '.join(BACKENDS)}, not {backend!r}")
+    if trial_fn is not None and backend != "sim":
+        _fail("give --backend or --trial-fn, not both")
+    trial_fn = trial_fn or BACKENDS[backend].trial_fn
+    workers = workers or BACKENDS[backend].workers or os.cpu_count() or 1
     try:
+        if backend == "robot-sim":
+            from ..robot_sim import require_franky_sim
+            require_franky_sim()   # else every trial would be recorded as a cell that did not start
         suite_model = load_suite(suite)
         if pose_noise is not None:
             suite_model = suite_model.with_pose_noise(parse_pair(pose_noise, "--pose-noise", "POS_M,ROT_DEG"))
@@ -74,7 +88,7 @@ def run(
             suite_model = suite_model.with_push(push)
         if trials is not None:
             suite_model = suite_model.with_trials(trials)
-        plan = plan_trials(suite_model, split)
+        plan = plan_trials(suite_model, split, backend)
         resolve_trial_fn(trial_fn)  # fail here, once, rather than in every worker
     except (FormatError, ValueError) as e:
         _fail(str(e))

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import fcntl
 import importlib
+import inspect
 import json
 import os
 import time
@@ -21,9 +22,10 @@ import traceback
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from multiprocessing import get_context
 from pathlib import Path
+from typing import NamedTuple
 
 from rich.console import Console
 from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
@@ -37,10 +39,22 @@ TRIALS_FILE = "trials.jsonl"
 LAYOUT_FILE = "suite.json"
 ERRORS_FILE = "errors.jsonl"
 RUNS_FILE = "runs.jsonl"
+WORK_DIR = "work"                 # OUT/work/<trial name>/: the files of trial functions that take a workdir
 # One BLAS/OpenMP thread per worker: the workers are the parallelism.
 THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 TrialFn = Callable[..., TrialResult]
+
+
+class Backend(NamedTuple):
+    trial_fn: str
+    workers: int | None           # default worker processes; None: one per CPU
+
+
+#: `report run --backend`: PyBullet in the worker, or a robot-sim cell (a MuJoCo subprocess per
+#: trial, driven through `--backend franka`; heavy enough that one at a time is the default).
+BACKENDS = {"sim": Backend(DEFAULT_TRIAL_FN, None),
+            "robot-sim": Backend("extretarget.robot_sim:suite_trial", 1)}
 
 
 class RunnerError(RuntimeError):
@@ -136,7 +150,8 @@ def execute_trial(fn: TrialFn, spec: TrialSpec | dict) -> dict:
                     **({"start_jitter": tuple(spec.start_jitter)} if any(spec.start_jitter) else {}),
                     **({"push_policy": Path(spec.push_policy)} if spec.push_policy else {}),
                     **({"variant": spec.variant} if spec.variant else {}),
-                    **({"perturb": spec.perturb} if spec.perturb else {}))
+                    **({"perturb": spec.perturb} if spec.perturb else {}),
+                    **({"workdir": Path(spec.workdir)} if spec.workdir else {}))
         result = result if isinstance(result, TrialResult) else TrialResult.model_validate(result)
     except Exception as e:  # any bug in a trial must not take the other trials down
         return {"key": spec.key, "error": f"{type(e).__name__}: {e}".splitlines()[0],
@@ -302,11 +317,15 @@ def _write_layout(out: Path, plan: SuitePlan) -> None:
     path = out / LAYOUT_FILE
     if path.exists():
         try:
-            old = json.loads(path.read_text())["suite"]["name"]
-        except (ValueError, KeyError, TypeError):
-            old = None
+            old_layout = json.loads(path.read_text())
+            old, old_backend = old_layout["suite"]["name"], old_layout.get("backend", "sim")
+        except (ValueError, KeyError, TypeError, AttributeError):
+            old = old_backend = None
         if old is not None and old != plan.suite.name:
             raise RunnerError(f"{out} holds results of suite {old!r}, not {plan.suite.name!r}: "
+                              f"use another --out")
+        if old_backend is not None and old_backend != plan.backend:
+            raise RunnerError(f"{out} holds results of backend {old_backend!r}, not {plan.backend!r}: "
                               f"use another --out")
     layout = plan.layout()
     # the cells' files relative to OUT, as in the trial records (`portable`)
@@ -326,8 +345,9 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
     only: restrict to these cells. The trial function is called as
     fn(demo, scene, object=, seed=, retarget_x=, pose_noise=, push=[, start_jitter=][, push_policy=]
        [, variant=][, perturb=]) -> TrialResult
-    (start_jitter, variant, perturb only when the cell sets them); when given as a
-    callable (not "module:function") it must be picklable for workers > 1.
+    (start_jitter, variant, perturb only when the cell sets them; workdir=OUT/work/<trial name>
+    when the function takes a `workdir`); when given as a callable (not "module:function") it
+    must be picklable for workers > 1.
     """
     if workers < 1:
         raise ValueError("workers must be at least 1")
@@ -345,6 +365,8 @@ def run_suite(plan: SuitePlan, out: str | Path, *, workers: int = 2,
         _write_layout(out, plan)
         selected = [t for t in plan.trials if not only or t.cell in only]
         todo = [t for t in selected if t.key not in by_key]
+        if "workdir" in inspect.signature(resolve_trial_fn(trial_fn)).parameters:
+            todo = [replace(t, workdir=str(out.resolve() / WORK_DIR / t.name)) for t in todo]
         summary = RunSummary(planned=len(selected), already_done=len(selected) - len(todo))
         successes = sum(bool(by_key[t.key].get("success")) for t in selected if t.key in by_key)
         if not todo:

@@ -330,6 +330,12 @@ class TrialSpec:
     variant: dict | None = None          # the drawn scene-family member
     perturb: dict | None = None          # the drawn model error
     split: str | None = None
+    workdir: str | None = None           # the trial's own directory, for trial functions that take one
+
+    @property
+    def name(self) -> str:
+        """Unique within a suite (a split's indices are its own): the trial's work directory."""
+        return f"{self.cell}-{self.object}-{self.index}"
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -358,6 +364,7 @@ class SuitePlan:
     suite: Suite
     trials: list[TrialSpec]
     primitives: dict[str, list[str]]   # cell -> the demo's primitive sequence
+    backend: str = "sim"
 
     def layout(self) -> dict:
         """What `report show` needs besides the trial records (written to DIR/suite.json)."""
@@ -367,17 +374,20 @@ class SuitePlan:
             "trials": [{k: t.as_dict()[k] for k in ("key", "cell", "object", "index", "seed", "split")}
                        for t in self.trials],
             "sweeps": self.suite.sweep_cells(),
+            "backend": self.backend,
         }
 
 
-def plan_trials(suite: Suite, split: str | None = None) -> SuitePlan:
+def plan_trials(suite: Suite, split: str | None = None, backend: str = "sim") -> SuitePlan:
     """Every trial of the suite, with seeds and keys.
 
     Loads each demo and scene once through formats, so a bad file fails here (FormatError) before any
     trial runs, and hashes the files' bytes for the keys. split: with the suite's `splits`, the
     range of trial indices (hence seeds) to run, "held_out" by default; without, indices from 0.
     Scene-family members and model errors are drawn here from each trial's seed, so they are part
-    of its key and of what the trial function gets.
+    of its key and of what the trial function gets. backend: where the trials run (`report run
+    --backend`); another engine is another outcome, so any but "sim" is part of the keys (a results
+    directory never takes one backend's trial for the other's).
     """
     import numpy as np
 
@@ -438,10 +448,12 @@ def plan_trials(suite: Suite, split: str | None = None) -> SuitePlan:
                     config["variant"] = variant
                 if perturb is not None:
                     config["perturb"] = perturb
+                if backend != "sim":         # keys of the sim runs stay valid
+                    config["backend"] = backend
                 trials.append(TrialSpec(key=trial_key(config), cell=cell.name, object=obj,
                                         index=index, seed=seed, demo=cell.demo, scene=cell.scene,
                                         retarget_x=cell.retarget_x,
                                         pose_noise=tuple(cell.pose_noise), push=cell.push,
                                         start_jitter=tuple(cell.start_jitter), push_policy=policy,
                                         variant=variant, perturb=perturb, split=split))
-    return SuitePlan(suite, trials, primitives)
+    return SuitePlan(suite, trials, primitives, backend)
