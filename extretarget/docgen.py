@@ -2,7 +2,8 @@
 - docs/cli.md from the Typer app (every command, argument and option with its help and default);
 - docs/results/speed/readme_section.md from the benchmarks' figures committed beside it,
   docs/results/video_demos/summary.md from the video demos' and the recorded demos' results, and
-  docs/results/robot_sim/summary.md from robot-sim's Table I records (tests/bench_robot_sim.py);
+  docs/results/robot_sim/summary.md from robot-sim's Table I records (tests/bench_robot_sim.py)
+  and, once they exist, its held-out scene-family records (docs/results/robot_sim_heldout/);
 - the generated blocks of README.md and docs/*.md from the committed docs/results/*/readme_section.md.
 
     python -m extretarget.docgen [--root .] [--check]
@@ -115,17 +116,49 @@ def robot_sim_markdown(root: Path) -> str:
     PyBullet, per task, from docs/results/robot_sim/table1.jsonl."""
     import json
 
+    from .robot_sim import truth_success
+
     rows = [json.loads(line) for line in
             (root / "docs" / "results" / "robot_sim" / "table1.jsonl").read_text().splitlines()]
 
     def count(task: str, ok) -> str:
         mine = [r for r in rows if r["task"] == task]
         return f"{sum(bool(ok(r)) for r in mine)}/{len(mine)}"
-    cells = ", ".join(f"{label} {count(task, lambda r: r['truth'] and r['truth']['success'])} "
+    cells = ", ".join(f"{label} {count(task, lambda r: truth_success(r['truth']))} "
                       f"({count(task, lambda r: r['pybullet']['success'])})"
                       for task, label in ROBOT_SIM_TASKS.items() if any(r["task"] == task for r in rows))
     return ("- Table I on robot-sim (`--backend franka` against franky-sim's MuJoCo FR3), one trial per "
-            f"object and task, judged on MuJoCo's true pose (the same trials on PyBullet): {cells}\n")
+            f"object and task, judged on MuJoCo's true pose (the same trials on PyBullet): {cells}\n"
+            + robot_sim_heldout_markdown(root))
+
+
+ROBOT_SIM_HELDOUT = Path("docs/results/robot_sim_heldout")
+
+
+def robot_sim_heldout_markdown(root: Path) -> str:
+    """One line: the held-out scene families on robot-sim (`report run
+    scenes/suites/robot_sim_heldout.yaml --backend robot-sim`) per task, judged on MuJoCo's true
+    pose, beside PyBullet's trials of the same drawn scenes (the generalization suite's records of
+    the same cell, object and seed); nothing until docs/results/robot_sim_heldout/ holds records."""
+    from .report.runner import TRIALS_FILE, read_records
+    from .report.tables import collect
+
+    if not (root / ROBOT_SIM_HELDOUT / TRIALS_FILE).exists():
+        return ""
+    res = collect(root / ROBOT_SIM_HELDOUT)
+    pybullet = {(r["task"], r["object"], r["seed"]): r["success"] for r in
+                read_records(root / "docs" / "results" / "generalization" / TRIALS_FILE)[0]}
+    cells = []
+    for name, cell in res.cells.items():
+        trials = [t for o in cell.objects for t in res.by.get((name, o), [])]
+        paired = [pybullet[k] for t in trials if (k := (name, t.object, t.seed)) in pybullet]
+        cells.append(f"{cell.label} {sum(t.success for t in trials)}/{len(trials)} "
+                     f"({sum(paired)}/{len(paired)})")
+    splits = "/".join(sorted({t.split for t in res.records if t.split})) or "no"
+    return (f"- Scene families on robot-sim, {splits} split (scenes/suites/robot_sim_heldout.yaml: "
+            "the generalization suite's draws, 7 standard objects x 2 scenes per task, nominal), "
+            "judged on MuJoCo's true pose (PyBullet on the same drawn scenes): "
+            + ", ".join(cells) + "\n")
 
 
 def with_blocks(text: str, root: Path, generated: dict[Path, str]) -> str:
