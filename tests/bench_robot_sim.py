@@ -4,6 +4,7 @@ through `--backend franka`): a sim-to-sim transfer test.
     python -m pytest tests/bench_robot_sim.py -m benchmark -s                  # both parts
     python -m pytest tests/bench_robot_sim.py -m benchmark -s -k pivot         # the pivot, both engines
     python -m pytest tests/bench_robot_sim.py -m benchmark -s -k table1        # Table I on robot-sim
+    python -m pytest tests/bench_robot_sim.py -m benchmark -s -k suite         # one suite trial
 
 Pivot: the pivot-grasp by the wall (demos/grasping_pivot.yaml on scenes/grasping_pivot_test.yaml,
 cracker) on PyBullet's SimBackend and on robot-sim through FrankaBackend: the TCP setpoint tracking
@@ -85,6 +86,8 @@ def test_table1_on_robot_sim():
     from rich.console import Console
     from rich.table import Table
 
+    from extretarget.robot_sim import truth_success
+
     OUT.mkdir(parents=True, exist_ok=True)
     log = OUT / "table1.jsonl"
     done = {(r["task"], r["object"]) for r in map(json.loads, log.read_text().splitlines())} if log.exists() else set()
@@ -107,7 +110,7 @@ def test_table1_on_robot_sim():
             row["pybullet"] = pb[task, obj]["result"]
             with log.open("a") as f:
                 f.write(json.dumps(row) + "\n")
-            ok = row["truth"] is not None and row["truth"]["success"]
+            ok = truth_success(row["truth"])
             console.print(f"{task:15s} {obj:10s} robot-sim {'ok' if ok else 'FAIL'} "
                           f"({_summary(row['trial']) if row['trial'] else row['error']}; "
                           f"truth: {row['truth'] and row['truth']['reason']}) "
@@ -121,13 +124,13 @@ def test_table1_on_robot_sim():
     for task, _ in TABLE1:
         mine = [r for r in rows if r["task"] == task]
         n = len(mine)
-        truth_ok = sum(bool(r["truth"] and r["truth"]["success"]) for r in mine)
+        truth_ok = sum(truth_success(r["truth"]) for r in mine)
         trial_ok = sum(bool(r["trial"] and r["trial"]["success"]) for r in mine)
         pb_ok = sum(bool(r["pybullet"]["success"]) for r in mine)
         table.add_row(task, f"{truth_ok}/{n}", f"{trial_ok}/{n}", f"{pb_ok}/{n}")
     console.print(table)
     for r in rows:
-        if not (r["truth"] and r["truth"]["success"]):
+        if not truth_success(r["truth"]):
             console.print(f"  {r['task']}/{r['object']}: {_summary(r['trial'])} | truth: "
                           f"{r['truth'] and r['truth']['reason']} | PyBullet: {_summary(r['pybullet'])} | "
                           f"{_timing(r['truth'])}", highlight=False)
@@ -138,6 +141,26 @@ def test_table1_on_robot_sim():
         "an observed verdict differs from the true one"
     failed = [f"{r['task']}/{r['object']}" for r in rows if not (r["truth"]["success"] and r["pybullet"]["success"])]
     assert not failed, f"failed on robot-sim or PyBullet: {failed}"
+
+
+@pytest.mark.benchmark
+def test_a_suite_trial_on_robot_sim(tmp_path):
+    """`report run --backend robot-sim` end to end on one trial of the held-out suite's tuning
+    split (never its held-out seeds): a fresh cell on the trial's drawn scene, the record judged
+    on the cell's truth."""
+    from extretarget.report.runner import BACKENDS, read_records, run_suite
+    from extretarget.report.suite import load_suite, plan_trials
+
+    plan = plan_trials(load_suite(ROOT / "scenes" / "suites" / "robot_sim_heldout.yaml").with_trials(1),
+                       "tuning", backend="robot-sim")
+    plan = dataclasses.replace(plan, trials=[t for t in plan.trials if (t.cell, t.object) == ("avoidance", "cracker")])
+    summary = run_suite(plan, tmp_path, workers=1, trial_fn=BACKENDS["robot-sim"].trial_fn, progress=False)
+    (rec,) = read_records(tmp_path / "trials.jsonl")[0]
+    print(f"robot-sim suite trial: {rec['success']} ({rec['failure_reason']}), truth {rec['truth']}, "
+          f"{rec['wall_time']:.0f} s wall", flush=True)
+    assert summary.ran == 1 and rec["truth"] is not None and rec["split"] == "tuning"
+    assert rec["backend"] == "robot-sim" and rec["scene_drawn"] and rec["variant"] == plan.trials[0].variant
+    assert rec["success"] == rec["truth"]["success"]
 
 
 # ------------------------------------------------------------------------------------ the pivot
