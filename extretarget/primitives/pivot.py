@@ -12,12 +12,12 @@ the controller reads the object pose, computes θ and P, and sets a Cartesian-im
 lead Δθ ahead along that arc plus a small offset into the face: the impedance turns the offsets
 into a lifting force (tangential) and a normal force (friction at the finger), so the fingers
 follow the face instead of a fixed path (the feasibility probe: a fixed-path arc fails, the closed
-loop succeeds). The object's centre is steered along the wall toward G_i's meanwhile: the target
-is moved along the wall tangent by the remaining error (the fingers' friction on the face carries
-the object with them), since the stood pose's place along the wall is wherever the pivot leaves
-it. It stops near vertical, retreats and lets the object settle; success = the object upright
-(within 15 deg), resting against the wall, and inside G_i's ε-ball, as for every other primitive:
-a pivot that ends a task must leave the object where the task wants it.
+loop succeeds). The object's centre is steered along the wall toward G_i's meanwhile: along the
+wall tangent the target is the hand's own place plus the remaining error (capped; the fingers'
+friction on the face carries the object with them), since the stood pose's place along the wall is
+wherever the pivot leaves it. It stops near vertical, retreats and lets the object settle; success
+= the object upright (within 15 deg), resting against the wall, and inside G_i's ε-ball, as for
+every other primitive: a pivot that ends a task must leave the object where the task wants it.
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ class PivotPolicy(CoroutinePolicy):
     stiffness: float = float(CARTESIAN_STIFFNESS[0])   # N/m, translational Cartesian stiffness while pivoting
     stop_deg: float = 86.0          # stop pushing at this tilt
     steer_gain: float = 1.0         # m of target offset along the wall per m of error toward G_i
-    max_steer: float = 0.02         # m, its limit (more and the fingers slide on the face)
+    max_steer: float = 0.01         # m, its limit: 15 N (at 2 cm, 0.5 cm: more trials ended off G_i)
     success_deg: float = 15.0       # upright within this after settling
     settle_s: float = 1.0
 
@@ -128,8 +128,12 @@ class PivotPolicy(CoroutinePolicy):
             du, dz = geo.arc(min(theta + dtheta, math.pi / 2)) - geo.arc(theta)
             d_W = X_WO.rotation @ geo.axis_O           # outward normal of the pushed face
             steer = float((c_G - X_WO.act(geo.center_O)) @ t_W) * self.steer_gain
-            target = (P + du * n + np.array([0.0, 0.0, dz]) - self.push * d_W
-                      + min(max(steer, -self.max_steer), self.max_steer) * t_W)
+            target = P + du * n + np.array([0.0, 0.0, dz]) - self.push * d_W
+            # Along the wall the target is the hand's own place plus the steering offset: a
+            # target there from the face point (off the hand by the object's yaw error) pulled the
+            # hand, and with it the object, up to 9 cm along the wall.
+            p_E = io.robot_state().X_WE.translation
+            target += (float((p_E - target) @ t_W) + min(max(steer, -self.max_steer), self.max_steer)) * t_W
             io.command_cartesian(pin.SE3(R_hand, target), stiffness=K, q_null=q_null)
             yield
         # Withdraw up and away from the wall, then let the object settle on its own.
