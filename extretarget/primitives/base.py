@@ -399,7 +399,16 @@ def confirmed_in(io, goal: GoalBall, X_hold: pin.SE3, stiffness, posture) -> Cor
     """Hold the hand still at X_hold and confirm on an averaged estimate (the object at rest) that
     it is inside the goal with a margin for tracker noise: how push and pull decide they are done."""
     io.command_cartesian(X_hold, stiffness=stiffness, q_null=posture)
-    return within(goal, (yield from observe_mean(io, 0.25)), 0.85)
+    return (yield from settled_in(io, goal, 0.25))
+
+
+def settled_in(io, goal: GoalBall, seconds: float) -> Coroutine:
+    """Whether the object, observed for `seconds` with the commands held, is inside the goal: its
+    mean pose within 0.85 of the tolerances, and surely inside given the spread of the tracker's
+    frames (`surely_within`; the fixed margin alone accepted means 3-6 mm off the true pose under
+    5 mm tracker noise, and the push or pull ended outside G_i)."""
+    frames = yield from observe_frames(io, seconds)
+    return within(goal, mean_pose(frames), 0.85) and surely_within(goal, frames)
 
 
 def within(goal: GoalBall, X: pin.SE3, fraction: float = 1.0) -> bool:

@@ -43,7 +43,7 @@ from ..robot import operating_limits
 from .pull import PullPolicy
 from .hand_clearance import HandClearance
 from .base import (PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
-                   nearest_hand_yaw, observe_mean, retreat, servo, within)
+                   nearest_hand_yaw, observe_mean, retreat, servo, settled_in)
 from .policy import Coroutine, CoroutinePolicy, Outcome
 
 
@@ -201,7 +201,7 @@ class PushPolicy(CoroutinePolicy):
                         progress.since += io.time() - t_recontact
                         paused_at = (face, progress.least)
                     continue
-                if within(goal, (yield from observe_mean(io, 0.2)), 0.85):
+                if (yield from settled_in(io, goal, 0.2)):
                     break               # in G_i already, and no room to push any closer
                 drag, face, cmd, blocked, blocked_at = yield from self._give_up_face(io, task, X, f, u, dist, t0, face,
                                                                           blocked, progress)
@@ -230,7 +230,7 @@ class PushPolicy(CoroutinePolicy):
                 ahead = pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z))
                 if min(self._clear.distance(tcp), self._clear.distance(ahead)) < self.push_clearance:
                     cmd = None
-                    if within(goal, (yield from observe_mean(io, 0.2)), 0.85):
+                    if (yield from settled_in(io, goal, 0.2)):
                         break
                     yield from retreat(io, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
                             q_null=self._posture)
