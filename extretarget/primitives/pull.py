@@ -91,8 +91,13 @@ class PullPolicy(CoroutinePolicy):
             e = X_G.translation[:2] - X.translation[:2]
             if n_W is not None:
                 moved = window.add(io.time(), X.translation[:2], self.wall_stall_s)
-                if moved is not None and not against_wall:
+                # Not while tipping (the drag stands still then, and the object with it), and only
+                # while the object stays near the wall: latched, a box that rocked back 2.3 cm off
+                # the wall was slid along it there until the time ran out.
+                if moved is not None and not against_wall and not tipping:
                     against_wall = self._stopped_at_wall(task, X, e, n_W, moved)
+                elif against_wall and task.scene.wall_clearance(X) > self.wall_near:
+                    against_wall = False
                 if against_wall and e @ n_W < 0.0:
                     e = e - (e @ n_W) * n_W               # along the wall only
             dist = float(np.linalg.norm(e))
@@ -152,7 +157,9 @@ class PullPolicy(CoroutinePolicy):
                 p[:2] = tcp.translation[:2] + 0.02 * lag / np.linalg.norm(lag)
             # A press target, not a place: yet never below the ground, where a robot's workspace
             # fence ends (robot-sim refused a drag of a flung box at z = 0).
-            p[2] = max(z_contact - depth, self.min_target_z)
+            # A tipping box is let go of, not only no longer dragged: pressed on at the full depth
+            # while tipping, its top edge went on over (96 -> 125 deg and down).
+            p[2] = z_contact if tipping else max(z_contact - depth, self.min_target_z)
             dyaw = float(np.clip(yaw_err, -0.5 * io.control_dt, 0.5 * io.control_dt))
             R = geometry.yaw_rotation(dyaw) @ target.rotation
             target = pin.SE3(R, p)
