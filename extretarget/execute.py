@@ -403,6 +403,10 @@ def _execute(ex: Executor, scene: Scene, plan, seed: int, result: TrialResult, p
             ex.drive(retreat(ex.io, up=0.05))
 
 
+#: s of tracker frames averaged before a relocation is tried again (0.3 s the first time).
+RELOCATE_RETRY_OBSERVE_S = 1.0
+
+
 def relocate(ex: Executor, ik, step, X_obs: pin.SE3, seed: int, home) -> np.ndarray | None:
     """retarget_q at the observed pose and move_robot_to there (home first); a primitive without
     σ^q starts from home. Returns the contact configuration (None without σ^q)."""
@@ -411,20 +415,27 @@ def relocate(ex: Executor, ik, step, X_obs: pin.SE3, seed: int, home) -> np.ndar
         ex.drive(move_joints(ex.io, home))
         return None
     q_seed = None if step.robot_q is None else np.asarray(step.robot_q)
-    # A contact configuration with a collision-free way in along the approach normal; other
-    # seeds if the first has none; else move_robot_to comes down on it from above.
-    for k in range(3):
-        r = ik.solve(prim.robot_object, X_obs, seed=seed + k, q_seed=q_seed if k == 0 else None)
-        q_pre = pre_contact(ik, r.q, X_obs, seed=seed) if r.success else None
-        if q_pre is not None:
-            break
-    if not r.success:
-        raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
-                                      f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
-    missed = ex.drive(move_robot_to(ex.io, r.q, q_pre=q_pre, home_q=home, scene=ik.scene))
-    if missed is not None:
-        raise _Failed(step.primitive, f"move_robot_to: {missed}")
-    return r.q
+    for attempt in range(2):
+        # A contact configuration with a collision-free way in along the approach normal; other
+        # seeds if the first has none; else move_robot_to comes down on it from above.
+        for k in range(3):
+            r = ik.solve(prim.robot_object, X_obs, seed=seed + k, q_seed=q_seed if k == 0 else None)
+            q_pre = pre_contact(ik, r.q, X_obs, seed=seed) if r.success else None
+            if q_pre is not None:
+                break
+        if not r.success:
+            raise _Failed(step.primitive, f"retarget_q: no '{prim.robot_object}' contact at the "
+                                          f"observed pose ({r.failed}, residual {r.best_residual:.1f})")
+        missed = ex.drive(move_robot_to(ex.io, r.q, q_pre=q_pre, home_q=home, scene=ik.scene))
+        if missed is None:
+            return r.q
+        if attempt:
+            raise _Failed(step.primitive, f"move_robot_to: {missed}")
+        # Missed once (e.g. a finger on a box nearly as wide as the open hand: the 0.3 s estimate
+        # a few mm off under tracker noise): up off the object, a longer look, and again.
+        ex.drive(retreat(ex.io, up=0.05))
+        X_obs = on_ground(ex.drive(observe_mean(ex.io, RELOCATE_RETRY_OBSERVE_S)), ik.scene)
+        q_seed = r.q
 
 
 def on_ground(X: pin.SE3, scene: Scene, max_tilt_deg: float = 10.0) -> pin.SE3:
