@@ -203,10 +203,11 @@ def _tilted(scene: Scene, X0: pin.SE3, geo, theta: float) -> pin.SE3:
     return X
 
 
-def _pivot_world(tilts, record=None):
+def _pivot_world(tilts, record=None, along: float = 0.0):
     """`tilts(theta, pressing) -> theta`: the object's tilt after each tick, given whether the
     fingers press into the face opposite the wall (within 5 cm of its centre, inside its plane);
-    `record(theta, X_WE, P)`: the tilt seen, the TCP sent and the face centre, every tick."""
+    `record(theta, X_WE, P)`: the tilt seen, the TCP sent and the face centre, every tick. G_i is
+    where the trammel leaves the box standing (`stood_pose`), moved `along` m along the wall."""
     from extretarget.primitives.pivot import PivotGeometry, PivotPolicy
 
     scene = _scene("cracker", CRACKER_AT_WALL, WALL)
@@ -225,7 +226,10 @@ def _pivot_world(tilts, record=None):
         w.X_WO = _tilted(scene, X0, geo, state["theta"])
 
     world.script = script
-    task = Task(goal=_goal([0.7, 0.0, 0.08]), scene=scene, robot_q=np.r_[HOME, 0.0], time_limit=5.0)
+    X_G = geo.stood_pose(X0, scene.wall)
+    p_G = X_G.translation + along * np.asarray(scene.wall.tangent_W, dtype=float)
+    goal = GoalBall(xyz=p_G.tolist(), quat_xyzw=pin.Quaternion(X_G.rotation).coeffs().tolist())
+    task = Task(goal=goal, scene=scene, robot_q=np.r_[HOME, 0.0], time_limit=5.0)
     return world, PivotPolicy(), task, geo
 
 
@@ -268,6 +272,30 @@ def test_pivot_targets_lead_the_face_along_the_arc():
         n = np.asarray(task.scene.wall.normal_W, dtype=float)
         assert X_cmd[2] - P[2] == pytest.approx(dz - p.push * math.sin(th), abs=1e-6)
         assert (X_cmd - P) @ n == pytest.approx(du - p.push * math.cos(th), abs=1e-6)
+
+
+def test_pivot_steers_along_the_wall_toward_g_i_from_where_the_hand_is():
+    from extretarget.primitives.pivot import PivotPolicy
+
+    seen = []
+    world, policy, task, geo = _pivot_world(_turns_while_pressed, record=lambda *a: seen.append(a), along=0.05)
+    world.run(policy, task)
+    t = np.asarray(task.scene.wall.tangent_W, dtype=float)
+    lifting = [X for th, X, _ in seen if 0.0 < th < math.radians(80)]
+    # the object (here not carried along) stays 5 cm off along the wall: each target leads the
+    # one before (where this world leaves the hand) by the steering limit toward G_i
+    steps = [float((b - a) @ t) for a, b in zip(lifting, lifting[1:])]
+    assert len(steps) > 60 and steps == pytest.approx([PivotPolicy().max_steer] * len(steps), abs=1e-9)
+
+
+def test_pivot_that_stands_the_object_up_outside_g_i_fails_so():
+    # G_i 5 cm along the wall from where the box stands up (this world turns it up wherever the
+    # fingers are and never carries it along)
+    world, policy, task, _ = _pivot_world(lambda th, pressing: min(th + math.radians(1.0), math.radians(90.0)),
+                                          along=0.05)
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason == "pivot ended 5.0 cm, 0 deg from G_i"
+    assert status.detail["tilt_deg"] == pytest.approx(90.0, abs=0.5)
 
 
 def test_pivot_that_does_not_turn_the_object_fails_at_its_time_limit():
@@ -624,3 +652,69 @@ def test_place_fails_with_its_reason(case, reason):
     if case != "slips":
         assert world.cartesian() == []              # it only looked
     assert world.grippers() == []                   # and never let go
+
+
+# ------------------------------------------------------------------------------- shared motions
+@pytest.mark.parametrize("z_to, slowed", [(0.03, True), (0.10, False)])
+def test_servo_comes_down_to_near_the_ground_at_the_descent_speed(z_to, slowed):
+    from extretarget.hardware import DESCENT_SPEED
+
+    start = pin.SE3(DOWN, np.array([0.5, 0.0, 0.20]))
+    world = FakeWorld(start, _pose([0.8, 0.0, 0.03]))
+    target = pin.SE3(DOWN, np.array([0.55, 0.0, z_to]))
+    _run_to(world, MotionPolicy(lambda io: base.servo(io, target, speed=0.3)), None, "succeeded")
+    z = np.array([c.X_WE.translation[2] for _, c in world.cartesian()])
+    rate = float(np.max(-np.diff(z))) / DT              # fastest commanded descent, m/s
+    line = float(np.linalg.norm(target.translation - start.translation))
+    # the smooth-step line peaks at 1.5 times its mean speed
+    mean = (DESCENT_SPEED * line / (0.20 - z_to)) if slowed else 0.3
+    assert rate == pytest.approx(1.5 * mean * (0.20 - z_to) / line, rel=0.02)
+    assert (rate <= 1.5 * DESCENT_SPEED + 1e-9) == slowed
+
+
+def _frames_world(offsets):
+    """The object observed at a new pose every tick: G_i's centre plus each offset (m, along x)."""
+    it = iter(offsets)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.5, 0.0, 0.2])), _pose([0.5 + next(it), 0.0, 0.03]))
+
+    def script(w: FakeWorld):
+        w.X_WO = _pose([0.5 + next(it, 0.0), 0.0, 0.03])
+
+    world.script = script
+    return world
+
+
+@pytest.mark.parametrize("spread, inside", [(0.0, True), (0.008, False)])
+def test_settled_in_asks_the_mean_to_be_inside_g_i_by_its_standard_error(spread, inside):
+    # mean 1.6 cm off a 2 cm ball (inside 0.85 of it); frames +-spread about it (8 mm: a standard
+    # error of 2 mm over the 16 frames, the mean within 2 of them of the ball's edge)
+    offsets = [0.016 + spread * (1 if k % 2 else -1) for k in range(60)]
+    world = _frames_world(offsets)
+    policy = MotionPolicy(lambda io: base.settled_in(io, _goal([0.5, 0.0, 0.03]), 0.25))
+    _run_to(world, policy, None, "succeeded")
+    assert policy.value is inside
+
+
+def test_push_re_contacts_only_within_the_arms_reach():
+    from extretarget.hardware import ARM_REACH
+    from extretarget.primitives.push import _within_reach
+
+    assert _within_reach(pin.SE3(DOWN, np.array([ARM_REACH - 0.005, 0.0, 0.03])))
+    assert not _within_reach(pin.SE3(DOWN, np.array([0.6, 0.55, 0.03])))         # 0.81 m out
+
+
+def test_the_designed_push_does_not_grow_its_tunables_or_literal_thresholds():
+    """Issue 28: the designed push's tunable fields and its branches on literal thresholds (an
+    if/while/conditional test comparing with a number) may not grow (24 and 5 when counted)."""
+    import ast
+    import dataclasses
+    import inspect
+
+    from extretarget.primitives import push
+
+    assert len(dataclasses.fields(push.PushPolicy)) <= 24
+    tests = [n.test for n in ast.walk(ast.parse(inspect.getsource(push)))
+             if isinstance(n, (ast.If, ast.While, ast.IfExp))]
+    literal = [c for t in tests for c in ast.walk(t) if isinstance(c, ast.Compare) and any(
+        isinstance(x, ast.Constant) and type(x.value) in (int, float) for x in [c.left, *c.comparators])]
+    assert len(literal) <= 5, [ast.unparse(c) for c in literal]
