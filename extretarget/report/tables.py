@@ -475,9 +475,11 @@ def readme_section(report: Report, res: Results) -> str:
         k, n = sum(r["k"] for r in rates), sum(r["n"] for r in rates)
         low = min(ran, key=lambda c: cells[c]["sim"]["rate"])
         hits = sum(report.info["contacts"][c]["collisions"] for c in ran)
+        # only the sim backend's contact monitor records robot-environment contacts
+        monitored = any(t.backend == "sim" for c in ran for o in res.cells[c].objects for t in res.by.get((c, o), []))
         lines.append(f"- {spec['title']}: {k}/{n} = {100 * k / max(n, 1):.1f}% over {len(rates)} tasks; "
                      f"lowest {cells[low]['label']} {cells[low]['sim']['k']}/{cells[low]['sim']['n']}; "
-                     f"{hits} collisions > 20 N")
+                     + (f"{hits} collisions > 20 N" if monitored else "robot-environment contacts not recorded"))
     beside = report.info.get("beside") or {}
     if beside:
         pushes = [p for p in next(iter(beside.values())) if p != "push_err_m"]
