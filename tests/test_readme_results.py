@@ -17,6 +17,7 @@ def test_readme_blocks_are_the_committed_results_files():
     blocks = {m["src"]: m["body"].strip("\n") for m in BLOCK.finditer((ROOT / "README.md").read_text())}
     assert set(blocks) == {"docs/results/paper/readme_section.md",
                            "docs/results/generalization/readme_section.md",
+                           "docs/results/composition/readme_section.md",
                            "docs/results/speed/readme_section.md",
                            "docs/results/video_demos/summary.md",
                            "docs/results/robot_sim/summary.md"}
