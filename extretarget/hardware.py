@@ -7,6 +7,8 @@ Isaac Gym controllers, `vec_task.py`).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: rad, how far inside each arm joint's URDF limits retarget_q keeps its configurations: robot.yaml's
@@ -41,6 +43,12 @@ HAND_UNDERSIDE_ABOVE_TCP = 0.039
 #: (bearings -30..30 deg, either hand yaw); pushing, with the target ahead, the arm snapped back at
 #: 0.80 m: the learned push cuts its commands here.
 ARM_REACH = 0.78
+
+
+def in_reach(p_W) -> bool:
+    """Whether a point (its x, y in W) is inside ARM_REACH of the base axis."""
+    return math.hypot(p_W[0], p_W[1]) <= ARM_REACH
+
 
 #: m, the more cautious reach of the learned push's training hand: 4 cm inside ARM_REACH, where the
 #: elbow does not reach its limit.

@@ -696,11 +696,12 @@ def test_settled_in_asks_the_mean_to_be_inside_g_i_by_its_standard_error(spread,
 
 
 def test_push_re_contacts_only_within_the_arms_reach():
-    from extretarget.hardware import ARM_REACH
-    from extretarget.primitives.push import _within_reach
+    from extretarget.hardware import ARM_REACH, in_reach
+    from extretarget.primitives import push
 
-    assert _within_reach(pin.SE3(DOWN, np.array([ARM_REACH - 0.005, 0.0, 0.03])))
-    assert not _within_reach(pin.SE3(DOWN, np.array([0.6, 0.55, 0.03])))         # 0.81 m out
+    assert push.in_reach is in_reach            # the learned push's check too (test_hardware)
+    assert in_reach([ARM_REACH - 0.005, 0.0, 0.03])
+    assert not in_reach([0.6, 0.55, 0.03])                                      # 0.81 m out
 
 
 def test_the_designed_push_does_not_grow_its_tunables_or_literal_thresholds():

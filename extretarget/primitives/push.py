@@ -38,7 +38,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..hardware import ARM_REACH, CARTESIAN_STIFFNESS, cartesian_stiffness
+from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness, in_reach
 from ..robot import operating_limits
 from .pull import PullPolicy
 from .hand_clearance import HandClearance
@@ -49,12 +49,6 @@ from .policy import Coroutine, CoroutinePolicy, Outcome
 
 def _cross2(a, b) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
-
-
-def _within_reach(X_WE: pin.SE3) -> bool:
-    """Whether a TCP pose is inside the arm's reach (ARM_REACH from the base axis): past it the arm
-    stretched to its joint limits, shook and swung the hand into the wall (169 N)."""
-    return math.hypot(X_WE.translation[0], X_WE.translation[1]) <= ARM_REACH
 
 
 def _yaw_error(R_now: np.ndarray, R_goal: np.ndarray) -> float:
@@ -293,8 +287,10 @@ class PushPolicy(CoroutinePolicy):
         push it, by coal distances of the real hand: the fingers touching the face and 1 cm out
         from it clear of every fixture by `clearance`, and, preferably, still clear after pushing
         the face `travel` m. The thin side first; None if neither can come down."""
+        # within the arm's reach: past it the arm stretched to its joint limits, shook and swung
+        # the hand into the wall (169 N)
         down = [k for k, R in enumerate(self._hands(f))
-                if _within_reach(self._touch(f, p_c, z, R, 0.01)) and
+                if in_reach(self._touch(f, p_c, z, R, 0.01).translation) and
                 min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.01)) >= self.clearance]
         if travel <= 0.0 or len(down) < 2:
             return down[0] if down else None
@@ -335,7 +331,7 @@ class PushPolicy(CoroutinePolicy):
         # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is
         # closer; the descent to it must be clear all the way down.
         pre = next((P for d in (0.04, 0.03, 0.02, 0.012) for P in [self._touch(f, p_c, z, R, d)]
-                    if _within_reach(P) and self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
+                    if in_reach(P.translation) and self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
                     >= self.clearance), None)
         if pre is None:
             return False

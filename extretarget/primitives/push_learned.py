@@ -45,7 +45,7 @@ from .push_observation import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SP
                   within_reach, wrap)
 from .hand_clearance import HandClearance
 from .push_policy import PushNetwork
-from ..hardware import ARM_REACH, CARTESIAN_STIFFNESS, cartesian_stiffness
+from ..hardware import ARM_REACH, CARTESIAN_STIFFNESS, cartesian_stiffness, in_reach
 
 #: m the hand (hull of the hand body and closed fingers) keeps from the wall and obstacles where the
 #: learned push's start comes down beside the object; SQUEEZE_CLEARANCE where it squeezes in
@@ -183,7 +183,7 @@ def push_back_blocked(X_WG: pin.SE3, d: np.ndarray, scene, overshoot: float, sta
     (with `fixtures`) fingers or hand body (either hand yaw) would come down on the wall or an
     obstacle there."""
     pre = X_WG.translation[:2] + (overshoot + _half_along(scene.object, X_WG, d) + FINGER_RADIUS + start_gap) * d
-    if float(np.linalg.norm(pre)) > ARM_REACH:
+    if not in_reach(pre):
         return True
     if not fixtures:
         return False
@@ -339,7 +339,7 @@ class ArmPusher:
         if not options:
             d = np.array([math.cos(base), math.sin(base)])
             options = [(p + (face(d) + self.start_gap) * d, hand_down(np.append(-d, 0.0)), None)]
-        reach = [o for o in options if np.linalg.norm(o[0]) <= ARM_REACH] or options
+        reach = [o for o in options if in_reach(o[0])] or options
         pre, R, squeezed = reach[turn % len(reach)]
         R = nearest_hand_yaw(R, io.robot_state().X_WE.rotation)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
