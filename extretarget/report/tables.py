@@ -476,7 +476,7 @@ def readme_section(report: Report, res: Results) -> str:
         low = min(ran, key=lambda c: cells[c]["sim"]["rate"])
         hits = sum(report.info["contacts"][c]["collisions"] for c in ran)
         # only the sim backend's contact monitor records robot-environment contacts
-        monitored = any(t.backend == "sim" for c in ran for o in res.cells[c].objects for t in res.by.get((c, o), []))
+        monitored = any(t.backend == "sim" for (c, _), trials in res.by.items() if c in ran for t in trials)
         lines.append(f"- {spec['title']}: {k}/{n} = {100 * k / max(n, 1):.1f}% over {len(rates)} tasks; "
                      f"lowest {cells[low]['label']} {cells[low]['sim']['k']}/{cells[low]['sim']['n']}; "
                      + (f"{hits} collisions > 20 N" if monitored else "robot-environment contacts not recorded"))
