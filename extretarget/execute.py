@@ -384,7 +384,7 @@ def _execute(ex: Executor, scene: Scene, plan, seed: int, result: TrialResult, p
             q = relocate(ex, ik, step, X_obs, seed, home)
         ex.label, ex.step_index = step.primitive, i
         task = Task(goal=step.goal, scene=scene, robot_q=q, time_limit=prim.time_limit,
-                    posture_at=ik_posture(ik, seed))
+                    posture_at=ik_posture(ik, seed), workspace=getattr(ex.backend, "workspace", None))
         options = {"kind": push, "network": push_policy} if step.primitive == "push" else {}
         status = ex.run(prim.policy(**options), task)
         X = judged_pose(ex)

@@ -45,9 +45,15 @@ HAND_UNDERSIDE_ABOVE_TCP = 0.039
 ARM_REACH = 0.78
 
 
-def in_reach(p_W) -> bool:
-    """Whether a point (its x, y in W) is inside ARM_REACH of the base axis."""
-    return math.hypot(p_W[0], p_W[1]) <= ARM_REACH
+def in_reach(p_W, workspace=None) -> bool:
+    """Whether a point (x, y or x, y, z in W) is inside ARM_REACH of the base axis and, given the
+    robot's TCP fence `workspace` (robot.yaml `safety.workspace`: `min`, `max` in W), inside its box
+    on the axes the point has: the fence refuses a target outside it and stops the robot."""
+    if math.hypot(p_W[0], p_W[1]) > ARM_REACH:
+        return False
+    if workspace is None:
+        return True
+    return all(lo <= v <= hi for v, lo, hi in zip(p_W, workspace.min, workspace.max))
 
 
 #: m, the more cautious reach of the learned push's training hand: 4 cm inside ARM_REACH, where the

@@ -57,6 +57,7 @@ class DryRunBackend:
     def __post_init__(self):
         s = self.robot.robot_state()
         self.control_dt = self.robot.control_dt
+        self.workspace = self.robot.workspace
         self._t = 0.0
         self._q, self._X, self._width = s.q.copy(), s.X_WE.copy(), s.width
         self._new = True

@@ -696,12 +696,39 @@ def test_settled_in_asks_the_mean_to_be_inside_g_i_by_its_standard_error(spread,
 
 
 def test_push_re_contacts_only_within_the_arms_reach():
+    from extretarget.formats.robot_config import Workspace
     from extretarget.hardware import ARM_REACH, in_reach
     from extretarget.primitives import push
 
     assert push.in_reach is in_reach            # the learned push's check too (test_hardware)
     assert in_reach([ARM_REACH - 0.005, 0.0, 0.03])
     assert not in_reach([0.6, 0.55, 0.03])                                      # 0.81 m out
+    fence = Workspace(min=[0.15, -0.6, 0.0], max=[0.9, 0.6, 0.6])
+    assert in_reach([0.15, 0.3, 0.1], fence) and in_reach([0.2, 0.3], fence)
+    assert not in_reach([0.148, 0.263, 0.141], fence) and not in_reach([0.4, 0.0, 0.7], fence)
+
+
+def test_designed_push_keeps_its_re_contacts_inside_the_robots_workspace_fence():
+    """robot-sim: a pre-contact standoff 4 cm out from the face nearest the base lay 0.2 cm outside
+    robot.yaml's fence (min x 0.15), which refused it and stopped the robot. Given the fence
+    (`Task.workspace`), the push comes down closer to the face instead."""
+    from dataclasses import replace
+
+    from extretarget.formats.robot_config import Workspace
+    from extretarget.primitives.push import PushPolicy
+
+    scene, task = _push_task()
+    # the -x face at x 0.371: a 4 cm standoff puts the TCP near x 0.32, 3 cm near 0.33
+    fence = Workspace(min=[0.325, -0.6, 0.0], max=[0.9, 0.6, 0.6])
+
+    def lowest_x(workspace):
+        world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+        status = _run_to(world, PushPolicy(), replace(task, workspace=workspace), "succeeded")
+        assert status.detail["pos_err"] < 0.02
+        return min(float(c.X_WE.translation[0]) for _, c in world.cartesian())
+
+    assert lowest_x(None) < 0.325                 # unfenced it would have been refused
+    assert lowest_x(fence) >= 0.325
 
 
 def test_the_designed_push_does_not_grow_its_tunables_or_literal_thresholds():

@@ -31,6 +31,9 @@ class Backend(Protocol):
     """A robot + object world advanced one control period at a time."""
 
     control_dt: float      # s per `step()`
+    # The TCP fence (robot.yaml `safety.workspace`: `min`, `max` in W, m) the backend refuses
+    # targets outside, None if it has none; the executor hands it to the policies (`Task.workspace`).
+    workspace: object | None
 
     def time(self) -> float:
         """Time since the last reset, s."""

@@ -212,6 +212,11 @@ class FrankaBackend:
         except Exception as e:          # franky raises RuntimeError("Net Exception") once the link is gone
             self._robot_fault(f"{type(e).__name__}: {e}")
 
+    @property
+    def workspace(self):
+        """robot.yaml's TCP fence (`safety.workspace`): targets outside it are refused."""
+        return self.config.safety.workspace
+
     def time(self) -> float:
         return self._robot_time() - self._t0
 

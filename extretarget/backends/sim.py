@@ -115,6 +115,7 @@ class SimBackend:
         self.physics = physics
         self.visuals = visuals or gui
         self.control_dt = physics.substeps * physics.dt
+        self.workspace = None                             # PyBullet's arm has no TCP fence
         self._dt = physics.dt                             # for `time()`, asked several times a tick
         self._hold = physics.torque_hold                  # physics steps per torque update
         self._updates = physics.substeps // self._hold    # torque updates per control tick

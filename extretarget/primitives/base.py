@@ -69,6 +69,9 @@ class Task:
     # An arm posture for working close to the object at a given pose (e.g. retarget_q's 'top'
     # configuration there), for primitives without σ^q whose contacts move (push).
     posture_at: Callable[[pin.SE3], np.ndarray | None] | None = None
+    # The robot's TCP fence (`Backend.workspace`: `min`, `max` in W, m), None where there is none:
+    # the poses a policy chooses (a push's re-contacts) stay inside it (`hardware.in_reach`).
+    workspace: object | None = None
 
     @property
     def posture(self) -> np.ndarray:

@@ -103,6 +103,7 @@ class PushPolicy(CoroutinePolicy):
         observe = PoseFilter(self.filter_tau)
         # the hand geometry against this scene's fixtures, built once per push
         self._clear = HandClearance(task.scene)
+        self._workspace = task.workspace
         lo, hi = operating_limits(task.scene.robot.model)
         self._q7_range = (float(lo[6]), float(hi[6]))
         hand_k = 0                      # which of the face's two hand orientations is in use
@@ -290,7 +291,7 @@ class PushPolicy(CoroutinePolicy):
         # within the arm's reach: past it the arm stretched to its joint limits, shook and swung
         # the hand into the wall (169 N)
         down = [k for k, R in enumerate(self._hands(f))
-                if in_reach(self._touch(f, p_c, z, R, 0.01).translation) and
+                if in_reach(self._touch(f, p_c, z, R, 0.01).translation, self._workspace) and
                 min(self._clear.distance(self._touch(f, p_c, z, R, d)) for d in (0.0, 0.01)) >= self.clearance]
         if travel <= 0.0 or len(down) < 2:
             return down[0] if down else None
@@ -331,7 +332,7 @@ class PushPolicy(CoroutinePolicy):
         # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is
         # closer; the descent to it must be clear all the way down.
         pre = next((P for d in (0.04, 0.03, 0.02, 0.012) for P in [self._touch(f, p_c, z, R, d)]
-                    if in_reach(P.translation) and self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
+                    if in_reach(P.translation, task.workspace) and self._clear.path_distance(pin.SE3(R, np.append(P.translation[:2], high)), P)
                     >= self.clearance), None)
         if pre is None:
             return False

@@ -339,7 +339,7 @@ class ArmPusher:
         if not options:
             d = np.array([math.cos(base), math.sin(base)])
             options = [(p + (face(d) + self.start_gap) * d, hand_down(np.append(-d, 0.0)), None)]
-        reach = [o for o in options if in_reach(o[0])] or options
+        reach = [o for o in options if in_reach(o[0], task.workspace)] or options
         pre, R, squeezed = reach[turn % len(reach)]
         R = nearest_hand_yaw(R, io.robot_state().X_WE.rotation)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
