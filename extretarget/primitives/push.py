@@ -218,23 +218,28 @@ class PushPolicy(CoroutinePolicy):
             delta = target - cmd
             reach = self.max_speed * io.control_dt
             cmd = cmd + delta * min(1.0, reach / max(math.sqrt(delta.dot(delta)), 1e-9))
-            # Every `guard_s`: is the hand (where it is, and moved a little ahead) still clear of the
-            # wall and the obstacles? If not, stop short: this face is done (or G_i reached).
-            if now - guard_at >= self.guard_s:
+            # No command brings the hand within push_clearance of the wall or an obstacle (each
+            # tick: the target follows the face, which slid sideways as the object turned, and the
+            # hand was pressed on the wall at 21 N); every `guard_s`, the hand where it is and moved
+            # a little ahead too. Not clear: stop short, this face is done (or G_i reached).
+            X_cmd = pin.SE3(R, cmd)
+            looks = now - guard_at >= self.guard_s
+            if looks:
                 guard_at = now
-                ahead = pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z))
-                if min(self._clear.distance(tcp), self._clear.distance(ahead)) < self.push_clearance:
-                    cmd = None
-                    if (yield from settled_in(io, goal, 0.2)):
-                        break
-                    yield from retreat(io, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
-                            q_null=self._posture)
-                    drag, face, cmd, blocked, blocked_at = yield from self._give_up_face(io, task, X, f, u, dist, t0, face,
-                                                                              blocked, progress)
-                    if drag:
-                        break
-                    continue
-            io.command_cartesian(pin.SE3(R, cmd), stiffness=K, q_null=self._posture)
+            if self._clear.distance(X_cmd) < self.push_clearance or looks and min(
+                    self._clear.distance(tcp), self._clear.distance(
+                        pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z)))) < self.push_clearance:
+                cmd = None
+                if (yield from settled_in(io, goal, 0.2)):
+                    break
+                yield from retreat(io, up=0.0, back_W=np.append(0.02 * f["n"], 0.0), speed=0.05,
+                                   q_null=self._posture)
+                drag, face, cmd, blocked, blocked_at = yield from self._give_up_face(io, task, X, f, u, dist, t0, face,
+                                                                                     blocked, progress)
+                if drag:
+                    break
+                continue
+            io.command_cartesian(X_cmd, stiffness=K, q_null=self._posture)
             yield
         # Off the face last pushed (if any) horizontally first, so lifting cannot drag the object.
         if face is not None:
@@ -409,7 +414,7 @@ class PushPolicy(CoroutinePolicy):
         sub = replace(task, robot_q=np.append(self._posture, 0.0), time_limit=min(left, self.drag_s))
         # the drag watches the hand as the push does: the object may stop short of G_i (against
         # an obstacle or the wall) while the hand slides on toward it (the wall at 90 N)
-        return (yield from PullPolicy(guard=lambda X_WE: self._clear.distance(X_WE) < self.push_clearance).run(io, sub))
+        return (yield from PullPolicy(clearance=self.push_clearance).run(io, sub))
 
     def _clear_descent(self, io, hover: pin.SE3, X_to: pin.SE3) -> Coroutine:
         """Settle at `hover` (the traverse's servos may end 1.5 cm off it, lagging their turn: a
