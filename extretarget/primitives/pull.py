@@ -28,8 +28,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
-
 import numpy as np
 import pinocchio as pin
 
@@ -37,6 +35,7 @@ from .. import geometry
 from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness
 from .base import (TOUCH_FORCE, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
                    servo)
+from .hand_clearance import HandClearance
 from .policy import Coroutine, CoroutinePolicy, Outcome
 
 
@@ -56,26 +55,65 @@ class PullPolicy(CoroutinePolicy):
     wall_near: float = 0.02         # m from the believed wall an object may be against the true one
     wall_stall_s: float = 0.5       # s without `wall_stall` of motion toward the wall: against it
     wall_stall: float = 0.002       # m
-    # Optional: whether the hand at a pose is too close to a fixture (the push's drag passes its
-    # clearance check); checked every `guard_s` while dragging, a hand too close ends the drag.
-    guard: Callable[[pin.SE3], bool] | None = None
+    # m the hand keeps from the wall and the obstacles (coal distances of the hand's hulls,
+    # `HandClearance`): no drag target closer is sent (the drag ends), nor a regrip that would pass
+    # closer (the fingers press on where they are); every `guard_s` the hand where it is too. The
+    # push's drag asks for its `push_clearance`.
+    clearance: float = 0.0
     guard_s: float = 0.1
+    # Presses again (from over the top face's centre) after a drag that lost the top face or left
+    # the object outside G_i once let go, while `retry_min_s` of the time limit is left: a standing
+    # box dragged along the wall rocked 1 cm back off it when let go, 2.1 cm from G_i.
+    retries: int = 1
+    retry_min_s: float = 3.0
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
     rot_stiffness: float = 80.0     # Nm/rad: stiffer than free motion, the pressed patch carries the yaw
 
     def run(self, io, task: Task) -> Coroutine:
-        goal = task.goal
-        X_G = goal.X
         K = cartesian_stiffness(self.stiffness, self.rot_stiffness)
         io.command_gripper(0.0)
+        self._clear = HandClearance(task.scene)
+        self._deadline = None               # set by the first press: the time limit counts the drags
+        for attempt in range(1 + self.retries):
+            if attempt and not (yield from self._over_top(io, task)):
+                break
+            out, again = yield from self._pull(io, task, K)
+            if out.success or not again or io.time() > self._deadline - self.retry_min_s:
+                break
+        return out
+
+    def _over_top(self, io, task: Task) -> Coroutine:
+        """Up off the object and over its top face's centre (as it now stands), 4 cm above it, for a
+        new press; False (not moving across) where the hand would pass closer than `clearance` to a
+        fixture."""
+        X = yield from observe_mean(io, 0.3)
+        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        c = X.act(np.asarray(task.scene.object.center_O, dtype=float))
+        tcp = io.robot_state().X_WE
+        high = max(top + 0.04, float(tcp.translation[2]))
+        up = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high))
+        over = pin.SE3(tcp.rotation, np.append(c[:2], top + 0.04))
+        if min(self._clear.path_distance(tcp, up), self._clear.path_distance(up, over)) < self.clearance:
+            return False
+        yield from servo(io, up, tol=0.01, speed=0.1, max_time=0.5, q_null=task.posture)
+        yield from servo(io, over, tol=0.005, speed=0.1, max_time=0.5, q_null=task.posture)
+        return True
+
+    def _pull(self, io, task: Task, K) -> Coroutine:
+        """One press and drag: its outcome, and whether pressing again may do better (the hand lost
+        the top face, or the object ended outside G_i once let go)."""
+        goal = task.goal
+        X_G = goal.X
         X = io.observe_object()
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = io.robot_state().X_WE
         z_contact = yield from self._press_down(io, task,
                                      pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)), K)
         if z_contact is None:
-            return Outcome(False, "pull: no contact with the top face (contact requirement 'top')")
+            return Outcome(False, "pull: no contact with the top face (contact requirement 'top')"), False
         t0 = io.time()
+        if self._deadline is None:
+            self._deadline = t0 + task.time_limit
         target = io.robot_state().X_WE.copy()
         depth = self.press
         X_f = PoseFilter()
@@ -107,18 +145,18 @@ class PullPolicy(CoroutinePolicy):
                 if (yield from confirmed_in(io, goal, target, K, task.posture)):
                     break
                 continue
-            if io.time() - t0 > task.time_limit:
+            if io.time() > self._deadline:
                 return Outcome(False, f"pull did not reach G_i in {task.time_limit:.0f} s "
-                                      f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)")
+                                      f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)"), False
             # Contact points flicker for a tick or two; a lost contact is one that stays lost.
             lost = lost + 1 if io.contact_force("object") < 0.5 else 0
             if lost * io.control_dt > 0.3:
-                return Outcome(False, "pull: lost the top contact while dragging")
+                return Outcome(False, "pull: lost the top contact while dragging"), True
             tcp = io.robot_state().X_WE
-            if self.guard is not None and io.time() - guard_at >= self.guard_s:
+            if io.time() - guard_at >= self.guard_s:
                 guard_at = io.time()
-                if self.guard(tcp):
-                    return Outcome(False, f"pull: the hand came close to a fixture ({dist * 100:.1f} cm from G_i)")
+                if self._clear.distance(tcp) < self.clearance:
+                    return self._near_fixture(dist), False
             X_smooth = X_f(io)
             p_now = X_smooth.actInv(tcp.translation)
             p_OE = p_now if p_OE is None else p_OE
@@ -134,8 +172,11 @@ class PullPolicy(CoroutinePolicy):
                 if regrips < self.regrips:      # press again nearer the trailing edge
                     regrips += 1
                     z = yield from self.regrip(io, task, (yield from observe_mean(io, 0.2)), e / max(dist, 1e-6), K)
+                    if z is False:              # no clear way there: press on where the hand is
+                        p_OE = p_now
+                        continue
                     if z is None:
-                        return Outcome(False, "pull: lost the top contact while dragging")
+                        return Outcome(False, "pull: lost the top contact while dragging"), True
                     z_contact, target, p_OE, X_f = z, io.robot_state().X_WE.copy(), None, PoseFilter()
                     continue
                 p_OE = p_now
@@ -144,7 +185,7 @@ class PullPolicy(CoroutinePolicy):
                     # sliding on under the deepest press: the object is stuck, and the hand would
                     # slide on over its top into whatever holds it (a wall at 76 N in retrieval)
                     return Outcome(False, f"pull: the object stays put under the deepest press "
-                                          f"({dist * 100:.1f} cm from G_i)")
+                                          f"({dist * 100:.1f} cm from G_i)"), False
                 p_OE, depth = p_now, min(depth + self.press_step, self.max_press)
             step = 0.0 if tipping else min(speed * io.control_dt, dist)
             p = target.translation.copy()
@@ -162,6 +203,8 @@ class PullPolicy(CoroutinePolicy):
             p[2] = z_contact if tipping else max(z_contact - depth, self.min_target_z)
             dyaw = float(np.clip(yaw_err, -0.5 * io.control_dt, 0.5 * io.control_dt))
             R = geometry.yaw_rotation(dyaw) @ target.rotation
+            if self._clear.distance(pin.SE3(R, p)) < self.clearance:
+                return self._near_fixture(dist), False
             target = pin.SE3(R, p)
             io.command_cartesian(target, stiffness=K, q_null=task.posture)
             yield
@@ -174,8 +217,13 @@ class PullPolicy(CoroutinePolicy):
         rot = math.degrees(geometry.rotation_angle(X.rotation, X_G.rotation))
         if not goal.contains(X):
             return Outcome(False, f"pull ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i",
-                           {"pos_err": pos, "rot_err_deg": rot})
-        return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot})
+                           {"pos_err": pos, "rot_err_deg": rot}), True
+        return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot}), False
+
+    def _near_fixture(self, dist: float) -> Outcome:
+        """The hand came within `clearance` of a fixture, or its next target would: the drag ends
+        there (the caller's retreat lifts the hand)."""
+        return Outcome(False, f"pull: the hand came close to a fixture ({dist * 100:.1f} cm from G_i)")
 
     def _stopped_at_wall(self, task: Task, X: pin.SE3, e, n_W, moved) -> bool:
         """The drag aims into the wall by no more than G_i's tolerance, the object is near where the
@@ -191,8 +239,9 @@ class PullPolicy(CoroutinePolicy):
 
     def regrip(self, io, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K) -> Coroutine:
         """Lift the fingers off the top face, move them `regrip_back` against the drag direction
-        (kept 1.5 cm inside the catalogue's top face) and press again; the new contact height, or
-        None if the fingers found no top face."""
+        (kept 1.5 cm inside the catalogue's top face) and press again; the new contact height, None
+        if the fingers found no top face, or False (not moving) if the hand would pass closer than
+        `clearance` to a fixture on the way."""
         obj = task.scene.object
         tcp = io.robot_state().X_WE
         p_O = X_WO.actInv(tcp.translation) - self.regrip_back * (X_WO.rotation.T @ np.append(drag_W, 0.0))
@@ -201,10 +250,14 @@ class PullPolicy(CoroutinePolicy):
         p_O = np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0))
         p_W = X_WO.act(p_O)
         lift = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], tcp.translation[2] + 0.01))
-        yield from servo(io, lift, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
         over = pin.SE3(tcp.rotation, np.append(p_W[:2], lift.translation[2]))
-        yield from servo(io, over, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
         down = pin.SE3(tcp.rotation, np.append(p_W[:2], tcp.translation[2] - 0.03))
+        # a regrip once took the hand over the top into an obstacle (20.5 N)
+        if min(self._clear.path_distance(tcp, lift), self._clear.path_distance(lift, over, step=0.005),
+               self._clear.distance(down)) < self.clearance:
+            return False
+        yield from servo(io, lift, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
+        yield from servo(io, over, tol=0.003, speed=0.03, max_time=0.5, stiffness=K, q_null=task.posture)
         return (yield from self._press_down(io, task, down, K))
 
     def _press_down(self, io, task: Task, X_down: pin.SE3, K) -> Coroutine:
