@@ -20,6 +20,7 @@ from .. import geometry
 from ..hardware import GRIP_FORCE
 from .base import (MAX_WIDTH, Primitive, Task, gripper_to, hand_down, hold, nearest_hand_yaw,
                    observe_mean, servo)
+from .hand_clearance import HandClearance
 from .policy import Coroutine, CoroutinePolicy, Outcome
 
 #: Fingertip below the TCP (`panda_grasptarget`), m: the pads end ~1.2 cm lower.
@@ -39,8 +40,12 @@ class GraspPose:
     open_width: float       # opening on the way down, m
 
 
-def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035) -> GraspPose:
-    """The top-down grasp of the object at X_WO (raises PrimitiveFailed-worthy ValueError)."""
+def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035,
+               clear: HandClearance | None = None, clearance: float = 0.0) -> GraspPose:
+    """The top-down grasp of the object at X_WO (raises PrimitiveFailed-worthy ValueError). Given
+    the scene's `clear` (the hand body's hulls), the hand stays `clearance` m off every fixture,
+    higher on the object where it must: the finger rule below spares the fingers, not the hand
+    body, which reaches out over a wall beside the object."""
     R = X_WO.rotation
     ext = np.asarray(obj.extents, dtype=float)
     corners = geometry.transform_points(X_WO, obj.corners_O)
@@ -67,11 +72,17 @@ def grasp_pose(X_WO: pin.SE3, obj, wall, R_now: np.ndarray, depth: float = 0.035
         elif gap < FINGER_BASE_THICK:
             z = max(z, wall.height - FINGER_TIP_LEN + 0.004 + TIP_BELOW_TCP)
     z = max(z, TIP_BELOW_TCP + 0.005)
+    R_WE = nearest_hand_yaw(hand_down(x_axis), R_now)
+    if clear is not None:
+        # the least height clear by `clearance` (the hand clears more the higher it is)
+        zs = np.arange(z, top - 0.012 + 1e-9, 0.002)
+        z = next((float(h) for h in zs if clear.distance(pin.SE3(R_WE, np.array([centre[0], centre[1], h])))
+                  >= clearance), top)
     if z > top - 0.012:
-        where = "the wall for the wall-side finger" if wall is not None else "the ground"
+        where = ("the wall and obstacles for the hand body" if clear is not None and clear.fixtures else
+                 "the wall for the wall-side finger" if wall is not None else "the ground")
         raise ValueError(f"grasp: the object's top ({top * 100:.1f} cm) does not stand clear above "
                          f"{where} (contact requirement 'grasp')")
-    R_WE = nearest_hand_yaw(hand_down(x_axis), R_now)
     return GraspPose(pin.SE3(R_WE, np.array([centre[0], centre[1], z])), float(ext[i]), top, width)
 
 
@@ -82,12 +93,18 @@ class GraspPolicy(CoroutinePolicy):
     lift: float = 0.10              # m
     lift_speed: float = 0.05        # m/s
     min_lift: float = 0.08          # the object must rise at least this much
+    # m the open hand keeps from the believed wall and obstacles at the grasp: a hand body 0.7 mm
+    # over the believed wall top was pressed on the true one (4 mm nearer) at 57 N
+    clearance: float = 0.006
 
     def run(self, io, task: Task) -> Coroutine:
         obj, wall = task.scene.object, task.scene.wall
         X_WO = yield from observe_mean(io)
         try:
             g = grasp_pose(X_WO, obj, wall, io.robot_state().X_WE.rotation, self.depth)
+            # the hand body's hulls: the finger rule above has the fingers' real stepped shape
+            clear = HandClearance(task.scene, width=g.open_width, links=("hand",))
+            g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth, clear, self.clearance)
         except ValueError as e:
             return Outcome(False, str(e))
         yield from gripper_to(io, g.open_width)
@@ -98,7 +115,7 @@ class GraspPolicy(CoroutinePolicy):
         for z_off in (0.04, 0.0):
             X_WO = yield from observe_mean(io)
             try:
-                g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth)
+                g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth, clear, self.clearance)
             except ValueError as e:
                 return Outcome(False, str(e))
             yield from servo(io, pin.SE3(g.X_WE.rotation, g.X_WE.translation + [0.0, 0.0, z_off]),

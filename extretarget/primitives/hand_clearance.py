@@ -6,9 +6,9 @@ convex hulls of the scene's robot model, `robot.robot_model`) and the fixtures, 
 they are about to command: the designed push's pre-contact standoff, its descent beside a face,
 its traverse over the object and its pushing poses ahead of the fingers; and the joint-space
 lines of a relocation (`move_robot_to`, the push's traverse), through the arm's own forward
-kinematics. The hand and fingers are rigid in the TCP frame at a fixed opening, so a pose query
-needs no kinematics: geometry is built once per use and every query is a handful of coal distance
-calls, made at decisions only (never every control tick).
+kinematics; and the push's and pull's commands, every tick. The hand and fingers are rigid in the
+TCP frame at a fixed opening, so a pose query needs no kinematics: geometry is built once per use
+and every query is a handful of coal distance calls (~20 us).
 """
 
 from __future__ import annotations
@@ -27,7 +27,9 @@ HAND_LINKS = ("hand", "leftfinger", "rightfinger")
 class HandClearance:
     """Signed distances (m) of the closed hand at a TCP pose X_WE to the scene's wall and obstacles."""
 
-    def __init__(self, scene: Scene, width: float = 0.0):
+    def __init__(self, scene: Scene, width: float = 0.0, links: tuple[str, ...] = HAND_LINKS):
+        """`links`: the parts whose distance counts (all of HAND_LINKS by default; the grasp asks
+        for the hand body alone: the convex hull of a stepped finger overstates it)."""
         self.model = scene.robot.model        # the arm whose hand this is ("panda" | "fr3")
         p = robot_model(self.model)
         data = p.model.createData()
@@ -43,7 +45,8 @@ class HandClearance:
             for g in p.link_geoms(link):
                 X_TG = X_WT.actInv(geom_data.oMg[g])
                 shape = p.geom.geometryObjects[g].geometry
-                self.parts.append((link, shape, X_TG))
+                if link in links:
+                    self.parts.append((link, shape, X_TG))
                 if link != "hand":
                     finger_pts.append(np.asarray(shape.points()) @ X_TG.rotation.T + X_TG.translation)
         #: The closed fingers' hull vertices in the TCP frame (how far they reach from the TCP).
