@@ -175,12 +175,18 @@ def retreat(io, up: float = 0.08, back_W=None, speed: float = 0.2, q_null=None) 
     yield from servo(io, pin.SE3(X.rotation, p), tol=0.02, max_time=1.0, speed=speed, q_null=q_null)
 
 
-def move_joints(io, q_target, *, speed: float = 1.2, tol: float = 0.02, max_time: float = 3.0) -> Coroutine:
-    """Joint-impedance move along a straight joint-space line (peak joint speed `speed` rad/s)."""
+def move_joints(io, q_target, *, speed: float = 1.2, tol: float = 0.02, max_time: float = 3.0,
+                tcp_pose: Callable[[np.ndarray], pin.SE3] | None = None) -> Coroutine:
+    """Joint-impedance move along a straight joint-space line (peak joint speed `speed` rad/s).
+    Given the arm's kinematics (`tcp_pose`), the TCP comes down at DESCENT_SPEED at most while it is
+    less than NEAR_GROUND above the ground, as `servo` does: a joint move down to a pre-contact
+    waypoint 3 mm above an obstacle lagged 3 mm at 0.15 m/s and pressed the hand on it at 80 N."""
     q0 = io.robot_state().q
     q_target = np.asarray(q_target, dtype=float)[:7]
     dq = q_target - q0
     duration = max(float(np.max(np.abs(dq))) * 1.5 / speed, io.control_dt)
+    if tcp_pose is not None:
+        duration = max(duration, _descent_duration(tcp_pose, q0, dq))
     t0 = io.time()
     at_end = False                                  # q_target commanded: held from then on
     while True:
@@ -194,6 +200,17 @@ def move_joints(io, q_target, *, speed: float = 1.2, tol: float = 0.02, max_time
             return True
         if t > duration + max_time:
             return False
+
+
+def _descent_duration(tcp_pose, q0: np.ndarray, dq: np.ndarray, samples: int = 41) -> float:
+    """The shortest duration of move_joints' smoothstep q0 -> q0 + dq that keeps the TCP's descent
+    at DESCENT_SPEED or slower where it is below NEAR_GROUND (s = 3u^2 - 2u^3, ds/du = 6u(1-u))."""
+    u = np.linspace(0.0, 1.0, samples)
+    s = u * u * (3.0 - 2.0 * u)
+    z = np.array([tcp_pose(q0 + k * dq).translation[2] for k in s])
+    dz_du = np.gradient(z, u)
+    low = (z < NEAR_GROUND) & (dz_du < 0.0)
+    return float(np.max(-dz_du[low])) / DESCENT_SPEED if low.any() else 0.0
 
 
 #: How far the pre-contact waypoint backs off from the contact along the approach normal, m (the
@@ -256,7 +273,7 @@ def move_robot_to(io, q_goal, *, q_pre, home_q, scene: Scene, drop: float = 0.10
     missed = []
 
     def joints(name, q):
-        if not (yield from move_joints(io, q)):
+        if not (yield from move_joints(io, q, tcp_pose=tcp_pose)):
             err = float(np.max(np.abs(io.robot_state().q - np.asarray(q)[:7])))
             missed.append(f"{name} not reached ({np.degrees(err):.1f} deg off)")
 
