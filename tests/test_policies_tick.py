@@ -135,6 +135,28 @@ def _grasp_world(holds: bool, stops_on_object: bool = True):
     return world, GraspPolicy(), task
 
 
+def test_grasp_pose_keeps_the_hand_body_off_the_wall_beside_the_object():
+    """A 12 cm box 4 cm from a 10 cm wall: the finger rule's grasp height leaves the hand body's
+    hull over the wall top short of the clearance asked; given the hand body's hulls the grasp
+    goes higher, to the least height clear by it, and refuses where none below the top is."""
+    from extretarget.primitives.grasp import grasp_pose
+    from extretarget.primitives.hand_clearance import HandClearance
+
+    box = {"name": "tallbox", "box": [0.05, 0.15, 0.12], "mass": 0.3}
+    scene = _scene(box, {"xyz": [0.685, 0.0, 0.06], "rpy_deg": [0, 0, 0]}, wall=WALL)
+    X, R = scene.initial_pose.X, np.eye(3)
+    plain = grasp_pose(X, scene.object, scene.wall, R)
+    clear = HandClearance(scene, width=plain.open_width, links=("hand",))
+    for clearance in (0.03, 0.04):
+        assert clear.distance(plain.X_WE) < clearance
+        g = grasp_pose(X, scene.object, scene.wall, R, clear=clear, clearance=clearance)
+        z = g.X_WE.translation[2]
+        assert z > plain.X_WE.translation[2] and clear.distance(g.X_WE) >= clearance
+        assert clear.distance(pin.SE3(g.X_WE.rotation, g.X_WE.translation - [0, 0, 0.002])) < clearance
+    with pytest.raises(ValueError, match="does not stand clear above the wall and obstacles for the hand body"):
+        grasp_pose(X, scene.object, scene.wall, R, clear=clear, clearance=0.06)
+
+
 def test_grasp_opens_hovers_descends_closes_and_lifts_then_succeeds():
     world, policy, task = _grasp_world(holds=True)
     status = _run_to(world, policy, task, "succeeded")
@@ -374,6 +396,51 @@ def test_pull_presses_down_drags_the_object_to_the_goal_and_lets_go():
     assert carts[-1][1].X_WE.translation[2] == pytest.approx(z_contact + 0.06, abs=0.002)
 
 
+def test_pull_sends_no_drag_target_within_its_clearance_of_a_fixture():
+    """Dragged toward a post (+x), the hand stops where its next target would come within
+    `clearance` of it, and says so."""
+    from dataclasses import replace
+
+    from extretarget.primitives.hand_clearance import HandClearance
+    from extretarget.primitives.pull import PullPolicy
+
+    world, _, task = _pull_world(drags=True)
+    scene = task.scene.model_copy(update={"obstacles": Scene.model_validate(
+        {"name": "post", "object": "cracker", "initial_pose": CRACKER_FLAT,
+         "obstacles": [{"name": "post", "xy": [0.64, 0.0], "size": [0.02, 0.1, 0.2]}]}).obstacles})
+    task = replace(task, scene=scene, goal=_goal([0.62, 0.0, 0.03]))
+    policy = PullPolicy(clearance=0.008)
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason.startswith("pull: the hand came close to a fixture")
+    clear = HandClearance(scene)
+    drag = [c.X_WE for _, c in world.cartesian() if c.X_WE.translation[2] < 0.06]
+    assert drag and min(clear.distance(X) for X in drag) >= 0.008
+    assert max(X.translation[0] for X in drag) > 0.55 + 0.02          # it did drag toward the post
+
+
+def test_pull_presses_again_when_the_object_ends_outside_g_i_once_let_go():
+    """The first time the hand is lifted off (after dragging the object into G_i), the object
+    slides 3 cm back out (a standing box rocking off the wall): the pull comes down over its top
+    again, drags it back in and succeeds."""
+    world, policy, task = _pull_world(drags=True)
+    drag = world.script
+    state = {"pressed": False, "slid": False}
+
+    def script(w: FakeWorld):
+        drag(w)
+        state["pressed"] |= w.forces["object"] > 0.5
+        if state["pressed"] and not state["slid"] and w.X_WE.translation[2] > 0.06 + 0.04:
+            w.X_WO.translation[0] += 0.03
+            state["slid"] = True
+
+    world.script = script
+    status = _run_to(world, policy, task, "succeeded")
+    assert state["slid"] and status.detail["pos_err"] < 0.02
+    z = np.array([c.X_WE.translation[2] for _, c in world.cartesian()])
+    presses = np.flatnonzero((z[1:] < 0.06) & (z[:-1] >= 0.06))       # came down onto the top face
+    assert len(presses) == 2
+
+
 def test_pull_without_a_touch_fails_for_the_top_contact():
     world, policy, task = _pull_world(drags=True, presses=False)
     status = _run_to(world, policy, task, "failed")
@@ -439,6 +506,27 @@ def test_designed_push_comes_down_behind_the_face_and_pushes_it_into_the_goal():
     # done: off the face 2 cm horizontally, then 6 cm up
     last = carts[-1][1].X_WE.translation
     assert last[2] == pytest.approx(0.09, abs=0.002)
+
+
+@pytest.mark.parametrize("guard_s", [0.1, 1e9])
+def test_designed_push_sends_no_target_within_push_clearance_of_a_fixture(guard_s):
+    """A 3 cm sill across the push's path beyond the object (the kinematic object passes over it,
+    the fingers could not): the push stops short, every target it commanded clear of the sill by
+    `push_clearance`, checked on every command and not only at the look-ahead every `guard_s`
+    (1e9: that look happens once, at the start)."""
+    from extretarget.primitives.hand_clearance import HandClearance
+    from extretarget.primitives.push import PushPolicy
+
+    scene = Scene.model_validate({"name": "tick", "object": "cracker",
+                                  "initial_pose": {"xyz": [0.45, 0.0, 0.03], "rpy_deg": [0, 0, 0]},
+                                  "obstacles": [{"name": "sill", "xy": [0.52, 0.0], "size": [0.02, 0.4, 0.03]}]})
+    task = Task(goal=_goal([0.60, 0.0, 0.03]), scene=scene, time_limit=10.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    policy = PushPolicy(guard_s=guard_s)
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason.startswith("push did not reach G_i")
+    clear = HandClearance(scene)
+    assert min(clear.distance(c.X_WE) for _, c in world.cartesian()) >= policy.push_clearance
 
 
 def test_designed_push_that_cannot_move_the_object_fails_at_its_time_limit():
@@ -655,6 +743,25 @@ def test_place_fails_with_its_reason(case, reason):
 
 
 # ------------------------------------------------------------------------------- shared motions
+#: a grasp configuration of RobotIK's with the TCP 3.8 cm above the ground (panda)
+Q_LOW = np.array([0.273, 0.447, -0.231, -2.365, 0.289, 2.788, -0.994])
+
+
+@pytest.mark.parametrize("kinematics", [True, False])
+def test_move_joints_given_the_kinematics_comes_down_near_the_ground_at_the_descent_speed(kinematics):
+    from extretarget.hardware import DESCENT_SPEED, NEAR_GROUND
+
+    fk = arm_kinematics("panda").tcp_pose
+    world = FakeWorld(fk(HOME), _pose([0.8, 0.0, 0.03]))
+    _run_to(world, MotionPolicy(lambda io: base.move_joints(io, Q_LOW, tcp_pose=fk if kinematics else None)),
+            None, "succeeded")
+    z = np.array([fk(c.arm.q).translation[2] for _, c in world.log if isinstance(c.arm, JointTarget)])
+    assert z[-1] < 0.04
+    low = z[1:] < NEAR_GROUND
+    rate = float(np.max(-np.diff(z)[low])) / DT          # fastest commanded descent down there, m/s
+    assert (rate <= 1.02 * DESCENT_SPEED) == kinematics, rate
+
+
 @pytest.mark.parametrize("z_to, slowed", [(0.03, True), (0.10, False)])
 def test_servo_comes_down_to_near_the_ground_at_the_descent_speed(z_to, slowed):
     from extretarget.hardware import DESCENT_SPEED
