@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from threadpoolctl import threadpool_limits
+
 from ..formats import Scene, TrialResult
 from .runner import TRIALS_FILE, read_records
 
@@ -34,6 +36,9 @@ def rerun(record: dict, **options) -> TrialResult:
                             start_jitter=tuple(t.start_jitter), variant=t.variant)
         if drawn != Scene.model_validate(t.scene_drawn):
             raise ValueError(f"{t.scene} changed since the trial ran: it no longer gives the recorded scene")
-    return run_trial(Path(t.demo), Path(t.scene), object=t.object, seed=t.seed, retarget_x=t.retarget_x,
-                     pose_noise=tuple(t.pose_noise), push=t.push or "designed",
-                     start_jitter=tuple(t.start_jitter), perturb=t.perturb, variant=t.variant, **options)
+    # One BLAS thread, as the suite's workers ran it (runner.THREAD_ENV): other thread counts sum
+    # in another order, and a contact-rich trial can end otherwise on the last bits.
+    with threadpool_limits(limits=1):
+        return run_trial(Path(t.demo), Path(t.scene), object=t.object, seed=t.seed, retarget_x=t.retarget_x,
+                         pose_noise=tuple(t.pose_noise), push=t.push or "designed",
+                         start_jitter=tuple(t.start_jitter), perturb=t.perturb, variant=t.variant, **options)
