@@ -85,7 +85,10 @@ class PivotGeometry:
 @dataclass
 class PivotPolicy(CoroutinePolicy):
     lead: float = 0.03              # m along the arc ahead of the face centre
-    push: float = 0.012             # m into the face (includes the finger's half thickness)
+    # m into the face (includes the finger's half thickness): the normal force that lets finger
+    # friction carry the lift (the lead's offset is mostly upward); at 1.2 cm the fingers slid up
+    # to the face's top edge and the pivot stalled under more friction than modelled
+    push: float = 0.016
     stiffness: float = float(CARTESIAN_STIFFNESS[0])   # N/m, translational Cartesian stiffness while pivoting
     stop_deg: float = 86.0          # stop pushing at this tilt
     steer_gain: float = 1.0         # m of target offset along the wall per m of error toward G_i
