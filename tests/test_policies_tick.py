@@ -407,15 +407,16 @@ def test_pull_sends_no_drag_target_within_its_clearance_of_a_fixture():
     world, _, task = _pull_world(drags=True)
     scene = task.scene.model_copy(update={"obstacles": Scene.model_validate(
         {"name": "post", "object": "cracker", "initial_pose": CRACKER_FLAT,
-         "obstacles": [{"name": "post", "xy": [0.64, 0.0], "size": [0.02, 0.1, 0.2]}]}).obstacles})
-    task = replace(task, scene=scene, goal=_goal([0.62, 0.0, 0.03]))
+         "obstacles": [{"name": "post", "xy": [0.60, 0.0], "size": [0.02, 0.1, 0.2]}]}).obstacles})
+    task = replace(task, scene=scene, goal=_goal([0.66, 0.0, 0.03]))
     policy = PullPolicy(clearance=0.008)
     status = _run_to(world, policy, task, "failed")
     assert status.reason.startswith("pull: the hand came close to a fixture")
     clear = HandClearance(scene)
     drag = [c.X_WE for _, c in world.cartesian() if c.X_WE.translation[2] < 0.06]
     assert drag and min(clear.distance(X) for X in drag) >= 0.008
-    assert max(X.translation[0] for X in drag) > 0.55 + 0.02          # it did drag toward the post
+    xs = [X.translation[0] for X in drag]
+    assert max(xs) - min(xs) > 0.08                                   # it did drag toward the post
 
 
 def test_pull_presses_again_when_the_object_ends_outside_g_i_once_let_go():
@@ -439,6 +440,17 @@ def test_pull_presses_again_when_the_object_ends_outside_g_i_once_let_go():
     z = np.array([c.X_WE.translation[2] for _, c in world.cartesian()])
     presses = np.flatnonzero((z[1:] < 0.06) & (z[:-1] >= 0.06))       # came down onto the top face
     assert len(presses) == 2
+
+
+def test_pull_presses_on_the_trailing_side_of_the_top_face():
+    """From the top face's centre, the fingers first move over to 1.5 cm inside its trailing edge
+    (away from G_i) and press there: the longest lever against tipping over the leading edge."""
+    world, policy, task = _pull_world(drags=True)
+    world.X_WE = pin.SE3(DOWN, np.array([0.5, 0.0, 0.06 + 0.005]))    # over the centre
+    status = _run_to(world, policy, task, "succeeded")
+    assert status.detail["pos_err"] < 0.02
+    first_press = next(c.X_WE.translation for _, c in world.cartesian() if c.X_WE.translation[2] < 0.06)
+    assert first_press[0] == pytest.approx(0.5 + 0.079 - 0.015, abs=1e-6)   # G_i lies toward -x
 
 
 def test_pull_without_a_touch_fails_for_the_top_contact():

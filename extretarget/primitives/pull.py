@@ -83,16 +83,18 @@ class PullPolicy(CoroutinePolicy):
         return out
 
     def _over_top(self, io, task: Task) -> Coroutine:
-        """Up off the object and over its top face's centre (as it now stands), 4 cm above it, for a
-        new press; False (not moving across) where the hand would pass closer than `clearance` to a
+        """Up off the object and over the trailing side of its top face (as it now stands), 4 cm
+        above it, for a new press; False (not moving across) where the hand would pass closer than `clearance` to a
         fixture."""
         X = yield from observe_mean(io, 0.3)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         c = X.act(np.asarray(task.scene.object.center_O, dtype=float))
+        e = task.goal.X.translation[:2] - X.translation[:2]
+        p = self._behind(task, X, c, e / max(float(np.linalg.norm(e)), 1e-6), float(max(task.scene.object.extents)))
         tcp = io.robot_state().X_WE
         high = max(top + 0.04, float(tcp.translation[2]))
         up = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high))
-        over = pin.SE3(tcp.rotation, np.append(c[:2], top + 0.04))
+        over = pin.SE3(tcp.rotation, np.append(p, top + 0.04))
         if min(self._clear.path_distance(tcp, up), self._clear.path_distance(up, over)) < self.clearance:
             return False
         yield from servo(io, up, tol=0.01, speed=0.1, max_time=0.5, q_null=task.posture)
@@ -107,8 +109,18 @@ class PullPolicy(CoroutinePolicy):
         X = io.observe_object()
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
         tcp = io.robot_state().X_WE
-        z_contact = yield from self._press_down(io, task,
-                                     pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)), K)
+        # Press on the trailing side of the top face: a box dragged by its top tips over its leading
+        # bottom edge unless the press's lever from that edge beats ground friction times its height
+        # (mu_g (F + m g) h < F x + m g w / 2); pressed at the centre, standing boxes tipped under
+        # more ground friction than modelled, over and over.
+        e = X_G.translation[:2] - X.translation[:2]
+        drag = e / max(float(np.linalg.norm(e)), 1e-6)
+        z_contact = False
+        if tcp.translation[2] < top + 0.02:         # on the top face: over to the trailing side
+            z_contact = yield from self.regrip(io, task, X, drag, K, back=float(max(task.scene.object.extents)))
+        if z_contact is False:                      # above it, or no clear way there
+            z_contact = yield from self._press_down(io, task,
+                                         pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)), K)
         if z_contact is None:
             return Outcome(False, "pull: no contact with the top face (contact requirement 'top')"), False
         t0 = io.time()
@@ -237,18 +249,23 @@ class PullPolicy(CoroutinePolicy):
             return False
         return -float(moved @ n_W) < self.wall_stall
 
-    def regrip(self, io, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K) -> Coroutine:
-        """Lift the fingers off the top face, move them `regrip_back` against the drag direction
-        (kept 1.5 cm inside the catalogue's top face) and press again; the new contact height, None
-        if the fingers found no top face, or False (not moving) if the hand would pass closer than
-        `clearance` to a fixture on the way."""
+    @staticmethod
+    def _behind(task: Task, X_WO: pin.SE3, p_W: np.ndarray, drag_W: np.ndarray, back: float) -> np.ndarray:
+        """The point `back` m behind p_W against the drag direction, kept 1.5 cm inside the
+        catalogue's box (its x, y: a place on the top face)."""
         obj = task.scene.object
-        tcp = io.robot_state().X_WE
-        p_O = X_WO.actInv(tcp.translation) - self.regrip_back * (X_WO.rotation.T @ np.append(drag_W, 0.0))
+        p_O = X_WO.actInv(p_W) - back * (X_WO.rotation.T @ np.append(drag_W, 0.0))
         half = 0.5 * np.asarray(obj.extents, dtype=float) - 0.015
         c_O = np.asarray(obj.center_O, dtype=float)
-        p_O = np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0))
-        p_W = X_WO.act(p_O)
+        return X_WO.act(np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0)))[:2]
+
+    def regrip(self, io, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K, back: float | None = None) -> Coroutine:
+        """Lift the fingers off the top face, move them `back` (default `regrip_back`) against the
+        drag direction (kept 1.5 cm inside the catalogue's top face) and press again; the new
+        contact height, None if the fingers found no top face, or False (not moving) if the hand
+        would pass closer than `clearance` to a fixture on the way."""
+        tcp = io.robot_state().X_WE
+        p_W = self._behind(task, X_WO, tcp.translation, drag_W, self.regrip_back if back is None else back)
         lift = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], tcp.translation[2] + 0.01))
         over = pin.SE3(tcp.rotation, np.append(p_W[:2], lift.translation[2]))
         down = pin.SE3(tcp.rotation, np.append(p_W[:2], tcp.translation[2] - 0.03))
