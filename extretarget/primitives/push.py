@@ -83,6 +83,7 @@ class PushPolicy(CoroutinePolicy):
     drag_s: float = 15.0            # s a drag may take
     drag_min_s: float = 6.0         # s left at least to start a drag
     drag_align: float = 0.7         # cos of the angle between a face's push and the way to G_i for a drag
+    _workspace = None               # the robot's TCP fence while a push runs (Task.workspace): not a field
 
     def run(self, io, task: Task) -> Coroutine:
         obj, goal = task.scene.object, task.goal
