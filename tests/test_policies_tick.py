@@ -582,6 +582,25 @@ def test_learned_push_starts_behind_the_object_then_moves_the_tcp_at_the_network
     assert status.detail["pos_err"] < 0.02
 
 
+def test_learned_push_sends_no_target_closer_than_its_clearance_to_a_fixture():
+    """The network drives the hand on toward a 3 cm sill beyond the object (the kinematic object
+    passes over it): the targets stop short, clear of the sill by the clearance."""
+    from extretarget.primitives.hand_clearance import HandClearance
+    from extretarget.primitives.push_learned import LearnedPushPolicy
+
+    scene = Scene.model_validate({"name": "tick", "object": "cracker",
+                                  "initial_pose": {"xyz": [0.45, 0.0, 0.03], "rpy_deg": [0, 0, 0]},
+                                  "obstacles": [{"name": "sill", "xy": [0.52, 0.0], "size": [0.02, 0.4, 0.03]}]})
+    task = Task(goal=_goal([0.66, 0.0, 0.03]), scene=scene, time_limit=4.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    status = _run_to(world, LearnedPushPolicy(_constant_network([1.0, 0.0])), task, "failed")
+    assert status.reason.startswith("learned push did not reach G_i")
+    clear = HandClearance(scene)
+    at_push = [c.X_WE for _, c in world.cartesian() if abs(c.X_WE.translation[2] - 0.03) < 0.005]
+    assert at_push and min(clear.distance(X) for X in at_push) >= 0.008
+    assert max(X.translation[0] for X in at_push) > 0.45 - 0.079          # it did push the object
+
+
 def test_learned_push_whose_network_pushes_away_fails_at_its_time_limit():
     from extretarget.primitives.push_learned import LearnedPushPolicy
 

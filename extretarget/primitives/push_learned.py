@@ -202,10 +202,13 @@ class ArmPusher:
 
     def __init__(self, io, task: Task, obs_dim: int, stiffness: float = float(CARTESIAN_STIFFNESS[0]), leash: float = 0.02,
                  start_gap: float = 0.04, lookahead: float | None = None, goal_stop: bool = False,
-                 short: float = 0.0):
+                 short: float = 0.0, clearance: float = 0.008):
         """`io`: the `policy.PolicyIO` of the tick being run (kept: it always shows the current
-        tick). The episode starts with the coroutine `start()`."""
+        tick). The episode starts with the coroutine `start()`. `clearance`: m from the wall and
+        the obstacles within which no command moves the hand closer (the designed push's
+        `push_clearance`)."""
         self.io, self.task, self.leash, self.start_gap = io, task, leash, start_gap
+        self.clearance = clearance
         self.lookahead, self.goal_stop = lookahead, goal_stop
         self.X_aim = aim_short(task.goal, task.scene, short, start_gap)
         self.K = cartesian_stiffness(stiffness)
@@ -285,11 +288,18 @@ class ArmPusher:
         self.target[:2] = tcp[:2] + (lead / speed * v if speed > 1e-9 else 0.0)
         for _ in range(self.ticks):
             tcp = b.robot_state().X_WE.translation
+            before = self.target.copy()
             self.target[:2] += v * b.control_dt
             ahead = self.target[:2] - tcp[:2]
             n = float(np.linalg.norm(ahead))
             if n > self.leash:
                 self.target[:2] = tcp[:2] + ahead * (self.leash / n)
+            # No command that takes the hand closer to a fixture once within `clearance` of it: the
+            # target stays (a push that cannot go on stalls and restarts); the network's actions
+            # pressed fingers on obstacles at 20-50 N.
+            d = self.clear.distance(pin.SE3(self.R, self.target))
+            if d < self.clearance and d < self.clear.distance(pin.SE3(self.R, before)):
+                self.target = before
             b.command_cartesian(pin.SE3(self.R, self.target), stiffness=self.K, q_null=self.posture)
             yield
 
