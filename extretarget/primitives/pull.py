@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
 import numpy as np
 import pinocchio as pin
 
@@ -61,8 +62,8 @@ class PullPolicy(CoroutinePolicy):
     # push's drag asks for its `push_clearance`.
     clearance: float = 0.0
     guard_s: float = 0.1
-    # Presses again (from over the top face's centre) after a drag that lost the top face or left
-    # the object outside G_i once let go, while `retry_min_s` of the time limit is left: a standing
+    # Presses again (from over the trailing side of the top face) after a drag that lost the top
+    # face or left the object outside G_i once let go, while `retry_min_s` of the time limit is left: a standing
     # box dragged along the wall rocked 1 cm back off it when let go, 2.1 cm from G_i.
     retries: int = 1
     retry_min_s: float = 3.0
@@ -84,13 +85,11 @@ class PullPolicy(CoroutinePolicy):
 
     def _over_top(self, io, task: Task) -> Coroutine:
         """Up off the object and over the trailing side of its top face (as it now stands), 4 cm
-        above it, for a new press; False (not moving across) where the hand would pass closer than `clearance` to a
-        fixture."""
+        above it, for a new press; False (not moving across) where the hand would pass closer than
+        `clearance` to a fixture."""
         X = yield from observe_mean(io, 0.3)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
-        c = X.act(np.asarray(task.scene.object.center_O, dtype=float))
-        e = task.goal.X.translation[:2] - X.translation[:2]
-        p = self._behind(task, X, c, e / max(float(np.linalg.norm(e)), 1e-6), float(max(task.scene.object.extents)))
+        p = self._trailing(task, X, X.act(np.asarray(task.scene.object.center_O, dtype=float)))
         tcp = io.robot_state().X_WE
         high = max(top + 0.04, float(tcp.translation[2]))
         up = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high))
@@ -113,11 +112,9 @@ class PullPolicy(CoroutinePolicy):
         # bottom edge unless the press's lever from that edge beats ground friction times its height
         # (mu_g (F + m g) h < F x + m g w / 2); pressed at the centre, standing boxes tipped under
         # more ground friction than modelled, over and over.
-        e = X_G.translation[:2] - X.translation[:2]
-        drag = e / max(float(np.linalg.norm(e)), 1e-6)
         z_contact = False
         if tcp.translation[2] < top + 0.02:         # on the top face: over to the trailing side
-            z_contact = yield from self.regrip(io, task, X, drag, K, back=float(max(task.scene.object.extents)))
+            z_contact = yield from self.regrip(io, task, self._trailing(task, X, tcp.translation), K)
         if z_contact is False:                      # above it, or no clear way there
             z_contact = yield from self._press_down(io, task,
                                          pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)), K)
@@ -183,7 +180,10 @@ class PullPolicy(CoroutinePolicy):
                 tipping = False
                 if regrips < self.regrips:      # press again nearer the trailing edge
                     regrips += 1
-                    z = yield from self.regrip(io, task, (yield from observe_mean(io, 0.2)), e / max(dist, 1e-6), K)
+                    X_now = yield from observe_mean(io, 0.2)
+                    p = self._behind(task, X_now, io.robot_state().X_WE.translation, e / max(dist, 1e-6),
+                                     self.regrip_back)
+                    z = yield from self.regrip(io, task, p, K)
                     if z is False:              # no clear way there: press on where the hand is
                         p_OE = p_now
                         continue
@@ -215,9 +215,9 @@ class PullPolicy(CoroutinePolicy):
             p[2] = z_contact if tipping else max(z_contact - depth, self.min_target_z)
             dyaw = float(np.clip(yaw_err, -0.5 * io.control_dt, 0.5 * io.control_dt))
             R = geometry.yaw_rotation(dyaw) @ target.rotation
-            if self._clear.distance(pin.SE3(R, p)) < self.clearance:
-                return self._near_fixture(dist), False
             target = pin.SE3(R, p)
+            if self._clear.distance(target) < self.clearance:
+                return self._near_fixture(dist), False
             io.command_cartesian(target, stiffness=K, q_null=task.posture)
             yield
         io.command_cartesian(pin.SE3(target.rotation, np.append(target.translation[:2], z_contact)),
@@ -259,13 +259,18 @@ class PullPolicy(CoroutinePolicy):
         c_O = np.asarray(obj.center_O, dtype=float)
         return X_WO.act(np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0)))[:2]
 
-    def regrip(self, io, task: Task, X_WO: pin.SE3, drag_W: np.ndarray, K, back: float | None = None) -> Coroutine:
-        """Lift the fingers off the top face, move them `back` (default `regrip_back`) against the
-        drag direction (kept 1.5 cm inside the catalogue's top face) and press again; the new
-        contact height, None if the fingers found no top face, or False (not moving) if the hand
-        would pass closer than `clearance` to a fixture on the way."""
+    @classmethod
+    def _trailing(cls, task: Task, X_WO: pin.SE3, p_W: np.ndarray) -> np.ndarray:
+        """The place on the top face farthest behind p_W against the way to G_i (`_behind`)."""
+        e = task.goal.X.translation[:2] - X_WO.translation[:2]
+        return cls._behind(task, X_WO, p_W, e / max(float(np.linalg.norm(e)), 1e-6),
+                           float(max(task.scene.object.extents)))
+
+    def regrip(self, io, task: Task, p_W: np.ndarray, K) -> Coroutine:
+        """Lift the fingers off the top face, move them over to the place p_W (x, y) on it and
+        press again; the new contact height, None if the fingers found no top face, or False (not
+        moving) if the hand would pass closer than `clearance` to a fixture on the way."""
         tcp = io.robot_state().X_WE
-        p_W = self._behind(task, X_WO, tcp.translation, drag_W, self.regrip_back if back is None else back)
         lift = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], tcp.translation[2] + 0.01))
         over = pin.SE3(tcp.rotation, np.append(p_W[:2], lift.translation[2]))
         down = pin.SE3(tcp.rotation, np.append(p_W[:2], tcp.translation[2] - 0.03))

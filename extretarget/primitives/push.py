@@ -227,9 +227,9 @@ class PushPolicy(CoroutinePolicy):
             looks = now - guard_at >= self.guard_s
             if looks:
                 guard_at = now
-            if self._clear.distance(X_cmd) < self.push_clearance or looks and min(
+            if self._clear.distance(X_cmd) < self.push_clearance or (looks and min(
                     self._clear.distance(tcp), self._clear.distance(
-                        pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z)))) < self.push_clearance:
+                        pin.SE3(R, np.append(tcp.translation[:2] + self.ahead * d, z)))) < self.push_clearance):
                 cmd = None
                 if (yield from settled_in(io, goal, 0.2)):
                     break
