@@ -453,6 +453,78 @@ def test_pull_presses_on_the_trailing_side_of_the_top_face():
     assert first_press[0] == pytest.approx(0.5 + 0.079 - 0.015, abs=1e-6)   # G_i lies toward -x
 
 
+def test_pull_moves_g_i_out_to_the_wall_the_object_rests_against():
+    """G_i touches the believed wall (x = 0.64); the true wall stands 1.5 cm nearer and stops the
+    object there. Resting against it, the object shows where the wall is: the pull moves G_i out
+    to it and succeeds there (without: it slid the box along the wall until the time ran out)."""
+    from dataclasses import replace
+
+    world, policy, task = _pull_world(drags=True)
+    scene = _scene("cracker", CRACKER_FLAT, wall={"x": 0.64})
+    x_goal = 0.64 - 0.079                       # the face toward the wall on the believed wall
+    task = replace(task, scene=scene, goal=_goal([x_goal, 0.04, 0.03]))
+    drag = world.script
+
+    def script(w: FakeWorld):
+        drag(w)
+        w.X_WO.translation[0] = min(w.X_WO.translation[0], x_goal - 0.015)   # the true wall
+
+    world.script = script
+    status = _run_to(world, policy, task, "succeeded")
+    assert world.X_WO.translation[0] == pytest.approx(x_goal - 0.015)
+    assert abs(world.X_WO.translation[1] - 0.04) < 0.01 and status.detail["pos_err"] < 0.01
+
+
+def test_pull_presses_anew_over_the_trailing_side_when_the_object_follows_slower_than_the_hand():
+    """Under the deepest press the fingers still slide over the top face, but the object goes on
+    toward G_i at 60% of the hand's speed: not stuck. The fingers are lifted back over the trailing
+    side and press again, and the pull succeeds. (Here the fingers stay on the top face, 1 mm in,
+    pressing with the stiffness times their target's depth below it.)"""
+    from dataclasses import replace
+
+    world, policy, task = _pull_world(drags=True)
+    last = {"xy": world.X_WE.translation[:2].copy()}
+
+    def script(w: FakeWorld):
+        tcp = w.X_WE.translation
+        over = np.all(np.abs(w.X_WO.actInv(tcp)[:2]) < [0.079, 0.105])
+        w.forces["object"] = 1500.0 * max(0.0, 0.06 - tcp[2]) if over else 0.0
+        if over:
+            tcp[2] = max(tcp[2], 0.06 - 0.001)
+        if w.forces["object"] > 0.5:
+            w.X_WO.translation[:2] += 0.6 * (tcp[:2] - last["xy"])
+        last["xy"] = tcp[:2].copy()
+
+    world.script = script
+    task = replace(task, goal=_goal([0.36, 0.0, 0.03]))     # 14 cm to go: the hand slides off before
+    status = world.run(policy, task)
+    assert status.state == "succeeded", status.reason
+    assert status.detail["pos_err"] < 0.02
+    z = np.array([c.X_WE.translation[2] for _, c in world.cartesian()])
+    assert np.any(z < 0.06 - 0.001 - 0.04 + 1e-6)       # it had pressed at the deepest press
+    assert len(np.flatnonzero((z[1:] < 0.06) & (z[:-1] >= 0.06))) >= 2   # and came down anew
+
+
+def test_pull_presses_where_the_hand_keeps_clear_of_a_wall_behind_the_trailing_side():
+    """Pulled away from a wall 1.6 cm behind its trailing side, the fingers press not at 1.5 cm
+    inside that side (the hand at the deepest press would come within 4 mm of the wall) but where
+    the hand keeps `press_room` from it."""
+    from dataclasses import replace
+
+    from extretarget.primitives.hand_clearance import HandClearance
+
+    world, policy, task = _pull_world(drags=True)
+    scene = _scene("cracker", CRACKER_FLAT, wall={"x": 0.5 + 0.079 + 0.016})
+    task = replace(task, scene=scene)
+    world.X_WE = pin.SE3(DOWN, np.array([0.5, 0.0, 0.06 + 0.005]))    # over the centre
+    status = _run_to(world, policy, task, "succeeded")
+    assert status.detail["pos_err"] < 0.02
+    first_press = next(c.X_WE for _, c in world.cartesian() if c.X_WE.translation[2] < 0.06)
+    assert first_press.translation[0] < 0.5 + 0.079 - 0.015 - 0.002      # nearer the centre
+    deepest = pin.SE3(first_press.rotation, np.append(first_press.translation[:2], 0.06 - 0.04))
+    assert HandClearance(scene).distance(deepest) >= policy.press_room
+
+
 def test_pull_without_a_touch_fails_for_the_top_contact():
     world, policy, task = _pull_world(drags=True, presses=False)
     status = _run_to(world, policy, task, "failed")

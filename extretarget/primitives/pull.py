@@ -9,10 +9,12 @@ heavier box, more ground friction, slipperier fingers need F > mu_g m g / (mu_f 
 box stayed put while the fingers slid over its top until they lost it. So the pull watches where
 the hand presses in the object's frame (hand pose and filtered observed object pose): each time
 the hand has slid `slip` over the top face, it presses `press_step` deeper (up to `max_press`)
-and goes on from there. A tall standing box dragged by its top tips over its leading bottom edge
-where ground friction times its height outweighs the lever of press and weight: when the observed
-box tips `tip_deg`, the drag lets go until it rocks back, then the fingers press again
-`regrip_back` nearer the trailing edge (`regrip`). The press is set by the impedance offset, not
+and goes on from there; under the deepest press, an object that moved on less than `slip` toward
+G_i meanwhile stays put (the pull fails), one that went on is pressed anew over its trailing
+side. A tall standing box dragged by its top tips over its leading bottom edge where ground
+friction times its height outweighs the lever of press and weight: when the observed box tips
+`tip_deg`, the drag lets go until it rocks back, then the fingers press again `regrip_back` nearer
+the trailing edge (`regrip`). The press is set by the impedance offset, not
 by `contact_force`: a Franka's wrench estimate is biased and noisy at these forces. The drag
 is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
 remaining yaw error (the pressed patch carries the object's yaw). A G_i against the wall is where
@@ -21,7 +23,12 @@ it, and a drag still aimed into it presses the object on the wall, whose frictio
 from sliding along (storage under wall error: stuck 1.5 cm short along the wall at 53 N). So an
 object near the wall that stops moving toward it for `wall_stall_s` is taken to be against it:
 from then on the drag slides it along the wall only, and the wall's normal leaves the stopping
-test (the final check is still the whole G_i ball). Then it releases upward.
+test. Where the true wall stands nearer than believed, G_i lies partly inside it (1.2-1.8 cm under
+the realistic wall error: the drag slid the box along the wall until the time ran out): while the
+object rests against the wall, the pull locates the wall by it (`_SensedWall`: the object's
+clearance from the believed wall plane along it, a line) and moves G_i out to the wall found, at
+most G_i's tolerance: the contact requirement 'wall' with the wall where the object touched it. The
+final check is the whole ball about that G_i. Then it releases upward.
 """
 
 from __future__ import annotations
@@ -62,6 +69,7 @@ class PullPolicy(CoroutinePolicy):
     # push's drag asks for its `push_clearance`.
     clearance: float = 0.0
     guard_s: float = 0.1
+    press_room: float = 0.005       # m more than `clearance` a place to press keeps (tracker error)
     # Presses again (from over the trailing side of the top face) after a drag that lost the top
     # face or left the object outside G_i once let go, while `retry_min_s` of the time limit is left: a standing
     # box dragged along the wall rocked 1 cm back off it when let go, 2.1 cm from G_i.
@@ -74,6 +82,7 @@ class PullPolicy(CoroutinePolicy):
         K = cartesian_stiffness(self.stiffness, self.rot_stiffness)
         io.command_gripper(0.0)
         self._clear = HandClearance(task.scene)
+        self._wall = None if task.scene.wall is None else _SensedWall(task.scene.wall)
         self._deadline = None               # set by the first press: the time limit counts the drags
         for attempt in range(1 + self.retries):
             if attempt and not (yield from self._over_top(io, task)):
@@ -89,8 +98,8 @@ class PullPolicy(CoroutinePolicy):
         `clearance` to a fixture."""
         X = yield from observe_mean(io, 0.3)
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
-        p = self._trailing(task, X, X.act(np.asarray(task.scene.object.center_O, dtype=float)))
         tcp = io.robot_state().X_WE
+        p = self._trailing(task, X, X.act(np.asarray(task.scene.object.center_O, dtype=float)), tcp.rotation)
         high = max(top + 0.04, float(tcp.translation[2]))
         up = pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high))
         over = pin.SE3(tcp.rotation, np.append(p, top + 0.04))
@@ -103,7 +112,7 @@ class PullPolicy(CoroutinePolicy):
     def _pull(self, io, task: Task, K) -> Coroutine:
         """One press and drag: its outcome, and whether pressing again may do better (the hand lost
         the top face, or the object ended outside G_i once let go)."""
-        goal = task.goal
+        goal = self._goal_at_wall(task)
         X_G = goal.X
         X = io.observe_object()
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
@@ -114,7 +123,7 @@ class PullPolicy(CoroutinePolicy):
         # more ground friction than modelled, over and over.
         z_contact = False
         if tcp.translation[2] < top + 0.02:         # on the top face: over to the trailing side
-            z_contact = yield from self.regrip(io, task, self._trailing(task, X, tcp.translation), K)
+            z_contact = yield from self.regrip(io, task, self._trailing(task, X, tcp.translation, tcp.rotation), K)
         if z_contact is False:                      # above it, or no clear way there
             z_contact = yield from self._press_down(io, task,
                                          pin.SE3(tcp.rotation, np.append(tcp.translation[:2], top - 0.02)), K)
@@ -137,14 +146,24 @@ class PullPolicy(CoroutinePolicy):
             X = io.observe_object()
             e = X_G.translation[:2] - X.translation[:2]
             if n_W is not None:
-                moved = window.add(io.time(), X.translation[:2], self.wall_stall_s)
-                # Not while tipping (the drag stands still then, and the object with it), and only
-                # while the object stays near the wall: latched, a box that rocked back 2.3 cm off
-                # the wall was slid along it there until the time ran out.
-                if moved is not None and not against_wall and not tipping:
-                    against_wall = self._stopped_at_wall(task, X, e, n_W, moved)
-                elif against_wall and task.scene.wall_clearance(X) > self.wall_near:
-                    against_wall = False
+                # means over windows of tracker frames: where the object is and its clearance
+                # from the believed wall
+                moved = window.add(io.time(), np.append(X.translation[:2], task.scene.wall_clearance(X)),
+                                   self.wall_stall_s)
+                if moved is not None:
+                    clear = float(window.last[2])
+                    # Not while tipping (the drag stands still then, and the object with it), and
+                    # only while the object stays near the wall: latched, a box that rocked back
+                    # 2.3 cm off the wall was slid along it there until the time ran out.
+                    if not against_wall and not tipping:
+                        against_wall = self._stopped_at_wall(task, clear, e, n_W, moved[:2])
+                    elif against_wall and clear > self.wall_near:
+                        against_wall = False
+                    if against_wall:
+                        self._wall.add(window.last[:2], clear)
+                        goal = self._goal_at_wall(task)
+                        X_G = goal.X
+                        e = X_G.translation[:2] - X.translation[:2]
                 if against_wall and e @ n_W < 0.0:
                     e = e - (e @ n_W) * n_W               # along the wall only
             dist = float(np.linalg.norm(e))
@@ -168,7 +187,8 @@ class PullPolicy(CoroutinePolicy):
                     return self._near_fixture(dist), False
             X_smooth = X_f(io)
             p_now = X_smooth.actInv(tcp.translation)
-            p_OE = p_now if p_OE is None else p_OE
+            if p_OE is None:                # and where the object was then
+                p_OE, p_from = p_now, X_smooth.translation[:2].copy()
             # A tall box dragged by its top tips over its leading bottom edge where ground friction
             # times its height outweighs the lever of the press and the weight: stop pulling (the
             # target back at the hand) until it rocks back onto its face, then press again nearer
@@ -185,20 +205,34 @@ class PullPolicy(CoroutinePolicy):
                                      self.regrip_back)
                     z = yield from self.regrip(io, task, p, K)
                     if z is False:              # no clear way there: press on where the hand is
-                        p_OE = p_now
+                        p_OE = None
                         continue
                     if z is None:
                         return Outcome(False, "pull: lost the top contact while dragging"), True
                     z_contact, target, p_OE, X_f = z, io.robot_state().X_WE.copy(), None, PoseFilter()
                     continue
-                p_OE = p_now
+                p_OE, p_from = p_now, X_smooth.translation[:2].copy()
             if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
-                if depth >= self.max_press:
+                if depth < self.max_press:
+                    p_OE, p_from, depth = p_now, X_smooth.translation[:2].copy(), depth + self.press_step
+                    depth = min(depth, self.max_press)
+                elif float((X_smooth.translation[:2] - p_from) @ e) < self.slip * dist:
                     # sliding on under the deepest press: the object is stuck, and the hand would
                     # slide on over its top into whatever holds it (a wall at 76 N in retrieval)
                     return Outcome(False, f"pull: the object stays put under the deepest press "
                                           f"({dist * 100:.1f} cm from G_i)"), False
-                p_OE, depth = p_now, min(depth + self.press_step, self.max_press)
+                else:
+                    # The object follows, only slower than the hand (standing boxes went on at
+                    # 4 cm/s of the drag's 5 while the fingers slid over their tops): press anew
+                    # over the trailing side before the fingers slide off the leading edge.
+                    p = self._trailing(task, X_smooth, tcp.translation, tcp.rotation)
+                    z = yield from self.regrip(io, task, p, K)
+                    if z is None:
+                        return Outcome(False, "pull: lost the top contact while dragging"), True
+                    if z is not False:
+                        z_contact, target, X_f = z, io.robot_state().X_WE.copy(), PoseFilter()
+                    p_OE = None
+                    continue
             step = 0.0 if tipping else min(speed * io.control_dt, dist)
             p = target.translation.copy()
             if tipping:
@@ -237,17 +271,27 @@ class PullPolicy(CoroutinePolicy):
         there (the caller's retreat lifts the hand)."""
         return Outcome(False, f"pull: the hand came close to a fixture ({dist * 100:.1f} cm from G_i)")
 
-    def _stopped_at_wall(self, task: Task, X: pin.SE3, e, n_W, moved) -> bool:
+    def _stopped_at_wall(self, task: Task, clear: float, e, n_W, moved) -> bool:
         """The drag aims into the wall by no more than G_i's tolerance, the object is near where the
-        wall is believed to be, and it moved less than `wall_stall` toward the wall from one window
-        of tracker poses to the next. (An object stuck farther off is not slid along: on a stuck
-        retrieval box the fingers slid over its top into an obstacle.)"""
+        wall is believed to be (its mean clearance `clear`), and it moved less than `wall_stall`
+        toward the wall from one window of tracker poses to the next. (An object stuck farther off
+        is not slid along: on a stuck retrieval box the fingers slid over its top into an obstacle.)"""
         into = -float(e @ n_W)
         # the shortfall toward the wall within G_i's tolerance: a wall error, not a stuck object
-        if into <= 0.3 * float(np.linalg.norm(e)) or into > task.goal.pos_tol or \
-                task.scene.wall_clearance(X) > self.wall_near:
+        if into <= 0.3 * float(np.linalg.norm(e)) or into > task.goal.pos_tol or clear > self.wall_near:
             return False
         return -float(moved @ n_W) < self.wall_stall
+
+    def _goal_at_wall(self, task: Task):
+        """G_i moved out from the believed wall to where the object found the wall, by at most its
+        tolerance (G_i itself where the object has not rested against the wall, or the wall stands
+        farther)."""
+        goal = task.goal
+        found = None if self._wall is None else self._wall.clearance_at(goal.X.translation)
+        if found is None:
+            return goal
+        shift = float(np.clip(found - task.scene.wall_clearance(goal.X), 0.0, goal.pos_tol))
+        return goal.model_copy(update={"xyz": (goal.X.translation + shift * task.scene.wall.normal_W).tolist()})
 
     @staticmethod
     def _behind(task: Task, X_WO: pin.SE3, p_W: np.ndarray, drag_W: np.ndarray, back: float) -> np.ndarray:
@@ -259,12 +303,22 @@ class PullPolicy(CoroutinePolicy):
         c_O = np.asarray(obj.center_O, dtype=float)
         return X_WO.act(np.clip(p_O, c_O - np.maximum(half, 0.0), c_O + np.maximum(half, 0.0)))[:2]
 
-    @classmethod
-    def _trailing(cls, task: Task, X_WO: pin.SE3, p_W: np.ndarray) -> np.ndarray:
-        """The place on the top face farthest behind p_W against the way to G_i (`_behind`)."""
+    def _trailing(self, task: Task, X_WO: pin.SE3, p_W: np.ndarray, R_WE: np.ndarray) -> np.ndarray:
+        """The place on the top face farthest behind p_W against the way to G_i (`_behind`) where
+        the hand (at R_WE) pressing at the deepest press keeps `press_room` more than `clearance`
+        from the fixtures; the nearer places toward p_W, 1 cm apart, where it does not. (Pulled
+        away from a wall, a short box's trailing side lies at the wall: the fingers came down on
+        it.)"""
         e = task.goal.X.translation[:2] - X_WO.translation[:2]
-        return cls._behind(task, X_WO, p_W, e / max(float(np.linalg.norm(e)), 1e-6),
-                           float(max(task.scene.object.extents)))
+        u = e / max(float(np.linalg.norm(e)), 1e-6)
+        top = float(geometry.transform_points(X_WO, task.scene.object.corners_O)[:, 2].max())
+        z = max(top - self.max_press, self.min_target_z)
+        back = float(max(task.scene.object.extents))
+        for b in np.arange(back, 0.0, -0.01):
+            p = self._behind(task, X_WO, p_W, u, b)
+            if self._clear.distance(pin.SE3(R_WE, np.append(p, z))) >= self.clearance + self.press_room:
+                return p
+        return self._behind(task, X_WO, p_W, u, 0.0)
 
     def regrip(self, io, task: Task, p_W: np.ndarray, K) -> Coroutine:
         """Lift the fingers off the top face, move them over to the place p_W (x, y) on it and
@@ -295,22 +349,52 @@ class PullPolicy(CoroutinePolicy):
 
 
 class _Window:
-    """Means of the tracked position over consecutive windows of a given length: how far the object
-    moved between the last two (tracker noise averaged down: 5 mm per frame, ~1.3 mm over 0.5 s)."""
+    """Means of tracked values (position, clearance) over consecutive windows of a given length:
+    how far they moved between the last two (tracker noise averaged down: 5 mm per frame, ~1.3 mm
+    over 0.5 s); `last` is the latest window's mean."""
 
     def __init__(self, t0: float):
-        self.t0, self.sum, self.n, self.last = t0, np.zeros(2), 0, None
+        self.t0, self.sum, self.n, self.last = t0, 0.0, 0, None
 
-    def add(self, t: float, p, length: float):
-        """Add a sample; at the end of a window, the displacement of its mean from the previous
+    def add(self, t: float, v, length: float):
+        """Add a sample; at the end of a window, the change of its mean from the previous
         window's (None before two windows have ended)."""
-        self.sum += p
+        self.sum = self.sum + np.asarray(v, dtype=float)
         self.n += 1
         if t - self.t0 < length:
             return None
         mean, last = self.sum / self.n, self.last
-        self.t0, self.sum, self.n, self.last = t, np.zeros(2), 0, mean
+        self.t0, self.sum, self.n, self.last = t, 0.0, 0, mean
         return None if last is None else mean - last
+
+
+class _SensedWall:
+    """Where the true wall stands, from the object's mean poses while it rests against it: its
+    clearance c from the believed wall plane at places s along that plane, a line c(s) fitted by
+    least squares once the places span `SPAN` (a wall turned 2 deg from belief leans 3.5 mm over
+    10 cm), their mean before."""
+
+    SPAN = 0.05     # m
+
+    def __init__(self, wall):
+        self.p_WF, self.t_W = wall.p_WF[:2], wall.tangent_W[:2]
+        self.s: list[float] = []
+        self.c: list[float] = []
+
+    def add(self, p_W, clearance: float) -> None:
+        self.s.append(float((np.asarray(p_W)[:2] - self.p_WF) @ self.t_W))
+        self.c.append(clearance)
+
+    def clearance_at(self, p_W) -> float | None:
+        """The clearance from the believed wall plane at which the wall was found beside p_W
+        (None before the object has rested against it)."""
+        if not self.s:
+            return None
+        s, c = np.asarray(self.s), np.asarray(self.c)
+        if np.ptp(s) < self.SPAN:
+            return float(c.mean())
+        slope, at0 = np.polyfit(s, c, 1)
+        return float(at0 + slope * (np.asarray(p_W)[:2] - self.p_WF) @ self.t_W)
 
 
 PULL = Primitive(
