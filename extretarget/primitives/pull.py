@@ -25,7 +25,7 @@ object near the wall that stops moving toward it for `wall_stall_s` is taken to 
 from then on the drag slides it along the wall only, and the wall's normal leaves the stopping
 test. Where the true wall stands nearer than believed, G_i lies partly inside it (1.2-1.8 cm under
 the realistic wall error: the drag slid the box along the wall until the time ran out): while the
-object rests against the wall, the pull locates the wall by it (`_SensedWall`: the object's
+object rests against the wall, the pull locates the wall by it (`SensedWall`: the object's
 clearance from the believed wall plane along it, a line) and moves G_i out to the wall found, at
 most G_i's tolerance: the contact requirement 'wall' with the wall where the object touched it. The
 final check is the whole ball about that G_i. Then it releases upward.
@@ -45,6 +45,7 @@ from .base import (TOUCH_FORCE, PoseFilter, Primitive, Task, confirmed_in, hold,
                    servo)
 from .hand_clearance import HandClearance
 from .policy import Coroutine, CoroutinePolicy, Outcome
+from .sensed_wall import WALL_STALL, WALL_STALL_S, SensedWall, WindowMeans
 
 
 @dataclass
@@ -61,8 +62,8 @@ class PullPolicy(CoroutinePolicy):
     margin: float = 0.5             # stop when the error is this fraction of the G_i tolerances
     min_target_z: float = 0.005     # m, the lowest TCP target of a press
     wall_near: float = 0.02         # m from the believed wall an object may be against the true one
-    wall_stall_s: float = 0.5       # s without `wall_stall` of motion toward the wall: against it
-    wall_stall: float = 0.002       # m
+    wall_stall_s: float = WALL_STALL_S  # s without `wall_stall` of motion toward the wall: against it
+    wall_stall: float = WALL_STALL      # m
     # m the hand keeps from the wall and the obstacles (coal distances of the hand's hulls,
     # `HandClearance`): no drag target closer is sent (the drag ends), nor a regrip that would pass
     # closer (the fingers press on where they are); every `guard_s` the hand where it is too. The
@@ -82,7 +83,7 @@ class PullPolicy(CoroutinePolicy):
         K = cartesian_stiffness(self.stiffness, self.rot_stiffness)
         io.command_gripper(0.0)
         self._clear = HandClearance(task.scene)
-        self._wall = None if task.scene.wall is None else _SensedWall(task.scene.wall)
+        self._wall = None if task.scene.wall is None else SensedWall(task.scene.wall)
         self._deadline = None               # set by the first press: the time limit counts the drags
         for attempt in range(1 + self.retries):
             if attempt and not (yield from self._over_top(io, task)):
@@ -112,7 +113,7 @@ class PullPolicy(CoroutinePolicy):
     def _pull(self, io, task: Task, K) -> Coroutine:
         """One press and drag: its outcome, and whether pressing again may do better (the hand lost
         the top face, or the object ended outside G_i once let go)."""
-        goal = self._goal_at_wall(task)
+        goal = task.goal if self._wall is None else self._wall.goal_at(task.goal, task.scene)
         X_G = goal.X
         X = io.observe_object()
         top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
@@ -140,7 +141,7 @@ class PullPolicy(CoroutinePolicy):
         lost = 0
         wall = task.scene.wall
         n_W = None if wall is None else wall.normal_W[:2]     # from the wall toward the robot
-        against_wall, window = False, _Window(t0)
+        against_wall, window = False, WindowMeans(t0)
         guard_at = -np.inf
         while True:
             X = io.observe_object()
@@ -161,7 +162,7 @@ class PullPolicy(CoroutinePolicy):
                         against_wall = False
                     if against_wall:
                         self._wall.add(window.last[:2], clear)
-                        goal = self._goal_at_wall(task)
+                        goal = task.goal if self._wall is None else self._wall.goal_at(task.goal, task.scene)
                         X_G = goal.X
                         e = X_G.translation[:2] - X.translation[:2]
                 if against_wall and e @ n_W < 0.0:
@@ -282,17 +283,6 @@ class PullPolicy(CoroutinePolicy):
             return False
         return -float(moved @ n_W) < self.wall_stall
 
-    def _goal_at_wall(self, task: Task):
-        """G_i moved out from the believed wall to where the object found the wall, by at most its
-        tolerance (G_i itself where the object has not rested against the wall, or the wall stands
-        farther)."""
-        goal = task.goal
-        found = None if self._wall is None else self._wall.clearance_at(goal.X.translation)
-        if found is None:
-            return goal
-        shift = float(np.clip(found - task.scene.wall_clearance(goal.X), 0.0, goal.pos_tol))
-        return goal.model_copy(update={"xyz": (goal.X.translation + shift * task.scene.wall.normal_W).tolist()})
-
     @staticmethod
     def _behind(task: Task, X_WO: pin.SE3, p_W: np.ndarray, drag_W: np.ndarray, back: float) -> np.ndarray:
         """The point `back` m behind p_W against the drag direction, kept 1.5 cm inside the
@@ -346,55 +336,6 @@ class PullPolicy(CoroutinePolicy):
         if not touched or io.contact_force("object") <= self.touch_force:
             return None
         return float(io.robot_state().X_WE.translation[2])
-
-
-class _Window:
-    """Means of tracked values (position, clearance) over consecutive windows of a given length:
-    how far they moved between the last two (tracker noise averaged down: 5 mm per frame, ~1.3 mm
-    over 0.5 s); `last` is the latest window's mean."""
-
-    def __init__(self, t0: float):
-        self.t0, self.sum, self.n, self.last = t0, 0.0, 0, None
-
-    def add(self, t: float, v, length: float):
-        """Add a sample; at the end of a window, the change of its mean from the previous
-        window's (None before two windows have ended)."""
-        self.sum = self.sum + np.asarray(v, dtype=float)
-        self.n += 1
-        if t - self.t0 < length:
-            return None
-        mean, last = self.sum / self.n, self.last
-        self.t0, self.sum, self.n, self.last = t, 0.0, 0, mean
-        return None if last is None else mean - last
-
-
-class _SensedWall:
-    """Where the true wall stands, from the object's mean poses while it rests against it: its
-    clearance c from the believed wall plane at places s along that plane, a line c(s) fitted by
-    least squares once the places span `SPAN` (a wall turned 2 deg from belief leans 3.5 mm over
-    10 cm), their mean before."""
-
-    SPAN = 0.05     # m
-
-    def __init__(self, wall):
-        self.p_WF, self.t_W = wall.p_WF[:2], wall.tangent_W[:2]
-        self.s: list[float] = []
-        self.c: list[float] = []
-
-    def add(self, p_W, clearance: float) -> None:
-        self.s.append(float((np.asarray(p_W)[:2] - self.p_WF) @ self.t_W))
-        self.c.append(clearance)
-
-    def clearance_at(self, p_W) -> float | None:
-        """The clearance from the believed wall plane at which the wall was found beside p_W
-        (None before the object has rested against it)."""
-        if not self.s:
-            return None
-        s, c = np.asarray(self.s), np.asarray(self.c)
-        if np.ptp(s) < self.SPAN:
-            return float(c.mean())
-        slope, at0 = np.polyfit(s, c, 1)
-        return float(at0 + slope * (np.asarray(p_W)[:2] - self.p_WF) @ self.t_W)
 
 
 PULL = Primitive(
