@@ -11,6 +11,7 @@ from typing import Callable
 import numpy as np
 import pinocchio as pin
 
+from .. import geometry
 from ..formats import GoalBall, Scene
 from ..hardware import CARTESIAN_STIFFNESS, DESCENT_SPEED, GRIP_FORCE, MAX_WIDTH, NEAR_GROUND
 from ..robot import arm_kinematics
@@ -78,6 +79,11 @@ class Task:
         """Arm posture for the null space of Cartesian moves: the retargeted q, else home."""
         q = self.robot_q if self.robot_q is not None else self.scene.robot.home_q
         return np.asarray(q, dtype=float)[:7]
+
+
+def top_height(X_WO: pin.SE3, obj) -> float:
+    """Height (m) of the highest corner of the object `obj` (an ObjectSpec) at pose X_WO."""
+    return float(geometry.transform_points(X_WO, obj.corners_O)[:, 2].max())
 
 
 def hand_down(x_axis_W) -> np.ndarray:

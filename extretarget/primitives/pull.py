@@ -42,7 +42,7 @@ import pinocchio as pin
 from .. import geometry
 from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness
 from .base import (TOUCH_FORCE, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
-                   servo)
+                   servo, top_height)
 from .hand_clearance import HandClearance
 from .policy import Coroutine, CoroutinePolicy, Outcome
 from .sensed_wall import WALL_STALL, WALL_STALL_S, SensedWall, WindowMeans
@@ -98,7 +98,7 @@ class PullPolicy(CoroutinePolicy):
         above it, for a new press; False (not moving across) where the hand would pass closer than
         `clearance` to a fixture."""
         X = yield from observe_mean(io, 0.3)
-        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        top = top_height(X, task.scene.object)
         tcp = io.robot_state().X_WE
         p = self._trailing(task, X, X.act(np.asarray(task.scene.object.center_O, dtype=float)), tcp.rotation)
         high = max(top + 0.04, float(tcp.translation[2]))
@@ -116,7 +116,7 @@ class PullPolicy(CoroutinePolicy):
         goal = task.goal if self._wall is None else self._wall.goal_at(task.goal, task.scene)
         X_G = goal.X
         X = io.observe_object()
-        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        top = top_height(X, task.scene.object)
         tcp = io.robot_state().X_WE
         # Press on the trailing side of the top face: a box dragged by its top tips over its leading
         # bottom edge unless the press's lever from that edge beats ground friction times its height
@@ -162,7 +162,7 @@ class PullPolicy(CoroutinePolicy):
                         against_wall = False
                     if against_wall:
                         self._wall.add(window.last[:2], clear)
-                        goal = task.goal if self._wall is None else self._wall.goal_at(task.goal, task.scene)
+                        goal = self._wall.goal_at(task.goal, task.scene)
                         X_G = goal.X
                         e = X_G.translation[:2] - X.translation[:2]
                 if against_wall and e @ n_W < 0.0:
@@ -215,8 +215,8 @@ class PullPolicy(CoroutinePolicy):
                 p_OE, p_from = p_now, X_smooth.translation[:2].copy()
             if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
                 if depth < self.max_press:
-                    p_OE, p_from, depth = p_now, X_smooth.translation[:2].copy(), depth + self.press_step
-                    depth = min(depth, self.max_press)
+                    p_OE, p_from = p_now, X_smooth.translation[:2].copy()
+                    depth = min(depth + self.press_step, self.max_press)
                 elif float((X_smooth.translation[:2] - p_from) @ e) < self.slip * dist:
                     # sliding on under the deepest press: the object is stuck, and the hand would
                     # slide on over its top into whatever holds it (a wall at 76 N in retrieval)
@@ -301,11 +301,15 @@ class PullPolicy(CoroutinePolicy):
         it.)"""
         e = task.goal.X.translation[:2] - X_WO.translation[:2]
         u = e / max(float(np.linalg.norm(e)), 1e-6)
-        top = float(geometry.transform_points(X_WO, task.scene.object.corners_O)[:, 2].max())
+        top = top_height(X_WO, task.scene.object)
         z = max(top - self.max_press, self.min_target_z)
         back = float(max(task.scene.object.extents))
+        last = None
         for b in np.arange(back, 0.0, -0.01):
             p = self._behind(task, X_WO, p_W, u, b)
+            if last is not None and np.array_equal(p, last):
+                continue                # clipped to the same place: checked already
+            last = p
             if self._clear.distance(pin.SE3(R_WE, np.append(p, z))) >= self.clearance + self.press_room:
                 return p
         return self._behind(task, X_WO, p_W, u, 0.0)

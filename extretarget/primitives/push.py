@@ -43,7 +43,7 @@ from ..robot import operating_limits
 from .pull import PullPolicy
 from .hand_clearance import HandClearance
 from .base import (PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
-                   nearest_hand_yaw, observe_mean, retreat, servo, settled_in)
+                   nearest_hand_yaw, observe_mean, retreat, servo, settled_in, top_height)
 from .policy import Coroutine, CoroutinePolicy, Outcome
 
 
@@ -333,7 +333,7 @@ class PushPolicy(CoroutinePolicy):
         """Over the top of the object to a point a few cm out from the face, then down beside it,
         along a path the clearance check finds free. Returns whether the fingers got down there
         (False, without moving, if no standoff is free all the way down)."""
-        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        top = top_height(X, task.scene.object)
         high = top + 0.04
         # Pre-contact standoff: 4 cm out from the face, less where an obstacle or the wall is
         # closer; the descent to it must be clear all the way down.
@@ -387,7 +387,7 @@ class PushPolicy(CoroutinePolicy):
         if left < self.drag_min_s:
             return None
         obj = task.scene.object
-        top = float(geometry.transform_points(X, obj.corners_O)[:, 2].max())
+        top = top_height(X, obj)
         c = X.act(np.asarray(obj.center_O, dtype=float))[:2]
         shift = np.append(task.goal.X.translation[:2] - X.translation[:2], 0.0)
         best, best_d = None, -np.inf

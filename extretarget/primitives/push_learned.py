@@ -39,7 +39,7 @@ import pinocchio as pin
 from .. import geometry
 from ..examples_data import folder as examples_folder
 from .base import (Progress, Task, hand_down, hold, move_joints, nearest_hand_yaw, observe_frames,
-                   observe_mean, retreat, servo, surely_within)
+                   observe_mean, retreat, servo, surely_within, top_height)
 from .policy import Coroutine, CoroutinePolicy, Outcome
 from .push_observation import (CONTROL_DT, FINGER_RADIUS, HAND_CLEARANCE, MAX_SPEED, REACH, Observer, obs_layout, planar, rot2, tip_height,
                   within_reach, wrap)
@@ -352,7 +352,7 @@ class ArmPusher:
         reach = [o for o in options if in_reach(o[0], task.workspace)] or options
         pre, R, squeezed = reach[turn % len(reach)]
         R = nearest_hand_yaw(R, io.robot_state().X_WE.rotation)
-        top = float(geometry.transform_points(X, task.scene.object.corners_O)[:, 2].max())
+        top = top_height(X, task.scene.object)
         tcp = io.robot_state().X_WE
         high = max(top + 0.06, tcp.translation[2])
         yield from servo(io, pin.SE3(tcp.rotation, np.append(tcp.translation[:2], high)), tol=0.02, speed=0.3,
