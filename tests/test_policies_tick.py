@@ -206,6 +206,7 @@ def test_grasp_of_an_object_too_wide_to_grasp_fails_before_moving():
 # ----------------------------------------------------------------------------------------- pivot
 CRACKER_AT_WALL = {"xyz": [0.645, 0.0, 0.03], "rpy_deg": [0, 0, 90]}      # long side along the normal
 WALL = {"x": 0.75, "yaw_deg": 0}
+WALL_T = np.array([0.0, 1.0, 0.0])          # that wall's tangent
 
 
 def _tilted(scene: Scene, X0: pin.SE3, geo, theta: float) -> pin.SE3:
@@ -225,9 +226,15 @@ def _tilted(scene: Scene, X0: pin.SE3, geo, theta: float) -> pin.SE3:
     return X
 
 
-def _pivot_world(tilts, record=None, along: float = 0.0):
+def _pivot_world(tilts, record=None, along: float = 0.0, grips=lambda depth: True, carries: float = 0.0,
+                 time_limit: float = 5.0):
     """`tilts(theta, pressing) -> theta`: the object's tilt after each tick, given whether the
     fingers press into the face opposite the wall (within 5 cm of its centre, inside its plane);
+    `grips(depth)`: whether fingers commanded `depth` m into the face hold their place on it (they
+    stay 8 mm inside the face where they touched it, as friction holds them, instead of reaching
+    the target: a lift target ahead of the hand) and so turn it; else they go where sent (they
+    slide) and the object stays.
+    `carries`: the fraction of the hand's motion along the wall the pressed object follows.
     `record(theta, X_WE, P)`: the tilt seen, the TCP sent and the face centre, every tick. G_i is
     where the trammel leaves the box standing (`stood_pose`), moved `along` m along the wall."""
     from extretarget.primitives.pivot import PivotGeometry, PivotPolicy
@@ -237,21 +244,33 @@ def _pivot_world(tilts, record=None, along: float = 0.0):
     geo = PivotGeometry.of(X0, scene.object.extents, scene.object.center_O, scene.wall.normal_W)
     P = geo.face_point(X0)
     world = FakeWorld(pin.SE3(DOWN, P + [-0.03, 0.0, 0.0]), X0)
-    state = {"theta": 0.0}
+    state = {"theta": 0.0, "along": 0.0, "hand": float(P @ WALL_T)}
 
     def script(w: FakeWorld):
         P, d_W = geo.face_point(w.X_WO), w.X_WO.rotation @ geo.axis_O
         off = w.X_WE.translation - P
         if record is not None:
             record(state["theta"], w.X_WE.translation.copy(), P)
-        state["theta"] = tilts(state["theta"], np.linalg.norm(off) < 0.05 and off @ d_W < 0.0)
+        off_n = off - float(off @ WALL_T) * WALL_T
+        pressing = np.linalg.norm(off_n) < 0.05 and abs(off @ WALL_T) < 0.07 and off @ d_W < 0.0
+        gripping = pressing and grips(-float(off @ d_W))
+        state["theta"] = tilts(state["theta"], gripping)
+        p_t = float(w.X_WE.translation @ WALL_T)
+        if pressing:
+            state["along"] += carries * (p_t - state["hand"])
+        state["hand"] = p_t
         w.X_WO = _tilted(scene, X0, geo, state["theta"])
+        w.X_WO.translation[:] += state["along"] * WALL_T
+        if gripping:
+            P, d_W = geo.face_point(w.X_WO), w.X_WO.rotation @ geo.axis_O
+            held = P - 0.008 * d_W
+            w.X_WE.translation[:] = held + (p_t - float(held @ WALL_T)) * WALL_T
 
     world.script = script
     X_G = geo.stood_pose(X0, scene.wall)
-    p_G = X_G.translation + along * np.asarray(scene.wall.tangent_W, dtype=float)
+    p_G = X_G.translation + along * WALL_T
     goal = GoalBall(xyz=p_G.tolist(), quat_xyzw=pin.Quaternion(X_G.rotation).coeffs().tolist())
-    task = Task(goal=goal, scene=scene, robot_q=np.r_[HOME, 0.0], time_limit=5.0)
+    task = Task(goal=goal, scene=scene, robot_q=np.r_[HOME, 0.0], time_limit=time_limit)
     return world, PivotPolicy(), task, geo
 
 
@@ -300,16 +319,19 @@ def test_pivot_steers_along_the_wall_toward_g_i_from_where_the_hand_is():
     from extretarget.primitives.pivot import PivotPolicy
 
     seen = []
-    world, policy, task, geo = _pivot_world(_turns_while_pressed, record=lambda *a: seen.append(a), along=0.05)
-    world.run(policy, task)
-    t = np.asarray(task.scene.wall.tangent_W, dtype=float)
-    lifting = [X for th, X, _ in seen if 0.0 < th < math.radians(80)]
-    # the object (here not carried along) stays 5 cm off along the wall: each target leads the
-    # one before (where this world leaves the hand) by the steering limit toward G_i
-    steps = [float((b - a) @ t) for a, b in zip(lifting, lifting[1:])]
-    assert len(steps) > 60 and steps == pytest.approx([PivotPolicy().max_steer] * len(steps), abs=1e-9)
-
-
+    world, policy, task, geo = _pivot_world(_turns_while_pressed, record=lambda *a: seen.append(a),
+                                            along=0.05, carries=0.5)
+    status = _run_to(world, policy, task, "succeeded")
+    assert status.detail["pos_err"] < 0.005
+    t, p = WALL_T, PivotPolicy()
+    c_G = task.goal.X.act(np.asarray(task.scene.object.center_O, dtype=float))
+    lifting = [(X, P) for th, X, P in seen if 0.0 < th < math.radians(80)]
+    # each target leads the one before (where this world leaves the hand along the wall) by the
+    # object's remaining error toward G_i along the wall, at most the steering limit
+    steps = [float((b - a) @ t) for (a, _), (b, _) in zip(lifting, lifting[1:])]
+    wanted = [min(max(float((c_G - P) @ t) * p.steer_gain, -p.max_steer), p.max_steer) for _, P in lifting[1:]]
+    assert len(steps) > 60 and steps == pytest.approx(wanted, abs=1e-9)
+    assert wanted[0] == pytest.approx(p.max_steer) and abs(wanted[-1]) < 0.002   # capped, then closing
 def test_pivot_that_stands_the_object_up_outside_g_i_fails_so():
     # G_i 5 cm along the wall from where the box stands up (this world turns it up wherever the
     # fingers are and never carries it along)
@@ -323,18 +345,72 @@ def test_pivot_that_stands_the_object_up_outside_g_i_fails_so():
 def test_pivot_that_does_not_turn_the_object_fails_at_its_time_limit():
     world, policy, task, _ = _pivot_world(lambda theta, pressing: 0.0)
     status = _run_to(world, policy, task, "failed")
-    assert status.reason == "pivot stalled at 0 deg (time limit 5 s)"
+    # it stalls, backs off and presses again, deeper each time, until its time is up
+    assert status.reason == "pivot stalled at 0 deg after 2 presses (time limit 5 s)"
     assert world.log[-1][0] == pytest.approx(5.0, abs=0.5)
 
 
-def test_pivot_whose_object_falls_back_fails_so():
+def test_pivot_whose_object_falls_back_presses_again_deeper_and_stands_it_up():
+    from extretarget.primitives.pivot import PivotPolicy
+
+    fell = {"n": 0}
+
     def tilts(theta, pressing):
-        # up to 50 deg, then it drops back flat
+        # the first time up to 50 deg, then it drops back flat; the second time all the way
+        if fell["n"] == 0 and theta >= math.radians(50.0):
+            fell["n"] += 1
+            return 0.0
+        return min(theta + math.radians(2.0), math.radians(90.0)) if pressing else theta
+
+    seen = []
+    world, policy, task, geo = _pivot_world(tilts, record=lambda *a: seen.append(a))
+    _run_to(world, policy, task, "succeeded")
+    p = PivotPolicy()
+    n = np.asarray(task.scene.wall.normal_W, dtype=float)
+
+    def depth(th, X, P):
+        """How far the target lies into the face, less the arc's lead (as in the arc test)."""
+        du, dz = geo.arc(min(th + p.lead / geo.length, math.pi / 2)) - geo.arc(th)
+        d_W = math.cos(th) * n + math.sin(th) * np.array([0.0, 0.0, 1.0])
+        return float((P + du * n + [0.0, 0.0, dz] - X) @ d_W)
+
+    fall = next(k for k in range(1, len(seen)) if seen[k][0] < seen[k - 1][0])
+    turning = [k for k in range(1, len(seen)) if seen[k - 1][0] < seen[k][0] < math.radians(80)]
+    backed = next(k for k in range(fall, len(seen)) if (seen[k][1] - seen[k][2]) @ n > 0.005)
+    first = [depth(*seen[k]) for k in turning if k < fall]
+    second = [depth(*seen[k]) for k in turning if k > backed]
+    assert len(first) > 10 and len(second) > 10
+    # the first press `push` into the face, the second `push_step` deeper
+    assert first == pytest.approx([p.push] * len(first), abs=1e-6)
+    assert second == pytest.approx([p.push + p.push_step] * len(second), abs=1e-6)
+
+
+def test_pivot_whose_fingers_slide_up_the_face_presses_again_deeper():
+    from extretarget.primitives.pivot import PivotPolicy
+
+    p = PivotPolicy()
+    # fingers sent `push` into the face (less the arc's lead, 2 mm here) slide to their target and
+    # the object stays; `push_step` deeper, friction holds them and they turn it
+    world, policy, task, geo = _pivot_world(_turns_while_pressed, time_limit=20.0,
+                                            grips=lambda depth: depth > p.push + 0.5 * p.push_step)
+    status = _run_to(world, policy, task, "succeeded")
+    n = np.asarray(task.scene.wall.normal_W, dtype=float)
+    face = geo.face_point(task.scene.initial_pose.X)
+    # one stall on the first press, then the back-off out of the face
+    out = [(t, float((c.X_WE.translation - face) @ n)) for t, c in world.cartesian()]
+    t_press = next(t for t, o in out if o < 0.0)
+    t_back = next(t for t, o in out if t > t_press and o > 0.0)         # off the face again
+    assert t_back - t_press > p.stall_s
+    assert status.detail["tilt_deg"] >= p.stop_deg - 1e-6
+
+
+def test_pivot_whose_object_always_falls_back_stalls_after_several_presses():
+    def tilts(theta, pressing):
         return 0.0 if theta >= math.radians(50.0) else theta + math.radians(2.0)
 
     world, policy, task, _ = _pivot_world(tilts)
     status = _run_to(world, policy, task, "failed")
-    assert status.reason == "object fell back after reaching 50 deg"
+    assert status.reason.startswith("pivot stalled at") and status.detail["presses"] >= 2
 
 
 def test_pivot_without_a_wall_fails_at_once():

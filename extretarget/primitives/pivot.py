@@ -93,6 +93,12 @@ class PivotPolicy(CoroutinePolicy):
     stop_deg: float = 86.0          # stop pushing at this tilt
     steer_gain: float = 1.0         # m of target offset along the wall per m of error toward G_i
     max_steer: float = 0.01         # m, its limit: 15 N (at 2 cm, 0.5 cm: more trials ended off G_i)
+    # no 2 deg more tilt in this long: the fingers slid up the face (traced: to its top edge at
+    # 30 deg, the lift target then at the hand) or off it
+    stall_s: float = 1.5
+    backoff: float = 0.03           # m back from the face before pressing again
+    push_step: float = 0.006        # m more into the face at each new press (≈ 9 N)
+    push_max: float = 0.028
     success_deg: float = 15.0       # upright within this after settling
     settle_s: float = 1.0
 
@@ -100,7 +106,7 @@ class PivotPolicy(CoroutinePolicy):
         scene = task.scene
         if scene.wall is None:
             return Outcome(False, "pivot needs a wall (contact requirement 'wall')")
-        n, t_W = scene.wall.normal_W, scene.wall.tangent_W
+        n = scene.wall.normal_W
         c_G = task.goal.X.act(np.asarray(scene.object.center_O, dtype=float))   # G_i's centre
         X_WO = yield from observe_mean(io)
         geo = PivotGeometry.of(X_WO, scene.object.extents, scene.object.center_O, n)
@@ -109,40 +115,65 @@ class PivotPolicy(CoroutinePolicy):
         t0 = io.time()
         K = cartesian_stiffness(self.stiffness)
         q_null = task.posture
-        theta_max = 0.0
-        # Press: approach the face centre until touching (the start may be only near σ^q).
-        P = geo.face_point(X_WO)
-        yield from servo(io, pin.SE3(R_hand, P + 0.01 * n), tol=0.006, max_time=1.0, speed=0.05,
-              stiffness=K, q_null=q_null)
+        push, presses = self.push, 0
         while True:
-            X_WO = io.observe_object()
-            theta = geo.tilt(X_WO)
-            theta_max = max(theta_max, theta)
-            if theta >= math.radians(self.stop_deg):
+            presses += 1
+            lifted = yield from self.lift(io, task, geo, X_WO, push, R_hand, K, c_G, t0)
+            if lifted:
                 break
             if io.time() - t0 > task.time_limit:
-                return Outcome(False, f"pivot stalled at {math.degrees(theta):.0f} deg "
-                                      f"(time limit {task.time_limit:.0f} s)",
-                               {"tilt_deg": math.degrees(theta)})
-            if theta < math.radians(20.0) and theta_max > math.radians(45.0):
-                return Outcome(False, f"object fell back after reaching {math.degrees(theta_max):.0f} deg")
-            P = geo.face_point(X_WO)
-            dtheta = self.lead / geo.length
-            du, dz = geo.arc(min(theta + dtheta, math.pi / 2)) - geo.arc(theta)
-            d_W = X_WO.rotation @ geo.axis_O           # outward normal of the pushed face
-            steer = float((c_G - X_WO.act(geo.center_O)) @ t_W) * self.steer_gain
-            target = P + du * n + np.array([0.0, 0.0, dz]) - self.push * d_W
-            # Along the wall the target is the hand's own place plus the steering offset: a
-            # target there from the face point (off the hand by the object's yaw error) pulled the
-            # hand, and with it the object, up to 9 cm along the wall.
-            p_E = io.robot_state().X_WE.translation
-            target += (float((p_E - target) @ t_W) + min(max(steer, -self.max_steer), self.max_steer)) * t_W
-            io.command_cartesian(pin.SE3(R_hand, target), stiffness=K, q_null=q_null)
-            yield
+                tilt = math.degrees(geo.tilt(io.observe_object()))
+                return Outcome(False, f"pivot stalled at {tilt:.0f} deg after {presses} "
+                                      f"press{'es' if presses > 1 else ''} (time limit {task.time_limit:.0f} s)",
+                               {"tilt_deg": tilt, "presses": presses})
+            # The tilt stalled (the fingers slid up the face, their lift outside the friction
+            # cone, or off it) or the object fell back: back off, let the object settle, and press
+            # again at the face centre with more normal force.
+            yield from retreat(io, up=0.01, back_W=self.backoff * (X_WO.rotation @ geo.axis_O), q_null=q_null)
+            yield from hold(io, self.settle_s)
+            X_WO = yield from observe_mean(io)
+            push = min(push + self.push_step, self.push_max)
         # Withdraw up and away from the wall, then let the object settle on its own.
         yield from retreat(io, up=0.06, back_W=0.06 * n, q_null=q_null)
         yield from hold(io, self.settle_s)
         return (yield from self.judge(io, task, geo))
+
+    def lift(self, io, task: Task, geo: PivotGeometry, X_WO: pin.SE3, push: float, R_hand, K,
+             c_G, t0: float) -> Coroutine:
+        """Press on the face centre, then follow the arc up. Returns True near upright, False when
+        the tilt gained nothing for `stall_s`, the object fell back from past 45 deg, or time ran out."""
+        n, t_W = task.scene.wall.normal_W, task.scene.wall.tangent_W
+        q_null = task.posture
+        # Press: approach the face centre until touching (the start may be only near σ^q).
+        yield from servo(io, pin.SE3(R_hand, geo.face_point(X_WO) + 0.01 * n), tol=0.006,
+                         max_time=1.0, speed=0.05, stiffness=K, q_null=q_null)
+        theta_max, t_gain = geo.tilt(X_WO), io.time()
+        while True:
+            X_WO = io.observe_object()
+            theta = geo.tilt(X_WO)
+            if theta >= math.radians(self.stop_deg):
+                return True
+            if io.time() - t0 > task.time_limit:
+                return False
+            if theta > theta_max + math.radians(2.0):
+                theta_max, t_gain = theta, io.time()
+            if io.time() - t_gain > self.stall_s:
+                return False
+            if theta < math.radians(20.0) and theta_max > math.radians(45.0):
+                return False
+            P = geo.face_point(X_WO)
+            p_E = io.robot_state().X_WE.translation
+            dtheta = self.lead / geo.length
+            du, dz = geo.arc(min(theta + dtheta, math.pi / 2)) - geo.arc(theta)
+            d_W = X_WO.rotation @ geo.axis_O           # outward normal of the pushed face
+            steer = float((c_G - X_WO.act(geo.center_O)) @ t_W) * self.steer_gain
+            target = P + du * n + np.array([0.0, 0.0, dz]) - push * d_W
+            # Along the wall the target is the hand's own place plus the steering offset: a
+            # target there from the face point (off the hand by the object's yaw error) pulled the
+            # hand, and with it the object, up to 9 cm along the wall.
+            target += (float((p_E - target) @ t_W) + min(max(steer, -self.max_steer), self.max_steer)) * t_W
+            io.command_cartesian(pin.SE3(R_hand, target), stiffness=K, q_null=q_null)
+            yield
 
     def judge(self, io, task: Task, geo: PivotGeometry) -> Coroutine:
         X_WO = yield from observe_mean(io)
