@@ -84,5 +84,15 @@ def cartesian_stiffness(translational: float = float(CARTESIAN_STIFFNESS[0]),
 DESCENT_SPEED = 0.1
 NEAR_GROUND = 0.06
 
+#: A descent beside a fixture (`base.descend`): within FIXTURE_MARGIN (m) of the wall or an obstacle,
+#: by the scene's model of them, the hand comes down at FIXTURE_SPEED (m/s) and stops where it no
+#: longer follows its line by BLOCKED_LAG (m; ~9 N at the Cartesian stiffness). The model's fixtures
+#: may stand 2 cm off (twice the realistic wall error): the hand body came down 12 mm from a believed
+#: wall at 0.14 m/s onto the true one, 1.9 cm nearer, at 145 N in one tick; so, it stopped on the
+#: wall's top at 11 N (0.02 m/s) and 13 N (0.04 m/s).
+FIXTURE_MARGIN = 0.03
+FIXTURE_SPEED = 0.04
+BLOCKED_LAG = 0.006
+
 #: Nm/rad, the posture (null-space) stiffness: the authors' kp_null = 10.
 POSTURE_STIFFNESS = 10.0

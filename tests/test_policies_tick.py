@@ -958,6 +958,48 @@ def test_servo_comes_down_to_near_the_ground_at_the_descent_speed(z_to, slowed):
     assert (rate <= 1.5 * DESCENT_SPEED + 1e-9) == slowed
 
 
+@pytest.mark.parametrize("wall_nearer", [0.0, 0.02])
+def test_descend_beside_a_wall_slows_past_its_top_and_stops_where_the_hand_is_blocked(wall_nearer):
+    """Down beside a wall to 15 mm from it: fast while more than FIXTURE_MARGIN from it, at
+    FIXTURE_SPEED past its top; a true wall 2 cm nearer than the scene's holds the hand up on its
+    top (this world stops the TCP there), and the descent stops as soon as the hand lags its line."""
+    from extretarget.hardware import BLOCKED_LAG, FIXTURE_MARGIN, FIXTURE_SPEED
+    from extretarget.primitives.hand_clearance import HandClearance
+
+    scene = _scene("cracker", CRACKER_FLAT, WALL)
+    clear = HandClearance(scene)
+    p = np.array([0.70, 0.0, 0.03])
+    p[0] += clear.distance(pin.SE3(DOWN, p)) - 0.015         # beside the wall, 15 mm from it
+    X_to = pin.SE3(DOWN, p)
+    start = pin.SE3(DOWN, p + [0.0, 0.0, 0.22])
+    # where this world's true wall (shifted toward the hand) first touches the hand on the way down
+    true = HandClearance(_scene("cracker", CRACKER_FLAT, {**WALL, "x": WALL["x"] - wall_nearer}))
+    z_stop = max((z for z in np.arange(0.25, 0.0, -0.001)
+                  if true.distance(pin.SE3(DOWN, np.append(p[:2], z))) < 0.0), default=-1.0)
+
+    def script(w: FakeWorld):
+        w.X_WE.translation[2] = max(w.X_WE.translation[2], z_stop)
+
+    world = FakeWorld(start, _pose([0.5, 0.0, 0.03]), script=script)
+    got = {}
+
+    def descent(io):
+        got["down"] = yield from base.descend(io, X_to, clear)
+
+    _run_to(world, MotionPolicy(descent), None, "succeeded")
+    z = np.array([c.X_WE.translation[2] for _, c in world.cartesian()])
+    near = np.array([clear.distance(c.X_WE) < FIXTURE_MARGIN for _, c in world.cartesian()])
+    rate = -np.diff(z) / DT
+    assert near.any() and np.max(rate[near[1:]]) <= FIXTURE_SPEED * 1.001
+    assert np.max(rate[~near[1:]]) > 2 * FIXTURE_SPEED         # fast where the wall is far
+    if wall_nearer:
+        assert z_stop > p[2] and got["down"] is False
+        assert world.X_WE.translation[2] == pytest.approx(z_stop)
+        assert z.min() > z_stop - BLOCKED_LAG - FIXTURE_SPEED * DT - 1e-9   # the line stopped at once
+    else:
+        assert z_stop < 0.0 and got["down"] is True and z[-1] == pytest.approx(p[2])
+
+
 def _frames_world(offsets):
     """The object observed at a new pose every tick: G_i's centre plus each offset (m, along x)."""
     it = iter(offsets)

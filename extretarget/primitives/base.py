@@ -13,7 +13,8 @@ import pinocchio as pin
 
 from .. import geometry
 from ..formats import GoalBall, Scene
-from ..hardware import CARTESIAN_STIFFNESS, DESCENT_SPEED, GRIP_FORCE, MAX_WIDTH, NEAR_GROUND
+from ..hardware import (BLOCKED_LAG, CARTESIAN_STIFFNESS, DESCENT_SPEED, FIXTURE_MARGIN, FIXTURE_SPEED,
+                        GRIP_FORCE, MAX_WIDTH, NEAR_GROUND)
 from ..robot import arm_kinematics
 from .hand_clearance import HandClearance
 from .policy import Coroutine, Outcome, Policy, PrimitiveFailed  # noqa: F401  (re-exported)
@@ -148,6 +149,38 @@ def servo(io, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
             return True
         if t > duration + max_time:
             return False
+
+
+def descend(io, X_to: pin.SE3, clear: HandClearance, *, q_null=None) -> Coroutine:
+    """Down the straight line to X_to, as `servo` does, except where the hand passes a fixture's top
+    within FIXTURE_MARGIN (by the scene's model of it): from a centimetre short of there (reached at
+    DESCENT_SPEED) until the hand is beside the fixture (its clearance stops falling), at
+    FIXTURE_SPEED, stopping where the hand stops following the line (BLOCKED_LAG above it: it rests
+    on a fixture that stands nearer than modelled). Returns whether it got down."""
+    X0 = io.robot_state().X_WE
+    n = max(1, math.ceil(float(np.linalg.norm(X_to.translation - X0.translation)) / 0.01))
+    line = [pin.SE3.Interpolate(X0, X_to, k / n) for k in range(n + 1)]
+    ds = [clear.distance(X) for X in line]
+    near = next((k for k in range(n + 1) if ds[k] < FIXTURE_MARGIN), None)
+    if near is not None:
+        past = next(k for k in range(near, n + 1) if ds[k] <= min(ds[k:]) + 0.002)
+        if near > 1:
+            # a centimetre short: the impedance overshoots the line's end by ~1 cm at this speed
+            yield from servo(io, line[near - 1], tol=0.008, speed=DESCENT_SPEED, max_time=0.3, q_null=q_null)
+        X_a, X_b = io.robot_state().X_WE, line[min(past + 1, n)]
+        ticks = max(1, math.ceil(float(np.linalg.norm(X_b.translation - X_a.translation))
+                                 / (FIXTURE_SPEED * io.control_dt)))
+        for k in range(1, ticks + 1):
+            X = pin.SE3.Interpolate(X_a, X_b, k / ticks)
+            io.command_cartesian(X, q_null=q_null)
+            yield
+            X_WE = io.robot_state().X_WE
+            if X_WE.translation[2] - X.translation[2] > BLOCKED_LAG:
+                io.command_cartesian(X_WE, q_null=q_null)       # rest where it stopped
+                yield
+                return False
+    yield from servo(io, X_to, tol=0.008, speed=0.3, max_time=0.3, q_null=q_null)
+    return True
 
 
 def hold(io, seconds: float) -> Coroutine:

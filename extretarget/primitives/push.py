@@ -42,7 +42,7 @@ from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness, in_reach
 from ..robot import operating_limits
 from .pull import PullPolicy
 from .hand_clearance import HandClearance
-from .base import (PoseFilter, Primitive, Progress, Task, confirmed_in, hand_down, move_joints,
+from .base import (PoseFilter, Primitive, Progress, Task, confirmed_in, descend, hand_down, move_joints,
                    nearest_hand_yaw, observe_mean, retreat, servo, settled_in, top_height)
 from .policy import Coroutine, CoroutinePolicy, Outcome
 
@@ -345,7 +345,8 @@ class PushPolicy(CoroutinePolicy):
         high = yield from self._traverse(io, task, X, R, pre.translation[:2], high)
         if not (yield from self._clear_descent(io, pin.SE3(R, np.append(pre.translation[:2], high)), pre)):
             return False
-        yield from servo(io, pre, tol=0.008, speed=0.3, max_time=0.3, q_null=self._posture)
+        if not (yield from descend(io, pre, self._clear, q_null=self._posture)):
+            return False
         yield from servo(io, pin.SE3(R, np.append(p_c + 0.005 * f["n"], z)), tol=0.006, speed=0.1,
               max_time=0.2, q_null=self._posture)
         # Blocked: the fingers (or the hand above them) came to rest on the wall or an obstacle
