@@ -689,6 +689,21 @@ def test_designed_push_sends_no_target_within_push_clearance_of_a_fixture(guard_
     assert min(clear.distance(c.X_WE) for _, c in world.cartesian()) >= policy.push_clearance
 
 
+@pytest.mark.parametrize("y_goal, centred", [(0.005, True), (0.035, False)])
+def test_designed_push_steers_for_a_miss_at_g_i_not_for_a_heading_within_its_slack(y_goal, centred):
+    """G_i 20 cm ahead and 5 mm aside (heading 1.4 deg; the miss there, 5 mm, within half the
+    push's stopping margin, 7 mm): the fingers come down at the face centre. 3.5 cm aside (10 deg):
+    they come down off centre, to turn the object toward G_i."""
+    from extretarget.primitives.push import PushPolicy
+
+    scene = _scene("cracker", {"xyz": [0.45, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
+    task = Task(goal=_goal([0.65, y_goal, 0.03]), scene=scene, time_limit=3.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=_pusher())
+    world.run(PushPolicy(), task)
+    first = next(c.X_WE.translation for _, c in world.cartesian() if abs(c.X_WE.translation[2] - 0.03) < 1e-9)
+    assert (abs(first[1]) < 1e-6) == centred, first
+
+
 def test_designed_push_that_cannot_move_the_object_fails_at_its_time_limit():
     from extretarget.primitives.push import PushPolicy
 

@@ -158,7 +158,12 @@ class PushPolicy(CoroutinePolicy):
             z = max(0.5 * f["h"], 0.02)
             n = f["n"]
             heading = math.atan2(-_cross2(n, u), -float(n.dot(u))) if u is not None else 0.0
-            turn_by = yaw_err if near else self._steer(heading, yaw_err, goal)
+            # Steer for a miss at G_i, not for heading noise: a heading whose miss there (dist sin h)
+            # stays within half the stopping margin needs no turn (4-12 cm from G_i tracker noise
+            # flipped the wanted contact offset end to end, each flip a 2-4 s re-contact: 20 in 60 s).
+            slack = math.asin(min(1.0, 0.5 * self.margin * goal.pos_tol / max(dist, 1e-6)))
+            turn_by = yaw_err if near else self._steer(math.copysign(max(abs(heading) - slack, 0.0), heading),
+                                                       yaw_err, goal)
             s_want = self._turning_offset(f, turn_by)
             # Far from G_i the contact point stays fixed on the face (sliding the fingers along a
             # face drags the object sideways, off course); a clearly different offset is a new
