@@ -15,7 +15,8 @@ follow the face instead of a fixed path (the feasibility probe: a fixed-path arc
 loop succeeds). The object's centre is steered along the wall toward G_i's meanwhile: along the
 wall tangent the target is the hand's own place plus the remaining error (capped; the fingers'
 friction on the face carries the object with them), since the stood pose's place along the wall is
-wherever the pivot leaves it. It stops near vertical, retreats and lets the object settle; success
+wherever the pivot leaves it. A lift whose tilt stalls (the fingers slid up the face) or whose object
+falls back is pressed again, deeper. It stops near vertical, retreats and lets the object settle; success
 = the object upright (within 15 deg), resting against the wall, and inside G_i's ε-ball, as for
 every other primitive: a pivot that ends a task must leave the object where the task wants it.
 """
@@ -107,18 +108,15 @@ class PivotPolicy(CoroutinePolicy):
         if scene.wall is None:
             return Outcome(False, "pivot needs a wall (contact requirement 'wall')")
         n = scene.wall.normal_W
-        c_G = task.goal.X.act(np.asarray(scene.object.center_O, dtype=float))   # G_i's centre
         X_WO = yield from observe_mean(io)
         geo = PivotGeometry.of(X_WO, scene.object.extents, scene.object.center_O, n)
-        R_hand = hand_down(-n)
         io.command_gripper(0.0, GRIP_FORCE)
         t0 = io.time()
-        K = cartesian_stiffness(self.stiffness)
         q_null = task.posture
         push, presses = self.push, 0
         while True:
             presses += 1
-            lifted = yield from self.lift(io, task, geo, X_WO, push, R_hand, K, c_G, t0)
+            lifted = yield from self.lift(io, task, geo, X_WO, push, t0)
             if lifted:
                 break
             if io.time() - t0 > task.time_limit:
@@ -138,11 +136,13 @@ class PivotPolicy(CoroutinePolicy):
         yield from hold(io, self.settle_s)
         return (yield from self.judge(io, task, geo))
 
-    def lift(self, io, task: Task, geo: PivotGeometry, X_WO: pin.SE3, push: float, R_hand, K,
-             c_G, t0: float) -> Coroutine:
+    def lift(self, io, task: Task, geo: PivotGeometry, X_WO: pin.SE3, push: float, t0: float) -> Coroutine:
         """Press on the face centre, then follow the arc up. Returns True near upright, False when
         the tilt gained nothing for `stall_s`, the object fell back from past 45 deg, or time ran out."""
         n, t_W = task.scene.wall.normal_W, task.scene.wall.tangent_W
+        c_G = task.goal.X.act(np.asarray(task.scene.object.center_O, dtype=float))   # G_i's centre
+        R_hand = hand_down(-n)
+        K = cartesian_stiffness(self.stiffness)
         q_null = task.posture
         # Press: approach the face centre until touching (the start may be only near σ^q).
         yield from servo(io, pin.SE3(R_hand, geo.face_point(X_WO) + 0.01 * n), tol=0.006,
