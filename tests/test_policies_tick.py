@@ -113,15 +113,21 @@ BOX = {"name": "tickbox", "box": [0.05, 0.15, 0.06], "mass": 0.3}     # graspabl
 
 
 # ----------------------------------------------------------------------------------------- grasp
-def _grasp_world(holds: bool, stops_on_object: bool = True):
+def _grasp_world(holds: bool, stops_on_object: bool = True, box=BOX, x: float = 0.5, wall=None,
+                 z_floor: float = -1.0):
+    """`box` (5 cm across x) resting at x (beside `wall`, if given); the TCP is held at or above
+    `z_floor` (a fixture the hand rests on)."""
     from extretarget.primitives.grasp import GraspPolicy
 
-    X_WO = _pose([0.5, 0.0, 0.03])
-    world = FakeWorld(pin.SE3(DOWN, np.array([0.5, 0.0, 0.30])), X_WO, width=0.08)
+    top = box["box"][2]
+    X_WO = _pose([x, 0.0, 0.5 * top])
+    world = FakeWorld(pin.SE3(DOWN, np.array([x, 0.0, 0.30])), X_WO, width=0.08)
     held = {}
 
     def script(w: FakeWorld):
-        near = np.linalg.norm(w.X_WE.translation[:2] - X_WO.translation[:2]) < 0.01 and w.X_WE.translation[2] < 0.05
+        w.X_WE.translation[2] = max(w.X_WE.translation[2], z_floor)
+        near = (np.linalg.norm(w.X_WE.translation[:2] - X_WO.translation[:2]) < 0.01
+                and w.X_WE.translation[2] < top - 0.01)
         # fingers around the object stop on its 5 cm; elsewhere they close on air
         w.grip_stop = 0.05 if (near and stops_on_object) else None
         if holds and w.width >= 0.049 and w.grip_stop is not None and "X_EO" not in held:
@@ -130,8 +136,8 @@ def _grasp_world(holds: bool, stops_on_object: bool = True):
             w.X_WO = w.X_WE * held["X_EO"]          # carried with the hand
 
     world.script = script
-    scene = _scene(BOX, {"xyz": [0.5, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
-    task = Task(goal=_goal([0.5, 0.0, 0.08]), scene=scene, robot_q=np.r_[HOME, 0.062], time_limit=15.0)
+    scene = _scene(box, {"xyz": [x, 0.0, 0.5 * top], "rpy_deg": [0, 0, 0]}, wall=wall)
+    task = Task(goal=_goal([x, 0.0, 0.5 * top + 0.05]), scene=scene, robot_q=np.r_[HOME, 0.062], time_limit=15.0)
     return world, GraspPolicy(), task
 
 
@@ -190,6 +196,38 @@ def test_grasp_opens_hovers_descends_closes_and_lifts_then_succeeds():
 def test_grasp_that_does_not_hold_the_object_fails_with_why(stops_on_object, reason):
     world, policy, task = _grasp_world(holds=False, stops_on_object=stops_on_object)
     assert _run_to(world, policy, task, "failed").reason == reason
+
+
+@pytest.mark.parametrize("wall_nearer", [0.0, 0.02])
+def test_grasp_beside_a_wall_stops_its_descent_where_an_open_finger_rests_on_the_true_wall(wall_nearer):
+    """A 12 cm box 3.8 cm from a 10 cm wall: the open hand comes down beside it and grasps. A
+    true wall 2 cm nearer than the scene's holds the wall-side finger up on its top (this world
+    stops the TCP there): the descent stops as soon as the hand lags its line, the fingers never
+    close, the hand lifts off, and the grasp fails naming its contact requirement."""
+    from extretarget.hardware import BLOCKED_LAG, FIXTURE_SPEED
+    from extretarget.primitives.grasp import grasp_pose
+    from extretarget.primitives.hand_clearance import HandClearance
+
+    box = {"name": "tallbox", "box": [0.05, 0.15, 0.12], "mass": 0.3}
+    x = WALL["x"] - 0.063                   # the box face 3.8 cm off the wall
+    pose = {"xyz": [x, 0.0, 0.06], "rpy_deg": [0, 0, 0]}
+    true = HandClearance(_scene(box, pose, {**WALL, "x": WALL["x"] - wall_nearer}), width=0.062)
+    R = grasp_pose(_scene(box, pose).initial_pose.X, _scene(box, pose).object, None, DOWN).X_WE.rotation
+    z_stop = max((z for z in np.arange(0.25, 0.0, -0.001) if true.distance(pin.SE3(R, np.array([x, 0.0, z]))) < 0.0),
+                 default=-1.0)
+    world, policy, task = _grasp_world(holds=True, box=box, x=x, wall=WALL, z_floor=z_stop)
+    if not wall_nearer:
+        assert z_stop < 0.085               # below the grasp height (TCP 8.5 cm)
+        _run_to(world, policy, task, "succeeded")
+        return
+    assert z_stop > 0.085
+    status = _run_to(world, policy, task, "failed")
+    assert status.reason == ("grasp: an open finger came down on a fixture above the grasp height "
+                             "(contact requirement 'grasp')")
+    z = np.array([c.X_WE.translation[2] for _, c in world.cartesian()])
+    assert z.min() > z_stop - BLOCKED_LAG - FIXTURE_SPEED * DT - 1e-9      # no press into the wall
+    assert all(w > 0.0 for _, w, _ in world.grippers())                      # never closed
+    assert world.X_WE.translation[2] > z_stop + 0.03                         # lifted off
 
 
 def test_grasp_of_an_object_too_wide_to_grasp_fails_before_moving():
@@ -599,6 +637,32 @@ def test_pull_presses_where_the_hand_keeps_clear_of_a_wall_behind_the_trailing_s
     assert first_press.translation[0] < 0.5 + 0.079 - 0.015 - 0.002      # nearer the centre
     deepest = pin.SE3(first_press.rotation, np.append(first_press.translation[:2], 0.06 - 0.04))
     assert HandClearance(scene).distance(deepest) >= policy.press_room
+
+
+def test_pull_presses_behind_the_centre_where_the_object_shows_the_wall_farther_than_believed():
+    """An object reaching 7 mm into the believed wall stands against a wall behind it: the fingers
+    press where the hand keeps `press_room` from the wall at the object's trailing face, nearer
+    that face than the believed wall lets them (a standing box pressed about its centre tipped
+    over its leading edge, again and again)."""
+    from dataclasses import replace
+
+    from extretarget.primitives.hand_clearance import HandClearance
+
+    def first_press(wall_x):
+        world, policy, task = _pull_world(drags=True)
+        scene = _scene("cracker", CRACKER_FLAT, wall={"x": face})
+        # the scene file cannot put the wall inside the object; a believed one can be
+        task = replace(task, scene=scene.model_copy(update={"wall": scene.wall.model_copy(update={"x": wall_x})}))
+        world.X_WE = pin.SE3(DOWN, np.array([0.5, 0.0, 0.06 + 0.005]))    # over the centre
+        assert _run_to(world, policy, task, "succeeded").detail["pos_err"] < 0.02
+        return next(c.X_WE for _, c in world.cartesian() if c.X_WE.translation[2] < 0.06), policy, task.scene
+
+    face = 0.5 + 0.079                      # the trailing face
+    believed_inside, policy, scene = first_press(face - 0.007)
+    at_face, _, _ = first_press(face)
+    assert believed_inside.translation[:2] == pytest.approx(at_face.translation[:2], abs=1e-9)
+    deepest = pin.SE3(believed_inside.rotation, np.append(believed_inside.translation[:2], 0.06 - 0.04))
+    assert HandClearance(scene).distance(deepest) < policy.press_room      # the believed wall refuses it
 
 
 def test_pull_without_a_touch_fails_for_the_top_contact():

@@ -151,12 +151,14 @@ def servo(io, X_target: pin.SE3, *, tol: float = 0.005, max_time: float = 3.0,
             return False
 
 
-def descend(io, X_to: pin.SE3, clear: HandClearance, *, q_null=None) -> Coroutine:
-    """Down the straight line to X_to, as `servo` does, except where the hand passes a fixture's top
-    within FIXTURE_MARGIN (by the scene's model of it): from a centimetre short of there (reached at
-    DESCENT_SPEED) until the hand is beside the fixture (its clearance stops falling), at
-    FIXTURE_SPEED, stopping where the hand stops following the line (BLOCKED_LAG above it: it rests
-    on a fixture that stands nearer than modelled). Returns whether it got down."""
+def descend(io, X_to: pin.SE3, clear: HandClearance, *, q_null=None, speed: float = 0.3, tol: float = 0.008,
+            max_time: float = 0.3) -> Coroutine:
+    """Down the straight line to X_to, as `servo` does (at `speed`, within `tol` in `max_time`),
+    except where the hand passes a fixture's top within FIXTURE_MARGIN (by the scene's model of it):
+    from a centimetre short of there (reached at DESCENT_SPEED at most) until the hand is beside
+    the fixture (its clearance stops falling), at FIXTURE_SPEED, stopping where the hand stops
+    following the line (BLOCKED_LAG above it: it rests on a fixture that stands nearer than
+    modelled). Returns whether it got down."""
     X0 = io.robot_state().X_WE
     n = max(1, math.ceil(float(np.linalg.norm(X_to.translation - X0.translation)) / 0.01))
     line = [pin.SE3.Interpolate(X0, X_to, k / n) for k in range(n + 1)]
@@ -166,7 +168,8 @@ def descend(io, X_to: pin.SE3, clear: HandClearance, *, q_null=None) -> Coroutin
         past = next(k for k in range(near, n + 1) if ds[k] <= min(ds[k:]) + 0.002)
         if near > 1:
             # a centimetre short: the impedance overshoots the line's end by ~1 cm at this speed
-            yield from servo(io, line[near - 1], tol=0.008, speed=DESCENT_SPEED, max_time=0.3, q_null=q_null)
+            yield from servo(io, line[near - 1], tol=0.008, speed=min(speed, DESCENT_SPEED), max_time=0.3,
+                             q_null=q_null)
         X_a, X_b = io.robot_state().X_WE, line[min(past + 1, n)]
         ticks = max(1, math.ceil(float(np.linalg.norm(X_b.translation - X_a.translation))
                                  / (FIXTURE_SPEED * io.control_dt)))
@@ -179,7 +182,7 @@ def descend(io, X_to: pin.SE3, clear: HandClearance, *, q_null=None) -> Coroutin
                 io.command_cartesian(X_WE, q_null=q_null)       # rest where it stopped
                 yield
                 return False
-    yield from servo(io, X_to, tol=0.008, speed=0.3, max_time=0.3, q_null=q_null)
+    yield from servo(io, X_to, tol=tol, speed=speed, max_time=max_time, q_null=q_null)
     return True
 
 

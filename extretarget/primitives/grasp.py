@@ -4,7 +4,8 @@ Controller (designed, closed loop on the observed object pose, Cartesian impedan
 observed pose it finds the object's horizontal axes and closes across the shorter one, hand
 pointing down, fingertips `depth` below the top face (kept above the wall top when the object
 stands against the wall, so the wall-side finger passes over the wall). It opens, hovers, descends
-while re-centring on the observed top face, closes with a set force, and lifts. Success is
+while re-centring on the observed top face (slowly past a fixture's top, stopping where a finger
+rests on one), closes with a set force, and lifts. Success is
 verified, never assumed: the fingers must stop on the object (width close to the object's extent,
 not closed on air) and the object must rise with the hand.
 """
@@ -18,8 +19,8 @@ import pinocchio as pin
 
 from .. import geometry
 from ..hardware import GRIP_FORCE
-from .base import (MAX_WIDTH, Primitive, Task, gripper_to, hand_down, hold, nearest_hand_yaw,
-                   observe_mean, servo)
+from .base import (MAX_WIDTH, Primitive, Task, descend, gripper_to, hand_down, hold, nearest_hand_yaw,
+                   observe_mean, retreat, servo)
 from .hand_clearance import HandClearance
 from .policy import Coroutine, CoroutinePolicy, Outcome
 
@@ -104,6 +105,8 @@ class GraspPolicy(CoroutinePolicy):
             g = grasp_pose(X_WO, obj, wall, io.robot_state().X_WE.rotation, self.depth)
             # the hand body's hulls: the finger rule above has the fingers' real stepped shape
             clear = HandClearance(task.scene, width=g.open_width, links=("hand",))
+            # the open hand and fingers, for the descent past a fixture's top
+            passing = HandClearance(task.scene, width=g.open_width)
             g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth, clear, self.clearance)
         except ValueError as e:
             return Outcome(False, str(e))
@@ -118,8 +121,13 @@ class GraspPolicy(CoroutinePolicy):
                 g = grasp_pose(X_WO, obj, wall, g.X_WE.rotation, self.depth, clear, self.clearance)
             except ValueError as e:
                 return Outcome(False, str(e))
-            yield from servo(io, pin.SE3(g.X_WE.rotation, g.X_WE.translation + [0.0, 0.0, z_off]),
-                  tol=0.004, speed=0.08, max_time=1.0, q_null=task.posture)
+            # Slowly past a wall or obstacle top, and no further where a finger rests on it: a wall
+            # 2 cm nearer than believed took an open finger at 261 N.
+            if not (yield from descend(io, pin.SE3(g.X_WE.rotation, g.X_WE.translation + [0.0, 0.0, z_off]),
+                                       passing, q_null=task.posture, speed=0.08, tol=0.004, max_time=1.0)):
+                yield from retreat(io, up=0.04, q_null=task.posture)
+                return Outcome(False, "grasp: an open finger came down on a fixture above the grasp height "
+                                      "(contact requirement 'grasp')")
         z0 = (yield from observe_mean(io, 0.15)).translation[2]
         width = yield from gripper_to(io, 0.0, self.force)
         detail = {"width_m": width, "extent_m": g.extent}

@@ -14,7 +14,9 @@ G_i meanwhile stays put (the pull fails), one that went on is pressed anew over 
 side. A tall standing box dragged by its top tips over its leading bottom edge where ground
 friction times its height outweighs the lever of press and weight: when the observed box tips
 `tip_deg`, the drag lets go until it rocks back, then the fingers press again `regrip_back` nearer
-the trailing edge (`regrip`). The press is set by the impedance offset, not
+the trailing edge (`regrip`). Pulled off a wall, the hand's clearance from the wall sets how near
+the trailing edge the fingers press; an object reaching into the believed wall shows the true one
+behind it, and the clearances are taken from there. The press is set by the impedance offset, not
 by `contact_force`: a Franka's wrench estimate is biased and noisy at these forces. The drag
 is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
 remaining yaw error (the pressed patch carries the object's yaw). A G_i against the wall is where
@@ -82,7 +84,7 @@ class PullPolicy(CoroutinePolicy):
     def run(self, io, task: Task) -> Coroutine:
         K = cartesian_stiffness(self.stiffness, self.rot_stiffness)
         io.command_gripper(0.0)
-        self._clear = HandClearance(task.scene)
+        self._clear, self._wall_shift = HandClearance(task.scene), 0.0
         self._wall = None if task.scene.wall is None else SensedWall(task.scene.wall)
         self._deadline = None               # set by the first press: the time limit counts the drags
         for attempt in range(1 + self.retries):
@@ -98,6 +100,7 @@ class PullPolicy(CoroutinePolicy):
         above it, for a new press; False (not moving across) where the hand would pass closer than
         `clearance` to a fixture."""
         X = yield from observe_mean(io, 0.3)
+        self._wall_behind(task, X)
         top = top_height(X, task.scene.object)
         tcp = io.robot_state().X_WE
         p = self._trailing(task, X, X.act(np.asarray(task.scene.object.center_O, dtype=float)), tcp.rotation)
@@ -115,7 +118,8 @@ class PullPolicy(CoroutinePolicy):
         the top face, or the object ended outside G_i once let go)."""
         goal = task.goal if self._wall is None else self._wall.goal_at(task.goal, task.scene)
         X_G = goal.X
-        X = io.observe_object()
+        X = yield from observe_mean(io, 0.2)
+        self._wall_behind(task, X)
         top = top_height(X, task.scene.object)
         tcp = io.robot_state().X_WE
         # Press on the trailing side of the top face: a box dragged by its top tips over its leading
@@ -202,6 +206,7 @@ class PullPolicy(CoroutinePolicy):
                 if regrips < self.regrips:      # press again nearer the trailing edge
                     regrips += 1
                     X_now = yield from observe_mean(io, 0.2)
+                    self._wall_behind(task, X_now)
                     p = self._behind(task, X_now, io.robot_state().X_WE.translation, e / max(dist, 1e-6),
                                      self.regrip_back)
                     z = yield from self.regrip(io, task, p, K)
@@ -266,6 +271,22 @@ class PullPolicy(CoroutinePolicy):
             return Outcome(False, f"pull ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i",
                            {"pos_err": pos, "rot_err_deg": rot}), True
         return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot}), False
+
+    def _wall_behind(self, task: Task, X_WO: pin.SE3) -> None:
+        """The hand's clearances from the wall where the object at X_WO (a mean of tracker poses)
+        shows it to be, if that is farther than believed: an object reaching into the believed wall
+        stands against a wall behind it. (A standing box pulled off a wall tips unless pressed
+        behind its centre; a wall believed 7 mm nearer than true kept the fingers on the centre.)"""
+        wall = task.scene.wall
+        if wall is None:
+            return
+        inside = round(-float(task.scene.wall_clearance(X_WO)), 3)     # mm: no rebuild on noise
+        if inside <= self._wall_shift:
+            return
+        self._wall_shift = inside
+        n = wall.normal_W
+        moved = wall.model_copy(update={"x": wall.x - inside * n[0], "y": wall.y - inside * n[1]})
+        self._clear = HandClearance(task.scene.model_copy(update={"wall": moved}))
 
     def _near_fixture(self, dist: float) -> Outcome:
         """The hand came within `clearance` of a fixture, or its next target would: the drag ends
