@@ -828,6 +828,47 @@ def test_learned_push_sends_no_target_closer_than_its_clearance_to_a_fixture():
     assert max(X.translation[0] for X in at_push) > 0.45 - 0.079          # it did push the object
 
 
+def test_learned_push_keeps_no_lead_that_takes_the_hand_within_its_clearance_of_a_fixture():
+    """The TCP lags its targets (this world moves it a tenth of the way each tick). The network
+    drives the hand up to a sill, then along it, then diagonally toward it: a new command keeps the
+    old target's lead along the new velocity, and that lead would put the target nearer the sill
+    than the clearance; it is not sent."""
+    from extretarget.primitives.hand_clearance import HandClearance
+    from extretarget.primitives.push_learned import LearnedPushPolicy
+    from extretarget.primitives.push_policy import PushNetwork
+
+    class Scripted(PushNetwork):
+        def __init__(self):
+            base = _constant_network([0.0, 0.0])
+            super().__init__({"W0": base.W[0], "b0": base.b[0], "W1": base.W[1], "b1": base.b[1]},
+                             base.mean, np.zeros_like(base.mean))
+            self.calls = 0
+
+        def __call__(self, obs):
+            self.calls += 1
+            return np.array([1.0, 0.0] if self.calls <= 20 else [0.0, 1.0] if self.calls <= 25 else [0.7, 0.7])
+
+    scene = Scene.model_validate({"name": "tick", "object": "cracker",
+                                  "initial_pose": {"xyz": [0.45, 0.0, 0.03], "rpy_deg": [0, 0, 0]},
+                                  "obstacles": [{"name": "sill", "xy": [0.52, 0.0], "size": [0.02, 0.4, 0.03]}]})
+    task = Task(goal=_goal([0.66, 0.0, 0.03]), scene=scene, time_limit=4.0)
+    push, last = _pusher(), {"p": np.array([0.45, 0.0, 0.25])}
+
+    def script(w: FakeWorld):
+        if w.X_WE.translation[2] < 0.06:
+            w.X_WE.translation[:] = last["p"] + (w.X_WE.translation - last["p"]) / 10.0
+        last["p"] = w.X_WE.translation.copy()
+        push(w)
+
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=script)
+    network = Scripted()
+    world.run(LearnedPushPolicy(network), task)
+    assert network.calls > 30
+    clear = HandClearance(scene)
+    at_push = [c.X_WE for _, c in world.cartesian() if abs(c.X_WE.translation[2] - 0.03) < 0.005]
+    assert at_push and min(clear.distance(X) for X in at_push) >= 0.008
+
+
 def test_learned_push_whose_network_pushes_away_fails_at_its_time_limit():
     from extretarget.primitives.push_learned import LearnedPushPolicy
 

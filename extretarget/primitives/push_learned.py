@@ -285,23 +285,29 @@ class ArmPusher:
         # along the new velocity (a stale lead would carry the TCP on after a stop, up to the leash).
         speed = float(np.linalg.norm(v))
         lead = max(float((self.target[:2] - tcp[:2]) @ v) / speed, 0.0) if speed > 1e-9 else 0.0
-        self.target[:2] = tcp[:2] + (lead / speed * v if speed > 1e-9 else 0.0)
+        kept = tcp.copy()
+        kept[2] = self.target[2]
+        kept[:2] += lead / speed * v if speed > 1e-9 else 0.0
+        # the kept lead is a new target too: one kept toward an obstacle was sent 3 mm inside it (94 N)
+        self.target = self._guarded(kept, np.append(tcp[:2], self.target[2]))
         for _ in range(self.ticks):
             tcp = b.robot_state().X_WE.translation
-            before = self.target.copy()
-            self.target[:2] += v * b.control_dt
-            ahead = self.target[:2] - tcp[:2]
+            p = self.target.copy()
+            p[:2] += v * b.control_dt
+            ahead = p[:2] - tcp[:2]
             n = float(np.linalg.norm(ahead))
             if n > self.leash:
-                self.target[:2] = tcp[:2] + ahead * (self.leash / n)
-            # No command that takes the hand closer to a fixture once within `clearance` of it: the
-            # target stays (a push that cannot go on stalls and restarts); the network's actions
-            # pressed fingers on obstacles at 20-50 N.
-            d = self.clear.distance(pin.SE3(self.R, self.target))
-            if d < self.clearance and d < self.clear.distance(pin.SE3(self.R, before)):
-                self.target = before
+                p[:2] = tcp[:2] + ahead * (self.leash / n)
+            self.target = self._guarded(p, self.target)
             b.command_cartesian(pin.SE3(self.R, self.target), stiffness=self.K, q_null=self.posture)
             yield
+
+    def _guarded(self, p: np.ndarray, before: np.ndarray) -> np.ndarray:
+        """The target p, or `before` where p is within `clearance` of a fixture and closer to it
+        than `before` (a push that cannot go on stalls and restarts): the network's actions pressed
+        fingers on obstacles at 20-50 N."""
+        d = self.clear.distance(pin.SE3(self.R, p))
+        return before if d < self.clearance and d < self.clear.distance(pin.SE3(self.R, before)) else p
 
     def hold_still(self, seconds: float) -> Coroutine:
         """Hold the TCP where it is (the velocity target stays where it was)."""
