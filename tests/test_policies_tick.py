@@ -665,6 +665,56 @@ def test_pull_presses_behind_the_centre_where_the_object_shows_the_wall_farther_
     assert HandClearance(scene).distance(deepest) < policy.press_room      # the believed wall refuses it
 
 
+def test_pull_turns_slowly_beside_a_wall_and_not_on_where_the_hand_is_held():
+    """G_i 10 deg turned from the object (which this world never turns), the wall 1.6 cm behind
+    the trailing side: within FIXTURE_MARGIN of the wall the hand turns at FIXTURE_TURN, and where
+    a wall nearer than modelled holds its yaw (this world stops it 0.5 deg on), the commanded yaw
+    never leads the hand by more than BLOCKED_TURN and a tick's turn."""
+    from dataclasses import replace
+
+    from extretarget.hardware import BLOCKED_TURN, FIXTURE_MARGIN, FIXTURE_TURN
+    from extretarget.primitives.hand_clearance import HandClearance
+
+    world, policy, task = _pull_world(drags=True)
+    scene = _scene("cracker", CRACKER_FLAT, wall={"x": 0.5 + 0.079 + 0.016})
+    task = replace(task, scene=scene, goal=_goal([0.44, 0.0, 0.03], yaw_deg=10.0))
+    clear = HandClearance(scene)
+    drag = world.script
+    held = {"yaw": None}
+    seen = []                               # (t, the hand's yaw, near the wall) after each tick
+
+    def yaw(R):
+        return math.atan2(R[1, 0], R[0, 0])
+
+    def script(w: FakeWorld):
+        near = clear.distance(w.X_WE) < FIXTURE_MARGIN
+        if near and w.X_WE.translation[2] < 0.06:       # pressing: the true wall holds the hand's yaw
+            if held["yaw"] is None:
+                held["yaw"] = yaw(w.X_WE.rotation) + math.radians(0.5)
+            over = yaw(w.X_WE.rotation) - held["yaw"]
+            if over > 0.0:
+                w.X_WE.rotation = pin.utils.rotate("z", -over) @ w.X_WE.rotation
+        seen.append((w.t, yaw(w.X_WE.rotation), near))
+        drag(w)
+
+    world.script = script
+    world.run(policy, task)
+    carts = world.cartesian()
+    after = {round(t, 9): (y, near) for t, y, near in seen}
+    near_cmds, at_hand = 0, 0
+    for (t0, c0), (t1, c1) in zip(carts, carts[1:]):
+        y_hand, near = after.get(round(t1, 9), (None, False))      # the hand as c1 was chosen
+        if not near or c1.X_WE.translation[2] >= 0.06 or c0.X_WE.translation[2] >= 0.06:
+            continue
+        near_cmds += 1
+        lead = yaw(c1.X_WE.rotation) - y_hand
+        at_hand += abs(lead) < 1e-9
+        # slowly, or back at the hand's own yaw once held
+        assert abs(yaw(c1.X_WE.rotation @ c0.X_WE.rotation.T)) <= FIXTURE_TURN * DT + 1e-9 or abs(lead) < 1e-9
+        assert lead <= BLOCKED_TURN + FIXTURE_TURN * DT + 1e-9
+    assert near_cmds > 30 and held["yaw"] is not None and at_hand > 10
+
+
 def test_pull_without_a_touch_fails_for_the_top_contact():
     world, policy, task = _pull_world(drags=True, presses=False)
     status = _run_to(world, policy, task, "failed")

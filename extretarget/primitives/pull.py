@@ -19,7 +19,8 @@ the trailing edge the fingers press; an object reaching into the believed wall s
 behind it, and the clearances are taken from there. The press is set by the impedance offset, not
 by `contact_force`: a Franka's wrench estimate is biased and noisy at these forces. The drag
 is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
-remaining yaw error (the pressed patch carries the object's yaw). A G_i against the wall is where
+remaining yaw error (the pressed patch carries the object's yaw); beside a fixture slowly, and not
+on where the hand no longer follows. A G_i against the wall is where
 the robot believes the wall is: where the true wall stands nearer, the object stops short against
 it, and a drag still aimed into it presses the object on the wall, whose friction then held it
 from sliding along (storage under wall error: stuck 1.5 cm short along the wall at 53 N). So an
@@ -42,7 +43,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import geometry
-from ..hardware import CARTESIAN_STIFFNESS, cartesian_stiffness
+from ..hardware import BLOCKED_TURN, CARTESIAN_STIFFNESS, FIXTURE_MARGIN, FIXTURE_TURN, cartesian_stiffness
 from .base import (TOUCH_FORCE, PoseFilter, Primitive, Task, confirmed_in, hold, observe_mean, retreat,
                    servo, top_height)
 from .hand_clearance import HandClearance
@@ -80,11 +81,12 @@ class PullPolicy(CoroutinePolicy):
     retry_min_s: float = 3.0
     stiffness: float = float(CARTESIAN_STIFFNESS[0])
     rot_stiffness: float = 80.0     # Nm/rad: stiffer than free motion, the pressed patch carries the yaw
+    turn_rate: float = 0.5          # rad/s the hand turns by the object's yaw error (slower near a fixture)
 
     def run(self, io, task: Task) -> Coroutine:
         K = cartesian_stiffness(self.stiffness, self.rot_stiffness)
         io.command_gripper(0.0)
-        self._clear, self._wall_shift = HandClearance(task.scene), 0.0
+        self._clear, self._wall_shift, self._turn_held = HandClearance(task.scene), 0.0, False
         self._wall = None if task.scene.wall is None else SensedWall(task.scene.wall)
         self._deadline = None               # set by the first press: the time limit counts the drags
         for attempt in range(1 + self.retries):
@@ -253,8 +255,8 @@ class PullPolicy(CoroutinePolicy):
             # A tipping box is let go of, not only no longer dragged: pressed on at the full depth
             # while tipping, its top edge went on over (96 -> 125 deg and down).
             p[2] = z_contact if tipping else max(z_contact - depth, self.min_target_z)
-            dyaw = float(np.clip(yaw_err, -0.5 * io.control_dt, 0.5 * io.control_dt))
-            R = geometry.yaw_rotation(dyaw) @ target.rotation
+            R = self._turned(target.rotation, tcp.rotation, yaw_err, io.control_dt,
+                             self._clear.distance(target) < FIXTURE_MARGIN)
             target = pin.SE3(R, p)
             if self._clear.distance(target) < self.clearance:
                 return self._near_fixture(dist), False
@@ -271,6 +273,18 @@ class PullPolicy(CoroutinePolicy):
             return Outcome(False, f"pull ended {pos * 100:.1f} cm, {rot:.0f} deg from G_i",
                            {"pos_err": pos, "rot_err_deg": rot}), True
         return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot}), False
+
+    def _turned(self, R_cmd: np.ndarray, R_WE: np.ndarray, yaw_err: float, dt: float, near: bool) -> np.ndarray:
+        """The next commanded hand rotation from the last one, R_cmd, turning by the object's yaw
+        error about the vertical at `turn_rate`; `near` a fixture at FIXTURE_TURN, and no further
+        once the hand (at R_WE) lags the command by BLOCKED_TURN: from then on, while near, the
+        command is the hand's own yaw (it rests on a fixture nearer than modelled)."""
+        lead = float(pin.log3(R_cmd @ R_WE.T)[2])
+        self._turn_held = near and (self._turn_held or abs(lead) > BLOCKED_TURN)
+        if self._turn_held:
+            return geometry.yaw_rotation(-lead) @ R_cmd
+        rate = FIXTURE_TURN if near else self.turn_rate
+        return geometry.yaw_rotation(float(np.clip(yaw_err, -rate * dt, rate * dt))) @ R_cmd
 
     def _wall_behind(self, task: Task, X_WO: pin.SE3) -> None:
         """The hand's clearances from the wall where the object at X_WO (a mean of tracker poses)
