@@ -93,11 +93,11 @@ NEAR_GROUND = 0.06
 FIXTURE_MARGIN = 0.03
 FIXTURE_SPEED = 0.04
 BLOCKED_LAG = 0.006
-#: A turn of the hand about the vertical within FIXTURE_MARGIN of a fixture (the pull's and the top
-#: drag's yaw correction) goes at FIXTURE_TURN (rad/s; the hand lags it by ~0.3 deg) and stops where
-#: the hand no longer follows by BLOCKED_TURN (rad; ~1.4 Nm at the drag's 80 Nm/rad, ~14 N at the
-#: hand's end): a turn sweeps the hand's 20 cm length, and one at 0.5 rad/s pressed it on a wall
-#: 7 mm nearer than believed at 34 N.
+#: A turn of the hand about the vertical that takes it closer to a fixture within FIXTURE_MARGIN
+#: (the pull's and the top drag's yaw correction) goes at FIXTURE_TURN (rad/s; the hand lags it by
+#: ~0.3 deg) and stops where the hand no longer follows by BLOCKED_TURN (rad; ~1.4 Nm at the drag's
+#: 80 Nm/rad, ~14 N at the hand's end): a turn sweeps the hand's 20 cm length, and one at 0.5 rad/s
+#: pressed it on a wall 7 mm nearer than believed at 34 N.
 FIXTURE_TURN = 0.05
 BLOCKED_TURN = 0.0175
 

@@ -667,9 +667,10 @@ def test_pull_presses_behind_the_centre_where_the_object_shows_the_wall_farther_
 
 def test_pull_turns_slowly_beside_a_wall_and_not_on_where_the_hand_is_held():
     """G_i 10 deg turned from the object (which this world never turns), the wall 1.6 cm behind
-    the trailing side: within FIXTURE_MARGIN of the wall the hand turns at FIXTURE_TURN, and where
-    a wall nearer than modelled holds its yaw (this world stops it 0.5 deg on), the commanded yaw
-    never leads the hand by more than BLOCKED_TURN and a tick's turn."""
+    the trailing side, the hand along it (any turn swings its end toward the wall): within
+    FIXTURE_MARGIN of the wall the hand turns at FIXTURE_TURN, and where a wall nearer than
+    modelled holds its yaw (this world stops it 0.5 deg on), the commanded yaw never leads the hand
+    by more than BLOCKED_TURN and a tick's turn."""
     from dataclasses import replace
 
     from extretarget.hardware import BLOCKED_TURN, FIXTURE_MARGIN, FIXTURE_TURN
@@ -703,8 +704,10 @@ def test_pull_turns_slowly_beside_a_wall_and_not_on_where_the_hand_is_held():
     after = {round(t, 9): (y, near) for t, y, near in seen}
     near_cmds, at_hand = 0, 0
     for (t0, c0), (t1, c1) in zip(carts, carts[1:]):
-        y_hand, near = after.get(round(t1, 9), (None, False))      # the hand as c1 was chosen
-        if not near or c1.X_WE.translation[2] >= 0.06 or c0.X_WE.translation[2] >= 0.06:
+        y_hand, held_here = after.get(round(t1, 9), (None, False))     # the hand as c1 was chosen
+        # near as the policy sees it: the last commanded hand at the new target place
+        near = clear.distance(pin.SE3(c0.X_WE.rotation, c1.X_WE.translation)) < FIXTURE_MARGIN
+        if not (near and held_here) or c1.X_WE.translation[2] >= 0.06 or c0.X_WE.translation[2] >= 0.06:
             continue
         near_cmds += 1
         lead = yaw(c1.X_WE.rotation) - y_hand

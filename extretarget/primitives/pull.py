@@ -19,8 +19,8 @@ the trailing edge the fingers press; an object reaching into the believed wall s
 behind it, and the clearances are taken from there. The press is set by the impedance offset, not
 by `contact_force`: a Franka's wrench estimate is biased and noisy at these forces. The drag
 is re-aimed every tick from the observed object pose, and the hand turns about the vertical by the
-remaining yaw error (the pressed patch carries the object's yaw); beside a fixture slowly, and not
-on where the hand no longer follows. A G_i against the wall is where
+remaining yaw error (the pressed patch carries the object's yaw); toward a fixture close by slowly,
+and not on where the hand no longer follows. A G_i against the wall is where
 the robot believes the wall is: where the true wall stands nearer, the object stops short against
 it, and a drag still aimed into it presses the object on the wall, whose friction then held it
 from sliding along (storage under wall error: stuck 1.5 cm short along the wall at 53 N). So an
@@ -255,9 +255,7 @@ class PullPolicy(CoroutinePolicy):
             # A tipping box is let go of, not only no longer dragged: pressed on at the full depth
             # while tipping, its top edge went on over (96 -> 125 deg and down).
             p[2] = z_contact if tipping else max(z_contact - depth, self.min_target_z)
-            R = self._turned(target.rotation, tcp.rotation, yaw_err, io.control_dt,
-                             self._clear.distance(target) < FIXTURE_MARGIN)
-            target = pin.SE3(R, p)
+            target = pin.SE3(self._turned(target.rotation, tcp.rotation, p, yaw_err, io.control_dt), p)
             if self._clear.distance(target) < self.clearance:
                 return self._near_fixture(dist), False
             io.command_cartesian(target, stiffness=K, q_null=task.posture)
@@ -274,17 +272,23 @@ class PullPolicy(CoroutinePolicy):
                            {"pos_err": pos, "rot_err_deg": rot}), True
         return Outcome(True, None, {"pos_err": pos, "rot_err_deg": rot}), False
 
-    def _turned(self, R_cmd: np.ndarray, R_WE: np.ndarray, yaw_err: float, dt: float, near: bool) -> np.ndarray:
-        """The next commanded hand rotation from the last one, R_cmd, turning by the object's yaw
-        error about the vertical at `turn_rate`; `near` a fixture at FIXTURE_TURN, and no further
-        once the hand (at R_WE) lags the command by BLOCKED_TURN: from then on, while near, the
-        command is the hand's own yaw (it rests on a fixture nearer than modelled)."""
+    def _turned(self, R_cmd: np.ndarray, R_WE: np.ndarray, p_W: np.ndarray, yaw_err: float, dt: float) -> np.ndarray:
+        """The next commanded hand rotation (at p_W) from the last one, R_cmd: turned by the
+        object's yaw error about the vertical at `turn_rate`; where that turn takes the hand closer
+        to a fixture within FIXTURE_MARGIN, at FIXTURE_TURN, and no further once the hand (at R_WE)
+        lags the command by BLOCKED_TURN: from then on, while so, the command is the hand's own yaw
+        (it rests on a fixture nearer than modelled)."""
+        def turn(rate: float) -> np.ndarray:
+            return geometry.yaw_rotation(float(np.clip(yaw_err, -rate * dt, rate * dt))) @ R_cmd
+
+        R_next = turn(self.turn_rate)
+        d_now = self._clear.distance(pin.SE3(R_cmd, p_W))
+        if d_now >= FIXTURE_MARGIN or self._clear.distance(pin.SE3(R_next, p_W)) >= d_now:
+            self._turn_held = False         # far from fixtures, or turning away from them
+            return R_next
         lead = float(pin.log3(R_cmd @ R_WE.T)[2])
-        self._turn_held = near and (self._turn_held or abs(lead) > BLOCKED_TURN)
-        if self._turn_held:
-            return geometry.yaw_rotation(-lead) @ R_cmd
-        rate = FIXTURE_TURN if near else self.turn_rate
-        return geometry.yaw_rotation(float(np.clip(yaw_err, -rate * dt, rate * dt))) @ R_cmd
+        self._turn_held = self._turn_held or abs(lead) > BLOCKED_TURN
+        return geometry.yaw_rotation(-lead) @ R_cmd if self._turn_held else turn(FIXTURE_TURN)
 
     def _wall_behind(self, task: Task, X_WO: pin.SE3) -> None:
         """The hand's clearances from the wall where the object at X_WO (a mean of tracker poses)
