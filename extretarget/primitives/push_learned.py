@@ -285,11 +285,10 @@ class ArmPusher:
         # along the new velocity (a stale lead would carry the TCP on after a stop, up to the leash).
         speed = float(np.linalg.norm(v))
         lead = max(float((self.target[:2] - tcp[:2]) @ v) / speed, 0.0) if speed > 1e-9 else 0.0
-        kept = tcp.copy()
-        kept[2] = self.target[2]
-        kept[:2] += lead / speed * v if speed > 1e-9 else 0.0
+        at_tcp = np.append(tcp[:2], self.target[2])
+        kept = at_tcp + np.append(lead / speed * v, 0.0) if speed > 1e-9 else at_tcp
         # the kept lead is a new target too: one kept toward an obstacle was sent 3 mm inside it (94 N)
-        self.target = self._guarded(kept, np.append(tcp[:2], self.target[2]))
+        self.target = self._guarded(kept, at_tcp)
         for _ in range(self.ticks):
             tcp = b.robot_state().X_WE.translation
             p = self.target.copy()
