@@ -8,6 +8,7 @@ the commands it sends (kind, target, stiffness, gripper) and how its status chan
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from importlib.metadata import entry_points
 
 import numpy as np
@@ -735,6 +736,20 @@ def test_pull_presses_deeper_each_slip_and_fails_when_the_object_stays_put():
     assert depths == [0.015, 0.025, 0.035, 0.04], depths
 
 
+@pytest.mark.parametrize("goal_x, state", [(0.484, "succeeded"), (0.475, "failed")])
+def test_pull_out_of_time_inside_g_i_short_of_its_aim_is_judged_as_any_end(goal_x, state):
+    """An object that does not follow, 1.6 cm from G_i (inside the ball, outside the pull's aim of
+    half its tolerance): when the time runs out the pull confirms it inside G_i, lets go and
+    succeeds. 2.5 cm away it fails for the time limit."""
+    world, policy, task = _pull_world(drags=False)
+    task = replace(task, goal=_goal([goal_x, 0.0, 0.03]), time_limit=0.5)
+    status = _run_to(world, policy, task, state)
+    if state == "failed":
+        assert status.reason == "pull did not reach G_i in 0 s (2.5 cm, 0 deg left)"
+    else:
+        assert status.detail["pos_err"] == pytest.approx(0.016)
+
+
 # ---------------------------------------------------------------------------------- push, designed
 def _pusher(reach: float = 0.011):
     """A kinematic pusher along +x: fingers at push height behind the object's -x face (within its
@@ -828,6 +843,51 @@ def test_designed_push_that_cannot_move_the_object_fails_at_its_time_limit():
     world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X)
     status = _run_to(world, PushPolicy(), task, "failed")
     assert status.reason == "push did not reach G_i in 3 s (10.0 cm, 0 deg left)"
+
+
+@pytest.mark.parametrize("x0, state", [(0.535, "succeeded"), (0.525, "failed")])
+def test_designed_push_out_of_time_inside_g_i_short_of_its_aim_is_judged_as_any_end(x0, state):
+    """An object that does not move 1.5 cm from G_i (inside the ball, outside the push's aim of
+    0.7 of its tolerance): out of time, the push confirms it inside G_i and succeeds; 2.5 cm away
+    it fails for the time limit."""
+    from extretarget.primitives.push import PushPolicy
+
+    scene = _scene("cracker", {"xyz": [x0, 0.0, 0.03], "rpy_deg": [0, 0, 0]})
+    task = Task(goal=_goal([0.55, 0.0, 0.03]), scene=scene, time_limit=3.0)
+    world = FakeWorld(pin.SE3(DOWN, np.array([x0, 0.0, 0.25])), scene.initial_pose.X)
+    status = _run_to(world, PushPolicy(), task, state)
+    if state == "failed":
+        assert status.reason == "push did not reach G_i in 3 s (2.5 cm, 0 deg left)"
+    else:
+        assert status.detail["pos_err"] == pytest.approx(0.015)
+
+
+def test_designed_push_backs_off_the_face_it_pushed_not_the_face_it_chose_next():
+    """The fingers come down beside the -x face as the object slides on by itself to 1.55 cm past
+    G_i (inside the ball, outside the push's aim): the +x face, which would push it back, is 1 cm
+    from a wall, no room for the hand, and the push ends there. It backs off the face it came down
+    beside (-x), not the one it chose next (+x): backing off that one, the fingers' back pushed the
+    object on past G_i."""
+    from extretarget.primitives.push import PushPolicy
+
+    scene = _scene("cracker", {"xyz": [0.45, 0.0, 0.03], "rpy_deg": [0, 0, 0]}, wall={"x": 0.655, "yaw_deg": 0})
+    task = Task(goal=_goal([0.55, 0.0, 0.03]), scene=scene, time_limit=20.0)
+
+    def script(w: FakeWorld):
+        tcp = w.X_WE.translation
+        if tcp[2] < 0.05 and not hasattr(w, "slid_at"):
+            w.X_WO.translation[0], w.slid_at = 0.5655, w.t
+        face_x = w.X_WO.translation[0] - 0.079
+        if tcp[2] < 0.06 and tcp[0] > face_x - 0.005:       # the hand touches the -x face
+            w.touched = True
+
+    world = FakeWorld(pin.SE3(DOWN, np.array([0.45, 0.0, 0.25])), scene.initial_pose.X, script=script)
+    status = _run_to(world, PushPolicy(), task, "succeeded")
+    assert status.detail["pos_err"] == pytest.approx(0.0155)
+    low = [c.X_WE.translation for t, c in world.cartesian(since=world.slid_at) if c.X_WE.translation[2] < 0.05]
+    # down beside the -x face, then off it along -x, never onto it
+    assert not getattr(world, "touched", False)
+    assert low[-1][0] < max(p[0] for p in low) - 0.015
 
 
 # ----------------------------------------------------------------------------------- push, learned

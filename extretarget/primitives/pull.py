@@ -31,7 +31,8 @@ the realistic wall error: the drag slid the box along the wall until the time ra
 object rests against the wall, the pull locates the wall by it (`SensedWall`: the object's
 clearance from the believed wall plane along it, a line) and moves G_i out to the wall found, at
 most G_i's tolerance: the contact requirement 'wall' with the wall where the object touched it. The
-final check is the whole ball about that G_i. Then it releases upward.
+final check is the whole ball about that G_i, made as well when the time runs out short of the aim
+(the object may rest inside G_i all the same). Then it releases upward.
 """
 
 from __future__ import annotations
@@ -181,6 +182,9 @@ class PullPolicy(CoroutinePolicy):
                     break
                 continue
             if io.time() > self._deadline:
+                # out of time, yet maybe inside G_i short of the aim: judged as any other end
+                if not (tipping or lost) and (yield from confirmed_in(io, goal, target, K, task.posture)):
+                    break
                 return Outcome(False, f"pull did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)"), False
             # Contact points flicker for a tick or two; a lost contact is one that stays lost.

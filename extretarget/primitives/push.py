@@ -26,7 +26,8 @@ G_i has no room (the object within a hand's width of the wall or an obstacle, G_
 fingers would have to press on the fixture), the push drags the object from its top face instead, as
 the pull does (a top contact needs no room beside a face), then goes on pushing. Goals flush
 against a wall need nothing special: pushing into the wall uses it as a fence that squares the
-face. Done when the observed pose is well inside G_i and stays there.
+face. Done when the observed pose is well inside G_i and stays there; out of time, when it is inside
+G_i at all (the same confirmation, short of the aim).
 """
 
 from __future__ import annotations
@@ -94,6 +95,7 @@ class PushPolicy(CoroutinePolicy):
         K = cartesian_stiffness(self.stiffness)
         t0 = io.time()
         face = None
+        pushed = None                   # the face the fingers last pushed or came down beside
         blocked: set[int] = set()
         blocked_at = np.zeros(2)
         cmd = None                      # commanded TCP position, rate-limited toward the target
@@ -124,6 +126,9 @@ class PushPolicy(CoroutinePolicy):
                 continue
             now = io.time()            # until the next step (or a motion: re-contact, retreat)
             if now - t0 > task.time_limit:
+                # out of time, yet maybe inside G_i short of the aim: judged as any other end
+                if (yield from confirmed_in(io, goal, io.robot_state().X_WE, K, self._posture)):
+                    break
                 return Outcome(False, f"push did not reach G_i in {task.time_limit:.0f} s "
                                       f"({dist * 100:.1f} cm, {math.degrees(yaw_err):.0f} deg left)",
                                {"pos_err": dist, "rot_err_deg": math.degrees(yaw_err)})
@@ -197,7 +202,7 @@ class PushPolicy(CoroutinePolicy):
                     # re-contact took 3.5-6 s of the 4 s stall_s: the face was given up as the
                     # fingers arrived); but a re-contact again on the same face, with no progress
                     # since the last, is a push that is not working (it looped for 60 s).
-                    hand_k = k
+                    hand_k, pushed = k, face
                     if (face, progress.least) != paused_at:
                         progress.since += io.time() - t_recontact
                         paused_at = (face, progress.least)
@@ -246,10 +251,13 @@ class PushPolicy(CoroutinePolicy):
                     break
                 continue
             io.command_cartesian(X_cmd, stiffness=K, q_null=self._posture)
+            pushed = face
             yield
-        # Off the face last pushed (if any) horizontally first, so lifting cannot drag the object.
-        if face is not None:
-            yield from retreat(io, up=0.0, back_W=np.append(0.02 * faces[face]["n"], 0.0), speed=0.05,
+        # Off the face last pushed (if any) horizontally first, so lifting cannot drag the object;
+        # not off the face just chosen to push next, which the fingers may not be beside (backing
+        # off it, their back pushed the object 1.7 cm on past G_i).
+        if face is not None and pushed is not None:
+            yield from retreat(io, up=0.0, back_W=np.append(0.02 * faces[pushed]["n"], 0.0), speed=0.05,
                     q_null=self._posture)
         yield from retreat(io, up=0.06, q_null=self._posture)
         X = yield from observe_mean(io, 0.3)
