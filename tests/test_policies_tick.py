@@ -514,8 +514,6 @@ def test_pull_presses_down_drags_the_object_to_the_goal_and_lets_go():
 def test_pull_sends_no_drag_target_within_its_clearance_of_a_fixture():
     """Dragged toward a post (+x), the hand stops where its next target would come within
     `clearance` of it, and says so."""
-    from dataclasses import replace
-
     from extretarget.primitives.hand_clearance import HandClearance
     from extretarget.primitives.pull import PullPolicy
 
@@ -572,8 +570,6 @@ def test_pull_moves_g_i_out_to_the_wall_the_object_rests_against():
     """G_i touches the believed wall (x = 0.64); the true wall stands 1.5 cm nearer and stops the
     object there. Resting against it, the object shows where the wall is: the pull moves G_i out
     to it and succeeds there (without: it slid the box along the wall until the time ran out)."""
-    from dataclasses import replace
-
     world, policy, task = _pull_world(drags=True)
     scene = _scene("cracker", CRACKER_FLAT, wall={"x": 0.64})
     x_goal = 0.64 - 0.079                       # the face toward the wall on the believed wall
@@ -590,13 +586,13 @@ def test_pull_moves_g_i_out_to_the_wall_the_object_rests_against():
     assert abs(world.X_WO.translation[1] - 0.04) < 0.01 and status.detail["pos_err"] < 0.01
 
 
-def test_pull_presses_anew_over_the_trailing_side_when_the_object_follows_slower_than_the_hand():
+@pytest.mark.parametrize("share", [0.6, 0.4])
+def test_pull_presses_anew_over_the_trailing_side_when_the_object_follows_slower_than_the_hand(share):
     """Under the deepest press the fingers still slide over the top face, but the object goes on
-    toward G_i at 60% of the hand's speed: not stuck. The fingers are lifted back over the trailing
-    side and press again, and the pull succeeds. (Here the fingers stay on the top face, 1 mm in,
-    pressing with the stiffness times their target's depth below it.)"""
-    from dataclasses import replace
-
+    toward G_i at 60% or 40% of the hand's speed (standing boxes under more ground friction and
+    slipperier fingers than modelled went at 40%): not stuck. The fingers are lifted back over the
+    trailing side and press again, and the pull succeeds. (Here the fingers stay on the top face,
+    1 mm in, pressing with the stiffness times their target's depth below it.)"""
     world, policy, task = _pull_world(drags=True)
     last = {"xy": world.X_WE.translation[:2].copy()}
 
@@ -607,7 +603,7 @@ def test_pull_presses_anew_over_the_trailing_side_when_the_object_follows_slower
         if over:
             tcp[2] = max(tcp[2], 0.06 - 0.001)
         if w.forces["object"] > 0.5:
-            w.X_WO.translation[:2] += 0.6 * (tcp[:2] - last["xy"])
+            w.X_WO.translation[:2] += share * (tcp[:2] - last["xy"])
         last["xy"] = tcp[:2].copy()
 
     world.script = script
@@ -624,8 +620,6 @@ def test_pull_presses_where_the_hand_keeps_clear_of_a_wall_behind_the_trailing_s
     """Pulled away from a wall 1.6 cm behind its trailing side, the fingers press not at 1.5 cm
     inside that side (the hand at the deepest press would come within 4 mm of the wall) but where
     the hand keeps `press_room` from it."""
-    from dataclasses import replace
-
     from extretarget.primitives.hand_clearance import HandClearance
 
     world, policy, task = _pull_world(drags=True)
@@ -645,8 +639,6 @@ def test_pull_presses_behind_the_centre_where_the_object_shows_the_wall_farther_
     press where the hand keeps `press_room` from the wall at the object's trailing face, nearer
     that face than the believed wall lets them (a standing box pressed about its centre tipped
     over its leading edge, again and again)."""
-    from dataclasses import replace
-
     from extretarget.primitives.hand_clearance import HandClearance
 
     def first_press(wall_x):
@@ -672,8 +664,6 @@ def test_pull_turns_slowly_beside_a_wall_and_not_on_where_the_hand_is_held():
     FIXTURE_MARGIN of the wall the hand turns at FIXTURE_TURN, and where a wall nearer than
     modelled holds its yaw (this world stops it 0.5 deg on), the commanded yaw never leads the hand
     by more than BLOCKED_TURN and a tick's turn."""
-    from dataclasses import replace
-
     from extretarget.hardware import BLOCKED_TURN, FIXTURE_MARGIN, FIXTURE_TURN
     from extretarget.primitives.hand_clearance import HandClearance
 
@@ -1273,8 +1263,6 @@ def test_designed_push_keeps_its_re_contacts_inside_the_robots_workspace_fence()
     """robot-sim: a pre-contact standoff 4 cm out from the face nearest the base lay 0.2 cm outside
     robot.yaml's fence (min x 0.15), which refused it and stopped the robot. Given the fence
     (`Task.workspace`), the push comes down closer to the face instead."""
-    from dataclasses import replace
-
     from extretarget.formats.robot_config import Workspace
     from extretarget.primitives.push import PushPolicy
 

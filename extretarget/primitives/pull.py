@@ -9,9 +9,9 @@ heavier box, more ground friction, slipperier fingers need F > mu_g m g / (mu_f 
 box stayed put while the fingers slid over its top until they lost it. So the pull watches where
 the hand presses in the object's frame (hand pose and filtered observed object pose): each time
 the hand has slid `slip` over the top face, it presses `press_step` deeper (up to `max_press`)
-and goes on from there; under the deepest press, an object that moved on less than `slip` toward
-G_i meanwhile stays put (the pull fails), one that went on is pressed anew over its trailing
-side. A tall standing box dragged by its top tips over its leading bottom edge where ground
+and goes on from there; under the deepest press, an object that went less than `follow` of the
+hand's way toward G_i meanwhile stays put (the pull fails), one that went along is pressed anew
+over its trailing side. A tall standing box dragged by its top tips over its leading bottom edge where ground
 friction times its height outweighs the lever of press and weight: when the observed box tips
 `tip_deg`, the drag lets go until it rocks back, then the fingers press again `regrip_back` nearer
 the trailing edge (`regrip`). Pulled off a wall, the hand's clearance from the wall sets how near
@@ -58,6 +58,10 @@ class PullPolicy(CoroutinePolicy):
     press_step: float = 0.01        # m deeper each time the hand has slid `slip` over the top face
     max_press: float = 0.04         # m: the deepest press (60 N)
     slip: float = 0.02              # m (more than tracker latency and filter lag make it seem)
+    # the least share of the hand's way toward G_i an object pressed at the deepest press goes
+    # along, or it stays put (under more ground friction and slipperier fingers than modelled,
+    # standing boxes went along at 40%: they were failed as stuck 4.6 cm from G_i)
+    follow: float = 0.25
     speed: float = 0.05             # m/s drag speed
     tip_deg: float = 4.0            # the object tipping this far off its face: the drag lets go
     regrip_back: float = 0.035      # m toward the trailing edge the hand presses anew after a tip
@@ -199,7 +203,7 @@ class PullPolicy(CoroutinePolicy):
             X_smooth = X_f(io)
             p_now = X_smooth.actInv(tcp.translation)
             if p_OE is None:                # and where the object was then
-                p_OE, p_from = p_now, X_smooth.translation[:2].copy()
+                p_OE, p_from, h_from = p_now, X_smooth.translation[:2].copy(), tcp.translation[:2].copy()
             # A tall box dragged by its top tips over its leading bottom edge where ground friction
             # times its height outweighs the lever of the press and the weight: stop pulling (the
             # target back at the hand) until it rocks back onto its face, then press again nearer
@@ -223,12 +227,12 @@ class PullPolicy(CoroutinePolicy):
                         return Outcome(False, "pull: lost the top contact while dragging"), True
                     z_contact, target, p_OE, X_f = z, io.robot_state().X_WE.copy(), None, PoseFilter()
                     continue
-                p_OE, p_from = p_now, X_smooth.translation[:2].copy()
+                p_OE, p_from, h_from = p_now, X_smooth.translation[:2].copy(), tcp.translation[:2].copy()
             if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
                 if depth < self.max_press:
-                    p_OE, p_from = p_now, X_smooth.translation[:2].copy()
+                    p_OE, p_from, h_from = p_now, X_smooth.translation[:2].copy(), tcp.translation[:2].copy()
                     depth = min(depth + self.press_step, self.max_press)
-                elif float((X_smooth.translation[:2] - p_from) @ e) < self.slip * dist:
+                elif float((X_smooth.translation[:2] - p_from) @ e) < self.follow * float((tcp.translation[:2] - h_from) @ e):
                     # sliding on under the deepest press: the object is stuck, and the hand would
                     # slide on over its top into whatever holds it (a wall at 76 N in retrieval)
                     return Outcome(False, f"pull: the object stays put under the deepest press "
