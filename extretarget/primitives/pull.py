@@ -203,7 +203,7 @@ class PullPolicy(CoroutinePolicy):
             X_smooth = X_f(io)
             p_now = X_smooth.actInv(tcp.translation)
             if p_OE is None:                # and where the object was then
-                p_OE, p_from, h_from = p_now, X_smooth.translation[:2].copy(), tcp.translation[:2].copy()
+                p_OE, (p_from, h_from) = p_now, _places(X_smooth, tcp)
             # A tall box dragged by its top tips over its leading bottom edge where ground friction
             # times its height outweighs the lever of the press and the weight: stop pulling (the
             # target back at the hand) until it rocks back onto its face, then press again nearer
@@ -227,10 +227,10 @@ class PullPolicy(CoroutinePolicy):
                         return Outcome(False, "pull: lost the top contact while dragging"), True
                     z_contact, target, p_OE, X_f = z, io.robot_state().X_WE.copy(), None, PoseFilter()
                     continue
-                p_OE, p_from, h_from = p_now, X_smooth.translation[:2].copy(), tcp.translation[:2].copy()
+                p_OE, (p_from, h_from) = p_now, _places(X_smooth, tcp)
             if not (lost or tipping) and float(np.linalg.norm((p_now - p_OE)[:2])) > self.slip:
                 if depth < self.max_press:
-                    p_OE, p_from, h_from = p_now, X_smooth.translation[:2].copy(), tcp.translation[:2].copy()
+                    p_OE, (p_from, h_from) = p_now, _places(X_smooth, tcp)
                     depth = min(depth + self.press_step, self.max_press)
                 elif float((X_smooth.translation[:2] - p_from) @ e) < self.follow * float((tcp.translation[:2] - h_from) @ e):
                     # sliding on under the deepest press: the object is stuck, and the hand would
@@ -396,3 +396,9 @@ PULL = Primitive(
     description="Pull from the top: press down on the top face and drag",
     policy=PullPolicy,
 )
+
+
+def _places(X_WO: pin.SE3, X_WE: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
+    """The object's and the hand's places on the ground plane, where a stretch of the drag starts
+    (the object's way and the hand's from there tell a stuck object from one that goes along)."""
+    return X_WO.translation[:2].copy(), X_WE.translation[:2].copy()
