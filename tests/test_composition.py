@@ -49,7 +49,7 @@ def test_around_to_wall_needs_room_behind_the_obstacle():
 
 def test_suite_splits_hold_20_drawn_scenes_per_cell():
     suite = load_suite(SUITE)
-    for split, (lo, hi) in (("tuning", (0, 1000)), ("held_out", (8000, 9000))):
+    for split, (lo, hi) in (("tuning", (0, 1000)), ("held_out", (9000, 10000))):
         trials = plan_trials(suite, split).trials
         for cell in DEMO_NAMES:
             mine = [t for t in trials if t.cell == cell]

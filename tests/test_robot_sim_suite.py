@@ -25,7 +25,7 @@ OBJECTS = ["cracker", "cereal", "cocoa", "flapjack", "oat", "seasoning", "wafer"
 def test_heldout_suite_is_the_generalization_suites_draws_for_table1():
     suite = load_suite(SUITE)
     held, tuning = plan_trials(suite, backend="robot-sim"), plan_trials(suite, "tuning", backend="robot-sim")
-    for plan, indices in ((held, {8000, 8001}), (tuning, {0, 1})):
+    for plan, indices in ((held, {9000, 9001}), (tuning, {0, 1})):
         assert len(plan.trials) == 70
         assert [c.name for c in suite.cells] == TASKS
         assert {(t.cell, t.object) for t in plan.trials} == {(c, o) for c in TASKS for o in OBJECTS}

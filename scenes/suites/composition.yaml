@@ -13,7 +13,7 @@ seed: 28
 trials: 5                       # drawn scenes per object
 splits:
   tuning: [0, 1000]             # trial indices (their seeds) for tuning
-  held_out: [8000, 9000]        # for reporting: 1000-7999, studied once reported, are spent
+  held_out: [9000, 10000]       # for reporting: 1000-8999, studied once reported, are spent
 start_jitter: [0.0, 0.0]        # the families draw the start
 
 families:

@@ -13,7 +13,7 @@ seed: 17                        # generalization.yaml's: the same trial seeds, h
 trials: 2                       # drawn scenes per object and task
 splits:
   tuning: [0, 1000]
-  held_out: [8000, 9000]        # for reporting: 1000-7999, studied once reported, are spent
+  held_out: [9000, 10000]       # for reporting: 1000-8999, studied once reported, are spent
 start_jitter: [0.0, 0.0]        # the families draw the start
 
 families:                       # copied from generalization.yaml (tests/test_robot_sim_suite.py checks)
