@@ -412,6 +412,9 @@ def test_tables_from_synthetic_results(suite_file, tmp_path):
     p = scipy.stats.fisher_exact([[13, 2], [3, 12]]).pvalue
     assert ab.rows[-1][:3] == ["Fisher exact p", "", stats.pvalue_str(p)]
     assert ab.rows[-1][4] == stats.pvalue_str(scipy.stats.fisher_exact([[10, 5], [5, 10]]).pvalue)
+    # where the failures ended: 2 (oat, cocoa) in grasping, 12 in the ablation, all at the pivot
+    assert f"{ab.columns[1]}: failed trials ended in pivot 2" in ab.notes
+    assert f"{ab.columns[2]}: failed trials ended in pivot 12" in ab.notes
     fail = tables["failures"]
     pivot = next(r for r in fail.rows if r[0] == "pivot")
     # standard objects fail 14 trials (at pivot) of 30; pivot ran in all 30: 16 successes + 14 failures.

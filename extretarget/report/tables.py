@@ -269,8 +269,16 @@ def _comparison(res: Results, spec: dict, csv_rows: list[dict]) -> tuple[Table, 
     csv_rows.append(_csv(spec["name"], "overall", b.name, rb, hw_b, p_sim))
     title = spec.get("title") or f"{b.label} vs {a.label}"
     notes = [f"Fisher exact test (two-sided) of {b.label} against {a.label}"]
+    ended_by = {}
+    for c in (a, b):    # where each side's failures ended: the ablation's story in one line
+        ended = Counter(t.failed_primitive or "no primitive" for o in c.objects
+                        for t in res.by.get((c.name, o), []) if not t.success)
+        ended_by[c.name] = dict(ended.most_common())
+        if ended:
+            notes.append(f"{c.label}: failed trials ended in "
+                         + ", ".join(f"{p} {n}" for p, n in ended.most_common()))
     info = {"name": spec["name"], "a": a.name, "b": b.name, "sim": {"a": ra.as_dict(), "b": rb.as_dict(),
-            "fisher_p": None if math.isnan(p_sim) else p_sim}}
+            "fisher_p": None if math.isnan(p_sim) else p_sim}, "failed_trials_ended_in": ended_by}
     if have_hw:
         info["paper"] = {"a": hw_a.as_dict(), "b": hw_b.as_dict(), "fisher_p": p_hw}
     return Table(spec["name"], title, columns, rows, notes), info
