@@ -386,7 +386,7 @@ class LearnedPushPolicy(CoroutinePolicy):
     lookahead: float | None = 0.10  # m: the policy's goal at most this far ahead (None: G_i itself)
     goal_stop: bool = True          # no outward push past an unreachable G_i (`goal_stop_reach`)
     short: float = 0.03             # m the policy aims short of G_i out near the reach (`aim_short`)
-    # (lookahead and short chosen on validation sets: docs/experiments/push_policy/README.md)
+    # (lookahead and short chosen on validation sets, never the acceptance sets)
 
     def __post_init__(self):
         if not isinstance(self.policy, PushNetwork):
