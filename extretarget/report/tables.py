@@ -271,8 +271,10 @@ def _comparison(res: Results, spec: dict, csv_rows: list[dict]) -> tuple[Table, 
     notes = [f"Fisher exact test (two-sided) of {b.label} against {a.label}"]
     ended_by = {}
     for c in (a, b):    # where each side's failures ended: the ablation's story in one line
-        ended = Counter(t.failed_primitive or "no primitive" for o in c.objects
-                        for t in res.by.get((c.name, o), []) if not t.success)
+        counts = failure_counts([t for o in c.objects for t in res.by.get((c.name, o), [])])
+        ended = Counter(counts["ended"])
+        if counts["unattributed"]:
+            ended["no primitive"] = sum(counts["unattributed"].values())
         ended_by[c.name] = dict(ended.most_common())
         if ended:
             notes.append(f"{c.label}: failed trials ended in "
