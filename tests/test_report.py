@@ -390,6 +390,29 @@ def _synthetic(suite_file: Path, out: Path, successes: dict[tuple[str, str], int
         append_line(out / "trials.jsonl", rec.model_dump(mode="json"))
 
 
+def test_comparison_note_does_not_depend_on_record_order(suite_file, tmp_path):
+    # Workers finish in any order: a tie between two primitives must read the same either way.
+    suite_file.write_text(suite_text(trials=5).replace("trials: 3", "trials: 5"))
+    wanted = {("grasping", "cracker"): 5, ("grasping", "oat"): 5, ("grasping", "cocoa"): 5,
+              ("grasping_ablation", "cracker"): 3, ("grasping_ablation", "oat"): 3,
+              ("grasping_ablation", "cocoa"): 3, ("short", "camera"): 5}
+    forward, backward = tmp_path / "f", tmp_path / "b"
+    _synthetic(suite_file, forward, wanted)
+    lines = (forward / "trials.jsonl").read_text().splitlines()
+    failed = [i for i, line in enumerate(lines) if not json.loads(line)["success"]]
+    for i in failed[::2]:          # 6 failures: 3 at the pivot, 3 at the grasp
+        rec = json.loads(lines[i])
+        rec["failed_primitive"] = "grasp"
+        lines[i] = json.dumps(rec)
+    (forward / "trials.jsonl").write_text("\n".join(lines) + "\n")
+    backward.mkdir()
+    (backward / "suite.json").write_text((forward / "suite.json").read_text())
+    (backward / "trials.jsonl").write_text("\n".join(reversed(lines)) + "\n")
+    notes = [{t.name: t for t in show(d).tables}["ablation"].notes for d in (forward, backward)]
+    assert notes[0] == notes[1]
+    assert any(n.endswith("failed trials ended in grasp 3, pivot 3") for n in notes[0])
+
+
 def test_tables_from_synthetic_results(suite_file, tmp_path):
     suite_file.write_text(suite_text(trials=5).replace("trials: 3", "trials: 5"))
     wanted = {("grasping", "cracker"): 5, ("grasping", "oat"): 4, ("grasping", "cocoa"): 4,

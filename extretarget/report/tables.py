@@ -275,10 +275,11 @@ def _comparison(res: Results, spec: dict, csv_rows: list[dict]) -> tuple[Table, 
         ended = Counter(counts["ended"])
         if counts["unattributed"]:
             ended["no primitive"] = sum(counts["unattributed"].values())
-        ended_by[c.name] = dict(ended.most_common())
+        # most first, ties by name: the table must not depend on the order workers finished in
+        ended_by[c.name] = dict(sorted(ended.items(), key=lambda pn: (-pn[1], pn[0])))
         if ended:
             notes.append(f"{c.label}: failed trials ended in "
-                         + ", ".join(f"{p} {n}" for p, n in ended.most_common()))
+                         + ", ".join(f"{p} {n}" for p, n in ended_by[c.name].items()))
     info = {"name": spec["name"], "a": a.name, "b": b.name, "sim": {"a": ra.as_dict(), "b": rb.as_dict(),
             "fisher_p": None if math.isnan(p_sim) else p_sim}, "failed_trials_ended_in": ended_by}
     if have_hw:
